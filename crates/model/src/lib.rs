@@ -1,0 +1,19 @@
+//! The physical problem bitbounce solves, in SI units: the string's sections,
+//! the rig (drawworks mass and spring), the shock sub, the bit and its
+//! excitation, the drilling fluid and the simulation settings. It reads the
+//! TOML config of design.md §3 (every dimensional value a string with a unit),
+//! applies `--set` overrides, rejects unknown keys with a suggestion and
+//! checks every value, naming the key in each error.
+
+mod error;
+mod load;
+mod overrides;
+mod problem;
+mod reader;
+pub mod units;
+
+pub use error::ConfigError;
+pub use load::{load_file, load_str, LoadedConfig};
+pub use overrides::{apply_override, parse_override};
+pub use problem::{Bit, Contact, Fluid, Model, Rig, Scheme, Section, ShockSub, Simulation};
+pub use units::STANDARD_GRAVITY;

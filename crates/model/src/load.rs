@@ -1,0 +1,225 @@
+//! From TOML text (plus `--set` overrides) to a checked [`Model`].
+
+use crate::overrides::{apply_override, parse_override};
+use crate::problem::*;
+use crate::reader::TableReader;
+use crate::units::Dimension as D;
+use crate::ConfigError;
+use toml::Value;
+
+/// A model with the exact config it came from.
+#[derive(Debug, Clone)]
+pub struct LoadedConfig {
+    pub model: Model,
+    /// The fully resolved config (after overrides), as TOML text.
+    pub resolved: String,
+}
+
+/// Reads a config file and applies `--set` overrides (`KEY=VALUE` strings).
+pub fn load_file(path: &std::path::Path, overrides: &[String]) -> Result<LoadedConfig, ConfigError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|source| ConfigError::Read { path: path.display().to_string(), source })?;
+    load_str(&text, &path.display().to_string(), overrides)
+}
+
+/// Parses config text; `origin` names it in errors.
+pub fn load_str(text: &str, origin: &str, overrides: &[String]) -> Result<LoadedConfig, ConfigError> {
+    let mut root: toml::Table = text.parse().map_err(|e: toml::de::Error| ConfigError::Toml {
+        path: origin.to_string(),
+        message: e.to_string().trim().to_string(),
+    })?;
+    for text in overrides {
+        let (key, value) = parse_override(text)?;
+        apply_override(&mut root, &key, value)?;
+    }
+    let model = read_model(&root)?;
+    let resolved = toml::to_string(&root).map_err(|e| ConfigError::Toml { path: origin.to_string(), message: e.to_string() })?;
+    Ok(LoadedConfig { model, resolved })
+}
+
+fn read_model(root: &toml::Table) -> Result<Model, ConfigError> {
+    let mut top = TableReader::new("", root);
+    let title = top.optional_string("title")?.unwrap_or("untitled").to_string();
+    let mut string = top.optional_table("string")?.ok_or_else(|| ConfigError::Missing {
+        key: "string".into(),
+        hint: "a [string] table with [[string.sections]]".into(),
+    })?;
+    let sections = read_sections(&mut string)?;
+    string.finish()?;
+
+    let mut rig_table = top.optional_table("rig")?.ok_or_else(|| ConfigError::Missing {
+        key: "rig".into(),
+        hint: "a [rig] table with mass and stiffness".into(),
+    })?;
+    let rig = Rig {
+        mass: rig_table.non_negative_quantity("mass", D::MASS, f64::NAN)?,
+        stiffness: rig_table.non_negative_quantity("stiffness", D::STIFFNESS, f64::NAN)?,
+        damping: rig_table.non_negative_quantity("damping", D::DAMPING, 0.0)?,
+    };
+    for (key, value) in [("mass", rig.mass), ("stiffness", rig.stiffness)] {
+        if value.is_nan() {
+            return Err(ConfigError::Missing { key: rig_table.key_path(key), hint: "a value with a unit".into() });
+        }
+    }
+    rig_table.finish()?;
+
+    let shock_sub = match top.optional_table("shock_sub")? {
+        None => None,
+        Some(mut t) => {
+            let sub = read_shock_sub(&mut t)?;
+            t.finish()?;
+            sub
+        }
+    };
+
+    let mut bit_table = top.optional_table("bit")?.ok_or_else(|| ConfigError::Missing {
+        key: "bit".into(),
+        hint: "a [bit] table with rpm, amplitude and wob".into(),
+    })?;
+    let bit = read_bit(&mut bit_table)?;
+    bit_table.finish()?;
+
+    let fluid = match top.optional_table("fluid")? {
+        None => Fluid { density: 0.0 },
+        Some(mut t) => {
+            let fluid = Fluid { density: t.non_negative_quantity("density", D::DENSITY, 0.0)? };
+            t.finish()?;
+            fluid
+        }
+    };
+
+    let mut sim_table = top.optional_table("simulation")?.ok_or_else(|| ConfigError::Missing {
+        key: "simulation".into(),
+        hint: "a [simulation] table with at least duration".into(),
+    })?;
+    let simulation = read_simulation(&mut sim_table)?;
+    sim_table.finish()?;
+    top.finish()?;
+
+    for (i, section) in sections.iter().enumerate() {
+        if fluid.density >= section.density {
+            return Err(ConfigError::Invalid {
+                key: format!("string.sections.{i}.density"),
+                reason: format!(
+                    "the section ({:.1} kg/m³) would float in the fluid ({:.1} kg/m³)",
+                    section.density, fluid.density
+                ),
+            });
+        }
+    }
+    if simulation.elements < sections.len() {
+        return Err(ConfigError::Invalid {
+            key: "simulation.elements".into(),
+            reason: format!("needs at least one element per section ({} sections)", sections.len()),
+        });
+    }
+    Ok(Model { title, sections, rig, shock_sub, bit, fluid, simulation })
+}
+
+fn read_sections(string: &mut TableReader) -> Result<Vec<Section>, ConfigError> {
+    let default_modulus = string.optional_quantity("youngs_modulus", D::PRESSURE)?;
+    let default_density = string.optional_quantity("density", D::DENSITY)?;
+    let default_damping = string.optional_quantity("damping", D::DAMPING_PER_LENGTH)?;
+    let tables = string.optional_table_array("sections")?.unwrap_or_default();
+    if tables.is_empty() {
+        return Err(ConfigError::Missing {
+            key: "string.sections".into(),
+            hint: "at least one [[string.sections]] with length and area".into(),
+        });
+    }
+    let mut sections = Vec::with_capacity(tables.len());
+    for (i, mut t) in tables.into_iter().enumerate() {
+        let name = t.optional_string("name")?.map(str::to_string).unwrap_or_else(|| format!("section {i}"));
+        let length = t.positive_quantity("length", D::LENGTH)?;
+        let area = t.positive_quantity("area", D::AREA)?;
+        let youngs_modulus = inherited(&mut t, "youngs_modulus", D::PRESSURE, default_modulus)?;
+        let density = inherited(&mut t, "density", D::DENSITY, default_density)?;
+        let damping = match t.optional_quantity("damping", D::DAMPING_PER_LENGTH)?.or(default_damping) {
+            Some(c) => c,
+            None => 0.0,
+        };
+        t.require("damping", damping >= 0.0, "must not be negative")?;
+        t.finish()?;
+        sections.push(Section { name, length, area, youngs_modulus, density, damping });
+    }
+    Ok(sections)
+}
+
+/// A per-section value that falls back to the `[string]` default.
+fn inherited(
+    t: &mut TableReader,
+    key: &'static str,
+    dimension: D,
+    default: Option<f64>,
+) -> Result<f64, ConfigError> {
+    let value = t.optional_quantity(key, dimension)?.or(default).ok_or_else(|| ConfigError::Missing {
+        key: t.key_path(key),
+        hint: format!("a {dimension} here or as a default in [string]"),
+    })?;
+    t.require(key, value > 0.0, "must be positive")?;
+    Ok(value)
+}
+
+fn read_shock_sub(t: &mut TableReader) -> Result<Option<ShockSub>, ConfigError> {
+    let rigid = matches!(t.raw("stiffness"), Some(Value::String(s)) if s.trim() == "rigid");
+    let damping = t.non_negative_quantity("damping", D::DAMPING, 0.0)?;
+    if rigid {
+        return Ok(None);
+    }
+    let stiffness = t.positive_quantity("stiffness", D::STIFFNESS)?;
+    Ok(Some(ShockSub { stiffness, damping }))
+}
+
+fn read_bit(t: &mut TableReader) -> Result<Bit, ConfigError> {
+    let rpm = t.optional_number("rpm")?.ok_or_else(|| ConfigError::Missing {
+        key: "bit.rpm".into(),
+        hint: "the rotary speed in RPM, e.g. rpm = 126".into(),
+    })?;
+    t.require("rpm", rpm >= 0.0, "must not be negative")?;
+    let lobes = t.optional_count("lobes", 1)?.unwrap_or(3);
+    let lobes = u32::try_from(lobes).map_err(|_| ConfigError::Invalid { key: "bit.lobes".into(), reason: "too large".into() })?;
+    let amplitude = t.non_negative_quantity("amplitude", D::LENGTH, f64::NAN)?;
+    if amplitude.is_nan() {
+        return Err(ConfigError::Missing { key: "bit.amplitude".into(), hint: "the rock-surface amplitude a0, e.g. \"1 in\"".into() });
+    }
+    let wob = t.non_negative_quantity("wob", D::FORCE, f64::NAN)?;
+    if wob.is_nan() {
+        return Err(ConfigError::Missing { key: "bit.wob".into(), hint: "the static weight on bit, e.g. \"150 kN\"".into() });
+    }
+    let contact = match t.optional_choice("contact", &["bonded", "unilateral"])? {
+        None | Some("bonded") => Contact::Bonded,
+        Some(_) => {
+            return Err(ConfigError::Invalid {
+                key: "bit.contact".into(),
+                reason: "\"unilateral\" (lift-off) is not available yet; use \"bonded\"".into(),
+            })
+        }
+    };
+    let ramp = t.non_negative_quantity("ramp", D::TIME, 0.0)?;
+    Ok(Bit { rpm, lobes, amplitude, wob, contact, ramp })
+}
+
+fn read_simulation(t: &mut TableReader) -> Result<Simulation, ConfigError> {
+    let duration = t.positive_quantity("duration", D::TIME)?;
+    let scheme = match t.optional_choice("scheme", &["explicit", "implicit"])? {
+        None | Some("explicit") => Scheme::Explicit,
+        Some(_) => {
+            return Err(ConfigError::Invalid {
+                key: "simulation.scheme".into(),
+                reason: "\"implicit\" is not available yet; use \"explicit\"".into(),
+            })
+        }
+    };
+    let elements = t.optional_count("elements", 1)?.unwrap_or(1000);
+    let elements = usize::try_from(elements)
+        .map_err(|_| ConfigError::Invalid { key: "simulation.elements".into(), reason: "too large".into() })?;
+    let courant = t.optional_number("courant")?.unwrap_or(1.0);
+    t.require(
+        "courant",
+        courant > 0.0 && courant <= 1.0,
+        &format!("must be in (0, 1] for the explicit scheme (found {courant}); above 1 the central-difference scheme is unstable"),
+    )?;
+    let output_interval = t.optional_quantity("output_interval", D::TIME)?.unwrap_or(1e-3);
+    t.require("output_interval", output_interval > 0.0, "must be positive")?;
+    Ok(Simulation { duration, scheme, elements, courant, output_interval })
+}

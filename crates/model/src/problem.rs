@@ -1,0 +1,171 @@
+//! The resolved problem, every value in SI units (m, kg, s, N, Pa).
+
+/// One uniform section of the string (drill pipe, HWDP, collars, …), listed
+/// top to bottom. Seed eq. 7a/7b: `ρA u_tt + c u_t = (E A u_x)_x`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Section {
+    pub name: String,
+    /// m
+    pub length: f64,
+    /// Steel cross-section, m².
+    pub area: f64,
+    /// Pa
+    pub youngs_modulus: f64,
+    /// kg/m³
+    pub density: f64,
+    /// Viscous damping per unit length, N·s/m².
+    pub damping: f64,
+}
+
+impl Section {
+    /// Bar wave speed `a = √(E/ρ)`, m/s (seed eq. 7: a₁,₂).
+    pub fn wave_speed(&self) -> f64 {
+        (self.youngs_modulus / self.density).sqrt()
+    }
+    /// Mass per unit length `ρA`, kg/m.
+    pub fn mass_per_length(&self) -> f64 {
+        self.density * self.area
+    }
+    /// Axial stiffness `EA`, N.
+    pub fn axial_stiffness(&self) -> f64 {
+        self.youngs_modulus * self.area
+    }
+    /// Mechanical impedance `Z = A√(Eρ)`, N·s/m.
+    pub fn impedance(&self) -> f64 {
+        self.area * (self.youngs_modulus * self.density).sqrt()
+    }
+    /// Time a wave takes to cross the section, s.
+    pub fn travel_time(&self) -> f64 {
+        self.length / self.wave_speed()
+    }
+    /// Mass of the section in air, kg.
+    pub fn mass(&self) -> f64 {
+        self.mass_per_length() * self.length
+    }
+}
+
+/// Travelling block, hook etc. hung on the cables and derrick:
+/// `M ü(0) = N(0) − k u(0) − c_r u̇(0)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rig {
+    /// kg
+    pub mass: f64,
+    /// N/m
+    pub stiffness: f64,
+    /// N·s/m
+    pub damping: f64,
+}
+
+/// Spring (and dashpot) between the collar bottom and the bit:
+/// `N(L) = −K (u(L) − s) − c_s (u̇(L) − ṡ)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShockSub {
+    /// N/m
+    pub stiffness: f64,
+    /// N·s/m
+    pub damping: f64,
+}
+
+/// How the bit meets the rock.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Contact {
+    /// The bit follows the rock surface; the linear model of the seed.
+    Bonded,
+}
+
+impl Contact {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Contact::Bonded => "bonded",
+        }
+    }
+}
+
+/// The bit, its static load and the rock surface it rides on,
+/// `s(t) = a0 sin(ω t)` with `ω = lobes · RPM · 2π/60`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bit {
+    /// Revolutions per minute of the string.
+    pub rpm: f64,
+    /// Bottom-hole pattern lobes per revolution (3 for a tricone bit).
+    pub lobes: u32,
+    /// Rock-surface displacement amplitude a0, m.
+    pub amplitude: f64,
+    /// Static, vibration-uncoupled weight on bit WOB0, N (compression positive).
+    pub wob: f64,
+    pub contact: Contact,
+    /// Duration of the smooth start of the excitation, s (0: none).
+    pub ramp: f64,
+}
+
+impl Bit {
+    /// Excitation angular frequency `ω = lobes · RPM · 2π/60`, rad/s.
+    pub fn excitation_angular_frequency(&self) -> f64 {
+        f64::from(self.lobes) * self.rpm * std::f64::consts::TAU / 60.0
+    }
+}
+
+/// Drilling fluid around and inside the string.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fluid {
+    /// kg/m³
+    pub density: f64,
+}
+
+/// Time-stepping scheme.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scheme {
+    /// Central differences, lumped mass, wave-limited step.
+    Explicit,
+}
+
+impl Scheme {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Scheme::Explicit => "explicit",
+        }
+    }
+}
+
+/// How to discretise and run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Simulation {
+    /// Simulated time, s.
+    pub duration: f64,
+    pub scheme: Scheme,
+    /// Total number of elements over all sections.
+    pub elements: usize,
+    /// Explicit: `dt = courant · dx / a`, 0 < courant ≤ 1.
+    pub courant: f64,
+    /// Time between stored samples, s.
+    pub output_interval: f64,
+}
+
+/// The whole problem.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    pub title: String,
+    /// Top to bottom; never empty.
+    pub sections: Vec<Section>,
+    pub rig: Rig,
+    /// `None`: no shock sub, the collar bottom rides the rock.
+    pub shock_sub: Option<ShockSub>,
+    pub bit: Bit,
+    pub fluid: Fluid,
+    pub simulation: Simulation,
+}
+
+impl Model {
+    /// Measured length of the string, top of pipe to collar bottom, m.
+    pub fn string_length(&self) -> f64 {
+        self.sections.iter().map(|s| s.length).sum()
+    }
+    /// Depth of the bottom of the last section (the collar bottom), m.
+    pub fn collar_bottom_depth(&self) -> f64 {
+        self.string_length()
+    }
+    /// Mass of the string in air, kg.
+    pub fn string_mass(&self) -> f64 {
+        self.sections.iter().map(Section::mass).sum()
+    }
+}

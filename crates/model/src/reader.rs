@@ -1,0 +1,231 @@
+//! A cursor over one TOML table that reads typed, unit-checked values and
+//! remembers which keys it was asked for, so that whatever is left over is an
+//! unknown key, reported with its full dotted path and the nearest known key.
+
+use crate::units::{parse_quantity, Dimension};
+use crate::ConfigError;
+use toml::Value;
+
+/// One table of the config being read, with its dotted path (`bit`,
+/// `string.sections.1`).
+pub struct TableReader<'a> {
+    path: String,
+    table: &'a toml::Table,
+    known: Vec<&'static str>,
+}
+
+fn join(path: &str, key: &str) -> String {
+    if path.is_empty() {
+        key.to_string()
+    } else {
+        format!("{path}.{key}")
+    }
+}
+
+impl<'a> TableReader<'a> {
+    pub fn new(path: impl Into<String>, table: &'a toml::Table) -> Self {
+        Self { path: path.into(), table, known: Vec::new() }
+    }
+
+    pub fn key_path(&self, key: &str) -> String {
+        join(&self.path, key)
+    }
+
+    fn get(&mut self, key: &'static str) -> Option<&'a Value> {
+        self.known.push(key);
+        self.table.get(key)
+    }
+
+    fn missing(&self, key: &str, hint: &str) -> ConfigError {
+        ConfigError::Missing { key: self.key_path(key), hint: hint.to_string() }
+    }
+
+    fn invalid(&self, key: &str, reason: impl Into<String>) -> ConfigError {
+        ConfigError::Invalid { key: self.key_path(key), reason: reason.into() }
+    }
+
+    /// A dimensional value such as `"9400 in"`; `None` when absent.
+    pub fn optional_quantity(
+        &mut self,
+        key: &'static str,
+        dimension: Dimension,
+    ) -> Result<Option<f64>, ConfigError> {
+        let Some(value) = self.get(key) else { return Ok(None) };
+        let text = match value {
+            Value::String(s) => s.as_str(),
+            Value::Integer(_) | Value::Float(_) => {
+                return Err(self.invalid(
+                    key,
+                    format!(
+                        "needs a unit: write it as a string, e.g. \"{value} {}\"",
+                        dimension.examples().split(',').next().unwrap_or("").trim()
+                    ),
+                ))
+            }
+            other => return Err(self.invalid(key, format!("expected a string with a unit, found {}", other.type_str()))),
+        };
+        let quantity = parse_quantity(text).map_err(|e| self.invalid(key, e.to_string()))?;
+        if quantity.dimension != dimension {
+            return Err(ConfigError::WrongDimension {
+                key: self.key_path(key),
+                text: text.to_string(),
+                found: quantity.dimension.to_string(),
+                expected: dimension.to_string(),
+                examples: dimension.examples(),
+            });
+        }
+        Ok(Some(quantity.value))
+    }
+
+    /// A required dimensional value.
+    pub fn quantity(&mut self, key: &'static str, dimension: Dimension) -> Result<f64, ConfigError> {
+        self.optional_quantity(key, dimension)?
+            .ok_or_else(|| self.missing(key, &format!("a {dimension}, e.g. in {}", dimension.examples())))
+    }
+
+    /// A required value that must be strictly positive.
+    pub fn positive_quantity(&mut self, key: &'static str, dimension: Dimension) -> Result<f64, ConfigError> {
+        let value = self.quantity(key, dimension)?;
+        self.require(key, value > 0.0, "must be positive")?;
+        Ok(value)
+    }
+
+    /// An optional value that must be ≥ 0 when given; `default` otherwise.
+    pub fn non_negative_quantity(
+        &mut self,
+        key: &'static str,
+        dimension: Dimension,
+        default: f64,
+    ) -> Result<f64, ConfigError> {
+        let value = self.optional_quantity(key, dimension)?.unwrap_or(default);
+        self.require(key, value >= 0.0, "must not be negative")?;
+        Ok(value)
+    }
+
+    /// Errors with `reason` for `key` unless `ok`.
+    pub fn require(&self, key: &str, ok: bool, reason: &str) -> Result<(), ConfigError> {
+        if ok {
+            Ok(())
+        } else {
+            Err(self.invalid(key, reason))
+        }
+    }
+
+    /// A plain finite number (integer or float); `None` when absent.
+    pub fn optional_number(&mut self, key: &'static str) -> Result<Option<f64>, ConfigError> {
+        let number = match self.get(key) {
+            None => return Ok(None),
+            Some(Value::Integer(i)) => *i as f64,
+            Some(Value::Float(f)) => *f,
+            Some(Value::String(s)) => {
+                let q = parse_quantity(s).map_err(|e| self.invalid(key, e.to_string()))?;
+                if q.dimension != Dimension::DIMENSIONLESS {
+                    return Err(self.invalid(key, format!("expected a plain number, found a {}", q.dimension)));
+                }
+                q.value
+            }
+            Some(other) => return Err(self.invalid(key, format!("expected a number, found {}", other.type_str()))),
+        };
+        if !number.is_finite() {
+            return Err(self.invalid(key, "must be a finite number"));
+        }
+        Ok(Some(number))
+    }
+
+    /// An optional whole number ≥ `min`.
+    pub fn optional_count(&mut self, key: &'static str, min: u64) -> Result<Option<u64>, ConfigError> {
+        let value = match self.get(key) {
+            None => return Ok(None),
+            Some(Value::Integer(i)) => *i,
+            Some(other) => return Err(self.invalid(key, format!("expected a whole number, found {other}"))),
+        };
+        if value < min as i64 {
+            return Err(self.invalid(key, format!("must be at least {min}, found {value}")));
+        }
+        Ok(Some(value as u64))
+    }
+
+    /// An optional string.
+    pub fn optional_string(&mut self, key: &'static str) -> Result<Option<&'a str>, ConfigError> {
+        match self.get(key) {
+            None => Ok(None),
+            Some(Value::String(s)) => Ok(Some(s.as_str())),
+            Some(other) => Err(self.invalid(key, format!("expected a string, found {}", other.type_str()))),
+        }
+    }
+
+    /// An optional string that must be one of `choices`.
+    pub fn optional_choice(
+        &mut self,
+        key: &'static str,
+        choices: &[&'static str],
+    ) -> Result<Option<&'static str>, ConfigError> {
+        let Some(text) = self.optional_string(key)? else { return Ok(None) };
+        choices
+            .iter()
+            .find(|c| **c == text)
+            .copied()
+            .map(Some)
+            .ok_or_else(|| self.invalid(key, format!("{text:?} is not one of {}", choices.join(", "))))
+    }
+
+    /// The raw value of a key (for keys with more than one form, such as
+    /// `stiffness = "rigid"`).
+    pub fn raw(&mut self, key: &'static str) -> Option<&'a Value> {
+        self.get(key)
+    }
+
+    /// A sub-table; `None` when absent.
+    pub fn optional_table(&mut self, key: &'static str) -> Result<Option<TableReader<'a>>, ConfigError> {
+        match self.get(key) {
+            None => Ok(None),
+            Some(Value::Table(t)) => Ok(Some(TableReader::new(self.key_path(key), t))),
+            Some(other) => Err(self.invalid(key, format!("expected a table, found {}", other.type_str()))),
+        }
+    }
+
+    /// An array of tables (`[[string.sections]]`); `None` when absent.
+    pub fn optional_table_array(
+        &mut self,
+        key: &'static str,
+    ) -> Result<Option<Vec<TableReader<'a>>>, ConfigError> {
+        let Some(value) = self.get(key) else { return Ok(None) };
+        let Value::Array(items) = value else {
+            return Err(self.invalid(key, format!("expected an array of tables ([[{}]]), found {}", self.key_path(key), value.type_str())));
+        };
+        items
+            .iter()
+            .enumerate()
+            .map(|(i, item)| match item {
+                Value::Table(t) => Ok(TableReader::new(format!("{}.{i}", self.key_path(key)), t)),
+                other => Err(self.invalid(key, format!("item {i} is a {}, expected a table", other.type_str()))),
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map(Some)
+    }
+
+    /// Errors on the first key that nobody asked for, suggesting the nearest known key.
+    pub fn finish(self) -> Result<(), ConfigError> {
+        for key in self.table.keys() {
+            if self.known.contains(&key.as_str()) {
+                continue;
+            }
+            let suggestion = self
+                .known
+                .iter()
+                .map(|k| (strsim::jaro_winkler(k, key), *k))
+                .filter(|(score, _)| *score > 0.7)
+                .max_by(|a, b| a.0.total_cmp(&b.0))
+                .map(|(_, k)| join(&self.path, k));
+            let mut known: Vec<&str> = self.known.clone();
+            known.sort_unstable();
+            known.dedup();
+            return Err(ConfigError::UnknownKey {
+                key: join(&self.path, key),
+                suggestion,
+                known: known.join(", "),
+            });
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,370 @@
+//! Physical quantities written as text with a unit, e.g. `"9400 in"`,
+//! `"0.730e-3 lbf*s^2/in^4"`, `"1.5 sg"`, parsed to an SI value and a
+//! dimension (powers of length, mass and time).
+//!
+//! Unit expressions are products and quotients of named units with integer
+//! powers: `lbf*s^2/in^4`, `N*s/m^2`, `in²`, `kN/m`. Everything to the right
+//! of a `/` divides, so `lbf*s/in^2` is lbf·s·in⁻². Only the mechanical
+//! dimensions occur in this model, so a dimension is three exponents.
+
+use std::fmt;
+
+/// Exact SI value of one international inch.
+pub const INCH: f64 = 0.0254;
+/// Exact SI value of one international foot.
+pub const FOOT: f64 = 0.3048;
+/// Exact SI value of one avoirdupois pound mass.
+pub const POUND_MASS: f64 = 0.453_592_37;
+/// Standard gravity, m/s² (exact by definition).
+pub const STANDARD_GRAVITY: f64 = 9.806_65;
+/// One pound force, N (exact: lbm × standard gravity).
+pub const POUND_FORCE: f64 = POUND_MASS * STANDARD_GRAVITY;
+/// Density of water that specific gravity (sg) is relative to, kg/m³.
+pub const WATER_DENSITY: f64 = 1000.0;
+/// One US gallon, m³ (exact).
+pub const US_GALLON: f64 = 3.785_411_784e-3;
+
+/// Exponents of length, mass and time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Dimension {
+    pub length: i8,
+    pub mass: i8,
+    pub time: i8,
+}
+
+impl Dimension {
+    pub const fn new(length: i8, mass: i8, time: i8) -> Self {
+        Self { length, mass, time }
+    }
+    pub const DIMENSIONLESS: Self = Self::new(0, 0, 0);
+    pub const LENGTH: Self = Self::new(1, 0, 0);
+    pub const AREA: Self = Self::new(2, 0, 0);
+    pub const MASS: Self = Self::new(0, 1, 0);
+    pub const TIME: Self = Self::new(0, 0, 1);
+    pub const FREQUENCY: Self = Self::new(0, 0, -1);
+    pub const FORCE: Self = Self::new(1, 1, -2);
+    pub const PRESSURE: Self = Self::new(-1, 1, -2);
+    pub const DENSITY: Self = Self::new(-3, 1, 0);
+    /// Spring rate, N/m.
+    pub const STIFFNESS: Self = Self::new(0, 1, -2);
+    /// Dashpot coefficient, N·s/m.
+    pub const DAMPING: Self = Self::new(0, 1, -1);
+    /// Viscous damping per unit length of string, N·s/m².
+    pub const DAMPING_PER_LENGTH: Self = Self::new(-1, 1, -1);
+    /// Velocity, m/s.
+    pub const VELOCITY: Self = Self::new(1, 0, -1);
+
+    fn pow(self, p: i8) -> Self {
+        Self::new(self.length * p, self.mass * p, self.time * p)
+    }
+    fn mul(self, o: Self) -> Self {
+        Self::new(
+            self.length + o.length,
+            self.mass + o.mass,
+            self.time + o.time,
+        )
+    }
+
+    /// A word for the dimension where there is one, for error messages.
+    pub fn name(self) -> Option<&'static str> {
+        const NAMES: [(Dimension, &str); 13] = [
+            (Dimension::DIMENSIONLESS, "dimensionless"),
+            (Dimension::LENGTH, "length"),
+            (Dimension::AREA, "area"),
+            (Dimension::MASS, "mass"),
+            (Dimension::TIME, "time"),
+            (Dimension::FREQUENCY, "frequency"),
+            (Dimension::FORCE, "force"),
+            (Dimension::PRESSURE, "pressure"),
+            (Dimension::DENSITY, "density"),
+            (Dimension::STIFFNESS, "stiffness (force/length)"),
+            (Dimension::DAMPING, "damping (force·time/length)"),
+            (Dimension::DAMPING_PER_LENGTH, "damping per length (force·time/length²)"),
+            (Dimension::VELOCITY, "velocity"),
+        ];
+        NAMES.iter().find(|(d, _)| *d == self).map(|(_, n)| *n)
+    }
+
+    /// Example units of this dimension, for error messages.
+    pub fn examples(self) -> &'static str {
+        match self {
+            d if d == Self::LENGTH => "m, ft, in",
+            d if d == Self::AREA => "m^2, in^2",
+            d if d == Self::MASS => "kg, lbm, lbf*s^2/in",
+            d if d == Self::TIME => "s, ms, min, h",
+            d if d == Self::FREQUENCY => "Hz",
+            d if d == Self::FORCE => "N, kN, lbf, klbf",
+            d if d == Self::PRESSURE => "Pa, MPa, GPa, psi",
+            d if d == Self::DENSITY => "kg/m^3, sg, ppg, lbf*s^2/in^4",
+            d if d == Self::STIFFNESS => "N/m, kN/m, lbf/in",
+            d if d == Self::DAMPING => "N*s/m, lbf*s/in",
+            d if d == Self::DAMPING_PER_LENGTH => "N*s/m^2, lbf*s/in^2",
+            d if d == Self::VELOCITY => "m/s, ft/h",
+            _ => "SI base units",
+        }
+    }
+}
+
+impl fmt::Display for Dimension {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(name) = self.name() {
+            return f.write_str(name);
+        }
+        write!(f, "m^{}·kg^{}·s^{}", self.length, self.mass, self.time)
+    }
+}
+
+/// A parsed value: SI magnitude and its dimension.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Quantity {
+    pub value: f64,
+    pub dimension: Dimension,
+}
+
+/// Why a quantity could not be read. The caller adds the key.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum UnitError {
+    #[error("no number in {0:?} (expected e.g. \"9400 in\")")]
+    NoNumber(String),
+    #[error("{0:?} is not a finite number")]
+    NotFinite(String),
+    #[error("unknown unit {unit:?} in {text:?} (known: m, cm, mm, ft, in, kg, lbm, s, ms, min, h, Hz, N, kN, lbf, klbf, Pa, kPa, MPa, GPa, bar, psi, sg, ppg, rpm)")]
+    UnknownUnit { unit: String, text: String },
+    #[error("malformed unit expression {0:?}")]
+    Malformed(String),
+}
+
+/// SI factor and dimension of one named unit.
+fn named_unit(name: &str) -> Option<(f64, Dimension)> {
+    use Dimension as D;
+    let unit = match name {
+        "m" => (1.0, D::LENGTH),
+        "cm" => (1e-2, D::LENGTH),
+        "mm" => (1e-3, D::LENGTH),
+        "km" => (1e3, D::LENGTH),
+        "ft" => (FOOT, D::LENGTH),
+        "in" => (INCH, D::LENGTH),
+        "kg" => (1.0, D::MASS),
+        "g" => (1e-3, D::MASS),
+        "lbm" => (POUND_MASS, D::MASS),
+        "t" => (1e3, D::MASS),
+        "s" => (1.0, D::TIME),
+        "ms" => (1e-3, D::TIME),
+        "min" => (60.0, D::TIME),
+        "h" | "hr" => (3600.0, D::TIME),
+        "Hz" => (1.0, D::FREQUENCY),
+        "rpm" => (1.0 / 60.0, D::FREQUENCY),
+        "N" => (1.0, D::FORCE),
+        "kN" => (1e3, D::FORCE),
+        "MN" => (1e6, D::FORCE),
+        "lbf" => (POUND_FORCE, D::FORCE),
+        "klbf" => (1e3 * POUND_FORCE, D::FORCE),
+        "Pa" => (1.0, D::PRESSURE),
+        "kPa" => (1e3, D::PRESSURE),
+        "MPa" => (1e6, D::PRESSURE),
+        "GPa" => (1e9, D::PRESSURE),
+        "bar" => (1e5, D::PRESSURE),
+        "psi" => (POUND_FORCE / (INCH * INCH), D::PRESSURE),
+        "ksi" => (1e3 * POUND_FORCE / (INCH * INCH), D::PRESSURE),
+        "sg" => (WATER_DENSITY, D::DENSITY),
+        "ppg" => (POUND_MASS / US_GALLON, D::DENSITY),
+        "gal" => (US_GALLON, D::new(3, 0, 0)),
+        _ => return None,
+    };
+    Some(unit)
+}
+
+/// Parses `"<number> <unit expression>"` (the space is optional).
+pub fn parse_quantity(text: &str) -> Result<Quantity, UnitError> {
+    let trimmed = text.trim();
+    let split = number_prefix_len(trimmed);
+    if split == 0 {
+        return Err(UnitError::NoNumber(text.to_string()));
+    }
+    let value: f64 = trimmed[..split]
+        .parse()
+        .map_err(|_| UnitError::NoNumber(text.to_string()))?;
+    if !value.is_finite() {
+        return Err(UnitError::NotFinite(text.to_string()));
+    }
+    let (factor, dimension) = parse_unit_expression(trimmed[split..].trim(), text)?;
+    let value = value * factor;
+    if !value.is_finite() {
+        return Err(UnitError::NotFinite(text.to_string()));
+    }
+    Ok(Quantity { value, dimension })
+}
+
+/// Length of the leading floating-point literal (sign, digits, dot, exponent).
+fn number_prefix_len(s: &str) -> usize {
+    let b = s.as_bytes();
+    let mut i = 0;
+    if i < b.len() && (b[i] == b'+' || b[i] == b'-') {
+        i += 1;
+    }
+    let digits_start = i;
+    while i < b.len() && (b[i].is_ascii_digit() || b[i] == b'.') {
+        i += 1;
+    }
+    if i == digits_start {
+        return 0;
+    }
+    // An exponent only if digits follow, so "3 m" and "3e7 psi" both work.
+    if i < b.len() && (b[i] == b'e' || b[i] == b'E') {
+        let mut j = i + 1;
+        if j < b.len() && (b[j] == b'+' || b[j] == b'-') {
+            j += 1;
+        }
+        if j < b.len() && b[j].is_ascii_digit() {
+            while j < b.len() && b[j].is_ascii_digit() {
+                j += 1;
+            }
+            i = j;
+        }
+    }
+    i
+}
+
+/// Parses `a*b^2/c^4` (also `a·b`, `b²`, `a b`) into an SI factor and a dimension.
+pub fn parse_unit_expression(expr: &str, text: &str) -> Result<(f64, Dimension), UnitError> {
+    if expr.is_empty() {
+        return Ok((1.0, Dimension::DIMENSIONLESS));
+    }
+    let mut factor = 1.0;
+    let mut dimension = Dimension::DIMENSIONLESS;
+    let mut sign: i8 = 1;
+    let normalised = expr.replace('·', "*").replace(' ', "*");
+    // Split on '*' and '/', remembering which operator precedes each factor.
+    let mut rest = normalised.as_str();
+    let mut first = true;
+    while !rest.is_empty() {
+        let op_end = rest.find(['*', '/']).unwrap_or(rest.len());
+        let token = &rest[..op_end];
+        if token.is_empty() {
+            if !first {
+                return Err(UnitError::Malformed(text.to_string()));
+            }
+        } else {
+            let (name, power) = split_power(token).ok_or_else(|| UnitError::Malformed(text.to_string()))?;
+            let (f, d) = named_unit(name).ok_or_else(|| UnitError::UnknownUnit {
+                unit: name.to_string(),
+                text: text.to_string(),
+            })?;
+            let p = sign * power;
+            factor *= f.powi(i32::from(p));
+            dimension = dimension.mul(d.pow(p));
+        }
+        first = false;
+        if op_end == rest.len() {
+            break;
+        }
+        if rest.as_bytes()[op_end] == b'/' {
+            sign = -1;
+        }
+        rest = &rest[op_end + 1..];
+        if rest.is_empty() {
+            return Err(UnitError::Malformed(text.to_string()));
+        }
+    }
+    Ok((factor, dimension))
+}
+
+/// `in^2` → ("in", 2); `in²` → ("in", 2); `s` → ("s", 1).
+fn split_power(token: &str) -> Option<(&str, i8)> {
+    if let Some((name, power)) = token.split_once('^') {
+        let power: i8 = power.parse().ok()?;
+        return (!name.is_empty() && power != 0).then_some((name, power));
+    }
+    for (suffix, power) in [("²", 2), ("³", 3), ("⁴", 4)] {
+        if let Some(name) = token.strip_suffix(suffix) {
+            return (!name.is_empty()).then_some((name, power));
+        }
+    }
+    Some((token, 1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn si(text: &str, dimension: Dimension) -> f64 {
+        let q = parse_quantity(text).unwrap_or_else(|e| panic!("{text}: {e}"));
+        assert_eq!(q.dimension, dimension, "{text}");
+        q.value
+    }
+
+    /// Every unit design.md §3 requires, against hand-computed SI values.
+    #[test]
+    fn every_contract_unit_matches_hand_value() {
+        use Dimension as D;
+        let cases: &[(&str, f64, Dimension)] = &[
+            ("2 m", 2.0, D::LENGTH),
+            ("250 cm", 2.5, D::LENGTH),
+            ("12 mm", 0.012, D::LENGTH),
+            ("9400 ft", 2865.12, D::LENGTH),
+            ("9400 in", 238.76, D::LENGTH),
+            ("1 m^2", 1.0, D::AREA),
+            ("5 cm^2", 5e-4, D::AREA),
+            ("5.87 in^2", 5.87 * 6.4516e-4, D::AREA),
+            ("5.87 in²", 5.87 * 6.4516e-4, D::AREA),
+            ("100 Pa", 100.0, D::PRESSURE),
+            ("3 kPa", 3e3, D::PRESSURE),
+            ("3 MPa", 3e6, D::PRESSURE),
+            ("207 GPa", 2.07e11, D::PRESSURE),
+            ("3e7 psi", 3e7 * 4.448_221_615_260_5 / 6.4516e-4, D::PRESSURE),
+            ("10 N", 10.0, D::FORCE),
+            ("150 kN", 1.5e5, D::FORCE),
+            ("1 lbf", 4.448_221_615_260_5, D::FORCE),
+            ("2 klbf", 8_896.443_230_521, D::FORCE),
+            ("3 kg", 3.0, D::MASS),
+            ("1 lbm", 0.453_592_37, D::MASS),
+            ("7850 kg/m^3", 7850.0, D::DENSITY),
+            ("1.5 sg", 1500.0, D::DENSITY),
+            ("10 ppg", 10.0 * 0.453_592_37 / 3.785_411_784e-3, D::DENSITY),
+            ("5 N/m", 5.0, D::STIFFNESS),
+            ("5 kN/m", 5e3, D::STIFFNESS),
+            ("6.5e4 lbf/in", 6.5e4 * 4.448_221_615_260_5 / 0.0254, D::STIFFNESS),
+            ("7 N*s/m", 7.0, D::DAMPING),
+            ("1 lbf*s/in", 4.448_221_615_260_5 / 0.0254, D::DAMPING),
+            ("7 N*s/m^2", 7.0, D::DAMPING_PER_LENGTH),
+            ("0.00888 lbf*s/in^2", 0.00888 * 4.448_221_615_260_5 / 6.4516e-4, D::DAMPING_PER_LENGTH),
+            ("38.9 lbf*s^2/in", 38.9 * 4.448_221_615_260_5 / 0.0254, D::MASS),
+            ("0.730e-3 lbf*s^2/in^4", 0.730e-3 * 4.448_221_615_260_5 / 0.0254f64.powi(4), D::DENSITY),
+            ("20 s", 20.0, D::TIME),
+            ("1 ms", 1e-3, D::TIME),
+            ("2 min", 120.0, D::TIME),
+            ("1 h", 3600.0, D::TIME),
+            ("6 Hz", 6.0, D::FREQUENCY),
+            ("120 rpm", 2.0, D::FREQUENCY),
+            ("9400in", 238.76, D::LENGTH),
+            ("1.5sg", 1500.0, D::DENSITY),
+        ];
+        for (text, expected, dimension) in cases {
+            assert_relative_eq!(si(text, *dimension), *expected, max_relative = 1e-14);
+        }
+    }
+
+    /// Table 1's steel density: 0.730e-3 × 4.448222 N / (0.0254 m)⁴ / (1 s⁻²)
+    /// = 3.247202e-3 / 4.162314e-7 = 7801.43 kg/m³ (≈ 7802, the value).
+    #[test]
+    fn seed_density_is_steel() {
+        let rho = si("0.730e-3 lbf*s^2/in^4", Dimension::DENSITY);
+        assert!((rho - 7801.43).abs() < 0.01, "{rho}");
+    }
+
+    #[test]
+    fn errors_say_what_is_wrong() {
+        assert!(matches!(parse_quantity("3 furlongs"), Err(UnitError::UnknownUnit { .. })));
+        assert!(matches!(parse_quantity("in"), Err(UnitError::NoNumber(_))));
+        assert!(matches!(parse_quantity("NaN m"), Err(UnitError::NoNumber(_))));
+        assert!(matches!(parse_quantity("1e400 m"), Err(UnitError::NotFinite(_))));
+        assert!(matches!(parse_quantity("3 lbf/"), Err(UnitError::Malformed(_))));
+        assert!(matches!(parse_quantity("3 in^x"), Err(UnitError::Malformed(_))));
+    }
+
+    #[test]
+    fn bare_number_is_dimensionless() {
+        assert_eq!(si("126", Dimension::DIMENSIONLESS), 126.0);
+    }
+}

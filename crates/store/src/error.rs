@@ -1,0 +1,94 @@
+//! The error type of the store crate.
+//!
+//! Every variant carries the path of the file concerned, and where relevant the
+//! HDF5 object (dataset or group path) and attribute name, so that a message
+//! read by a user says exactly which file and which object went wrong.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong while writing or reading a bitbounce HDF5 file.
+#[derive(Debug, thiserror::Error)]
+pub enum StoreError {
+    /// An operating-system level failure (creating, renaming or removing a file).
+    #[error("cannot {action} {}: {source}", path.display())]
+    Io {
+        /// The file concerned.
+        path: PathBuf,
+        /// What was being attempted, e.g. "create run file".
+        action: &'static str,
+        /// The underlying I/O error.
+        #[source]
+        source: std::io::Error,
+    },
+
+    /// A call into the HDF5 library failed.
+    #[error("HDF5 error in {} while {context}: {source}", path.display())]
+    Hdf5 {
+        /// The file concerned.
+        path: PathBuf,
+        /// What was being attempted, naming the object, e.g. "creating dataset /forces/wob".
+        context: String,
+        /// The error reported by the HDF5 bindings.
+        #[source]
+        source: hdf5::Error,
+    },
+
+    /// The caller asked for something that cannot be stored (bad path, duplicate
+    /// series, reserved attribute name, string with an interior NUL byte, ...).
+    #[error("invalid request for {}, object {object}: {reason}", path.display())]
+    Invalid {
+        /// The file concerned.
+        path: PathBuf,
+        /// The HDF5 object (dataset or group path) concerned.
+        object: String,
+        /// Why the request was refused.
+        reason: String,
+    },
+
+    /// `push` was given a row whose length differs from the number of series.
+    #[error(
+        "row of {got} values pushed to {}, which has {expected} series",
+        path.display()
+    )]
+    RowLength {
+        /// The file concerned.
+        path: PathBuf,
+        /// Number of series declared at creation.
+        expected: usize,
+        /// Number of values in the row.
+        got: usize,
+    },
+
+    /// A dataset or group that was asked for does not exist.
+    #[error("{} has no object {object}", path.display())]
+    MissingObject {
+        /// The file concerned.
+        path: PathBuf,
+        /// The missing object path.
+        object: String,
+    },
+
+    /// An attribute that was asked for does not exist on its object.
+    #[error("{}: object {object} has no attribute {name:?}", path.display())]
+    MissingAttribute {
+        /// The file concerned.
+        path: PathBuf,
+        /// The object that was searched.
+        object: String,
+        /// The missing attribute name.
+        name: String,
+    },
+
+    /// A dataset or attribute exists but holds a type that the request cannot use.
+    #[error("{}: {what} has type {found}, expected {expected}", path.display())]
+    WrongType {
+        /// The file concerned.
+        path: PathBuf,
+        /// The dataset or attribute concerned, e.g. "attribute \"units\" of /forces/wob".
+        what: String,
+        /// The type found in the file.
+        found: String,
+        /// The kind of type that was expected.
+        expected: &'static str,
+    },
+}
