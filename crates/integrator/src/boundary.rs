@@ -1,0 +1,121 @@
+//! Boundary conditions: the rig on top, the bottom on the rock, and the rock
+//! surface's prescribed motion.
+
+use bitbounce_model::Model;
+use std::f64::consts::PI;
+
+/// The travelling block etc. on the cable/derrick spring, attached to node 0:
+/// `M ü(0) = N(0) − k u(0) − c_r u̇(0)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Top {
+    /// kg
+    pub mass: f64,
+    /// N/m
+    pub stiffness: f64,
+    /// N·s/m
+    pub damping: f64,
+}
+
+/// How the collar bottom meets the rock.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Bottom {
+    /// No shock sub: `u(L) = s(t)`.
+    Rigid,
+    /// Shock sub spring K and dashpot c_s to the bit on the rock:
+    /// `N(L) = −K (u(L) − s) − c_s (u̇(L) − ṡ)`.
+    ShockSub { stiffness: f64, damping: f64 },
+}
+
+/// The rock surface under the bit, `s(t) = s₀ + r(t) · a0 sin(ω t)`, with an
+/// optional smooth start `r(t) = (1 − cos(π t/T))/2` for `0 < t < T` and a
+/// fixed offset `s₀` from the static position (0 in the linear model).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RockSurface {
+    /// a0, m
+    pub amplitude: f64,
+    /// ω = lobes · RPM · 2π/60, rad/s
+    pub angular_frequency: f64,
+    /// T, s (0: the excitation starts at full amplitude)
+    pub ramp: f64,
+    /// s₀, m
+    pub offset: f64,
+}
+
+impl RockSurface {
+    /// Ramp factor and its first two time derivatives.
+    fn ramp_factor(&self, t: f64) -> (f64, f64, f64) {
+        if self.ramp <= 0.0 || t >= self.ramp {
+            return (1.0, 0.0, 0.0);
+        }
+        if t <= 0.0 {
+            return (0.0, 0.0, 0.0);
+        }
+        let w = PI / self.ramp;
+        let (sin, cos) = (w * t).sin_cos();
+        (0.5 * (1.0 - cos), 0.5 * w * sin, 0.5 * w * w * cos)
+    }
+
+    /// Displacement `s(t)` (m), velocity `ṡ(t)` (m/s), acceleration `s̈(t)` (m/s²).
+    pub fn motion(&self, t: f64) -> (f64, f64, f64) {
+        let w = self.angular_frequency;
+        let a = self.amplitude;
+        let (sin, cos) = (w * t).sin_cos();
+        let (r, dr, ddr) = self.ramp_factor(t);
+        let s = a * sin;
+        let ds = a * w * cos;
+        let dds = -a * w * w * sin;
+        (self.offset + r * s, dr * s + r * ds, ddr * s + 2.0 * dr * ds + r * dds)
+    }
+
+    /// `s(t)` alone, m.
+    pub fn displacement(&self, t: f64) -> f64 {
+        self.motion(t).0
+    }
+}
+
+impl Top {
+    pub fn from_model(model: &Model) -> Self {
+        Top { mass: model.rig.mass, stiffness: model.rig.stiffness, damping: model.rig.damping }
+    }
+}
+
+impl Bottom {
+    pub fn from_model(model: &Model) -> Self {
+        match &model.shock_sub {
+            None => Bottom::Rigid,
+            Some(sub) => Bottom::ShockSub { stiffness: sub.stiffness, damping: sub.damping },
+        }
+    }
+}
+
+impl RockSurface {
+    pub fn from_model(model: &Model) -> Self {
+        RockSurface {
+            amplitude: model.bit.amplitude,
+            angular_frequency: model.bit.excitation_angular_frequency(),
+            ramp: model.bit.ramp,
+            offset: 0.0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The ramped motion's derivatives match central differences of s(t).
+    #[test]
+    fn motion_derivatives_are_consistent() {
+        let rock = RockSurface { amplitude: 0.0254, angular_frequency: 39.6, ramp: 0.5, offset: 0.0 };
+        let h = 1e-5;
+        for t in [0.01, 0.2, 0.49, 0.7] {
+            let (_, v, a) = rock.motion(t);
+            let fd_v = (rock.displacement(t + h) - rock.displacement(t - h)) / (2.0 * h);
+            let fd_a = (rock.displacement(t + h) - 2.0 * rock.displacement(t) + rock.displacement(t - h)) / (h * h);
+            // Central-difference truncation O(h²·s‴) ≈ 1e-10 · 0.0254 · 40³ ≈ 2e-7.
+            assert!((v - fd_v).abs() < 1e-6, "t={t}: {v} vs {fd_v}");
+            assert!((a - fd_a).abs() < 1e-3 * a.abs().max(1.0), "t={t}: {a} vs {fd_a}");
+        }
+        assert_eq!(rock.motion(0.0).0, 0.0);
+    }
+}

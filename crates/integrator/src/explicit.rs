@@ -1,0 +1,254 @@
+//! Explicit central differences on the lumped-mass mesh, second order in
+//! space and time:
+//!
+//! `m (uⁿ⁺¹ − 2uⁿ + uⁿ⁻¹)/dt² + c (uⁿ⁺¹ − uⁿ⁻¹)/(2dt) + K_e uⁿ + K_b (uⁿ⁺¹ + uⁿ⁻¹)/2 = fⁿ`
+//!
+//! The damping is centred in time. The element springs `K_e` are explicit,
+//! so the step is wave-limited, `dt ≤ min dx/a`; at Courant number 1 a
+//! uniform undamped string is advanced exactly (`uᵢⁿ⁺¹ = uᵢ₊₁ⁿ + uᵢ₋₁ⁿ − uᵢⁿ⁻¹`).
+//! The boundary springs `K_b` (rig k on node 0, shock sub K on the collar
+//! bottom) are averaged over `n±1` — implicit at their own node only, which
+//! costs nothing (the system stays diagonal) and keeps any boundary spring
+//! from lowering the stable step: the scheme is stable for Courant ≤ 1 with
+//! any k, K and M ≥ 0. It conserves the discrete energy of
+//! [`ExplicitStepper::discrete_energy`] exactly when undamped and unforced.
+
+use crate::boundary::{Bottom, RockSurface, Top};
+use crate::state::StateView;
+use bitbounce_mesh::Mesh;
+
+/// The explicit stepper: per-node update coefficients and three time levels.
+#[derive(Debug, Clone)]
+pub struct ExplicitStepper {
+    dt: f64,
+    step: u64,
+    top: Top,
+    bottom: Bottom,
+    rock: RockSurface,
+    /// `uⁿ⁺¹ᵢ = a uⁿᵢ + l uⁿᵢ₋₁ + r uⁿᵢ₊₁ − d uⁿ⁻¹ᵢ (+ f)` for every free node.
+    coef_self: Vec<f64>,
+    coef_left: Vec<f64>,
+    coef_right: Vec<f64>,
+    coef_prev: Vec<f64>,
+    /// Shock sub: scale of the bottom node's forcing by the rock.
+    bottom_force_scale: f64,
+    u_prev: Vec<f64>,
+    u: Vec<f64>,
+    u_next: Vec<f64>,
+    // Kept for forces and energy.
+    node_mass: Vec<f64>,
+    node_damping: Vec<f64>,
+    element_stiffness: Vec<f64>,
+}
+
+impl ExplicitStepper {
+    /// Starts from rest at static equilibrium, `u = 0`, at t = 0.
+    pub fn new(mesh: &Mesh, top: Top, bottom: Bottom, rock: RockSurface, dt: f64) -> Self {
+        let n = mesh.nodes();
+        let last = n - 1;
+        let inv_dt2 = 1.0 / (dt * dt);
+        let half_inv_dt = 0.5 / dt;
+        let mut stepper = ExplicitStepper {
+            dt,
+            step: 0,
+            top,
+            bottom,
+            rock,
+            coef_self: vec![0.0; n],
+            coef_left: vec![0.0; n],
+            coef_right: vec![0.0; n],
+            coef_prev: vec![0.0; n],
+            bottom_force_scale: 0.0,
+            u_prev: vec![0.0; n],
+            u: vec![0.0; n],
+            u_next: vec![0.0; n],
+            node_mass: mesh.node_mass.clone(),
+            node_damping: mesh.node_damping.clone(),
+            element_stiffness: mesh.element_stiffness.clone(),
+        };
+        for i in 0..n {
+            let k_left = if i > 0 { mesh.element_stiffness[i - 1] } else { 0.0 };
+            let k_right = if i < last { mesh.element_stiffness[i] } else { 0.0 };
+            let (mut mass, mut damping, mut spring) = (mesh.node_mass[i], mesh.node_damping[i], 0.0);
+            if i == 0 {
+                mass += top.mass;
+                damping += top.damping;
+                spring += top.stiffness;
+            }
+            if i == last {
+                if let Bottom::ShockSub { stiffness, damping: c_s } = bottom {
+                    damping += c_s;
+                    spring += stiffness;
+                }
+            }
+            let denominator = mass * inv_dt2 + damping * half_inv_dt + 0.5 * spring;
+            stepper.coef_self[i] = (2.0 * mass * inv_dt2 - k_left - k_right) / denominator;
+            stepper.coef_left[i] = k_left / denominator;
+            stepper.coef_right[i] = k_right / denominator;
+            stepper.coef_prev[i] = (mass * inv_dt2 - damping * half_inv_dt + 0.5 * spring) / denominator;
+            if i == last {
+                stepper.bottom_force_scale = 1.0 / denominator;
+            }
+        }
+        if bottom == Bottom::Rigid {
+            // Prescribed node: its history is the rock's (u⁻¹ = s(−dt)).
+            stepper.u_prev[last] = rock.displacement(-dt);
+            stepper.u[last] = rock.displacement(0.0);
+        }
+        stepper
+    }
+
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    pub fn step_index(&self) -> u64 {
+        self.step
+    }
+
+    /// Time of the current level `uⁿ`, s.
+    pub fn time(&self) -> f64 {
+        self.step as f64 * self.dt
+    }
+
+    pub fn nodes(&self) -> usize {
+        self.u.len()
+    }
+
+    /// Computes `uⁿ⁺¹` from `uⁿ` and `uⁿ⁻¹` into the next level (not yet
+    /// current: see [`Self::view`] and [`Self::rotate`]).
+    pub fn compute_next(&mut self) {
+        let n = self.u.len();
+        let last = n - 1;
+        let (u, u_prev, u_next) = (&self.u, &self.u_prev, &mut self.u_next);
+        // Node 0 has no left neighbour.
+        u_next[0] = self.coef_self[0] * u[0] - self.coef_prev[0] * u_prev[0]
+            + if n > 1 { self.coef_right[0] * u[1] } else { 0.0 };
+        if n > 2 {
+            interior_update(
+                &mut u_next[1..last],
+                &u[..],
+                &u_prev[1..last],
+                &self.coef_self[1..last],
+                &self.coef_left[1..last],
+                &self.coef_right[1..last],
+                &self.coef_prev[1..last],
+            );
+        }
+        let t_next = (self.step + 1) as f64 * self.dt;
+        match self.bottom {
+            Bottom::Rigid => u_next[last] = self.rock.displacement(t_next),
+            Bottom::ShockSub { stiffness, damping } => {
+                let t = self.step as f64 * self.dt;
+                let (_, rock_velocity, _) = self.rock.motion(t);
+                let rock_mean = 0.5 * (self.rock.displacement(t_next) + self.rock.displacement(t - self.dt));
+                u_next[last] = self.coef_self[last] * u[last] + self.coef_left[last] * u[last - 1]
+                    - self.coef_prev[last] * u_prev[last]
+                    + self.bottom_force_scale * (stiffness * rock_mean + damping * rock_velocity);
+            }
+        }
+    }
+
+    /// The state at the current level n, with its neighbours n−1 and n+1
+    /// (valid after [`Self::compute_next`]).
+    pub fn view(&self) -> StateView<'_> {
+        StateView {
+            step: self.step,
+            time: self.time(),
+            dt: self.dt,
+            u_prev: &self.u_prev,
+            u: &self.u,
+            u_next: &self.u_next,
+            top: self.top,
+            bottom: self.bottom,
+            rock: self.rock,
+            node_mass: &self.node_mass,
+            node_damping: &self.node_damping,
+            element_stiffness: &self.element_stiffness,
+        }
+    }
+
+    /// Makes `uⁿ⁺¹` current: n → n+1 (no copying).
+    pub fn rotate(&mut self) {
+        std::mem::swap(&mut self.u_prev, &mut self.u);
+        std::mem::swap(&mut self.u, &mut self.u_next);
+        self.step += 1;
+    }
+
+    /// One whole step.
+    pub fn advance(&mut self) {
+        self.compute_next();
+        self.rotate();
+    }
+
+    /// Sets a free initial displacement `u⁰ = u⁻¹ = shape` (zero velocity to
+    /// first order), for free-vibration studies.
+    pub fn set_initial_displacement(&mut self, shape: &[f64]) {
+        self.u.copy_from_slice(shape);
+        self.u_prev.copy_from_slice(shape);
+    }
+
+    /// Sets `u⁰` and `u⁻¹` separately (any initial velocity).
+    pub fn set_initial_levels(&mut self, previous: &[f64], current: &[f64]) {
+        self.u_prev.copy_from_slice(previous);
+        self.u.copy_from_slice(current);
+    }
+
+    /// Current displacements `uⁿ`, m.
+    pub fn displacement(&self) -> &[f64] {
+        &self.u
+    }
+
+    /// The discrete energy at n−½ that the undamped, unforced scheme conserves
+    /// exactly: `½ vᵀ M v + ½ Σ k_e Δuⁿ Δuⁿ⁻¹ + ¼ Σ K_b ((uⁿ)² + (uⁿ⁻¹)²)`,
+    /// `v = (uⁿ − uⁿ⁻¹)/dt`, J. With the rock at rest (`s = 0`).
+    pub fn discrete_energy(&self) -> f64 {
+        let (u, p) = (&self.u, &self.u_prev);
+        let last = u.len() - 1;
+        let mut kinetic = 0.0;
+        for i in 0..u.len() {
+            let mass = self.node_mass[i] + if i == 0 { self.top.mass } else { 0.0 };
+            let v = (u[i] - p[i]) / self.dt;
+            kinetic += 0.5 * mass * v * v;
+        }
+        let strain: f64 = self
+            .element_stiffness
+            .iter()
+            .enumerate()
+            .map(|(e, k)| 0.5 * k * (u[e + 1] - u[e]) * (p[e + 1] - p[e]))
+            .sum();
+        let mut springs = 0.25 * self.top.stiffness * (u[0] * u[0] + p[0] * p[0]);
+        if let Bottom::ShockSub { stiffness, .. } = self.bottom {
+            springs += 0.25 * stiffness * (u[last] * u[last] + p[last] * p[last]);
+        }
+        kinetic + strain + springs
+    }
+
+    /// Whether every node's displacement is finite.
+    pub fn is_finite(&self) -> bool {
+        self.u.iter().all(|v| v.is_finite())
+    }
+}
+
+/// `u_next[i] = a u[i] + l u[i−1] + r u[i+1] − d u_prev[i]` for the interior
+/// nodes; `u` is the whole current level, the rest are interior slices.
+/// Written over equal-length slices so the loop vectorises.
+#[inline]
+fn interior_update(
+    u_next: &mut [f64],
+    u: &[f64],
+    u_prev: &[f64],
+    coef_self: &[f64],
+    coef_left: &[f64],
+    coef_right: &[f64],
+    coef_prev: &[f64],
+) {
+    let m = u_next.len();
+    let (left, centre, right) = (&u[..m], &u[1..m + 1], &u[2..m + 2]);
+    let (u_prev, coef_self, coef_left, coef_right, coef_prev) =
+        (&u_prev[..m], &coef_self[..m], &coef_left[..m], &coef_right[..m], &coef_prev[..m]);
+    for i in 0..m {
+        u_next[i] = coef_self[i] * centre[i] + coef_left[i] * left[i] + coef_right[i] * right[i]
+            - coef_prev[i] * u_prev[i];
+    }
+}
