@@ -58,7 +58,10 @@ pub(crate) fn components<'a>(file: &Path, object: &'a str) -> Result<Vec<&'a str
         return Ok(Vec::new());
     }
     let parts: Vec<&str> = rest.split('/').collect();
-    if parts.iter().any(|p| p.is_empty() || *p == "." || *p == "..") {
+    if parts
+        .iter()
+        .any(|p| p.is_empty() || *p == "." || *p == "..")
+    {
         return Err(invalid(
             file,
             object,
@@ -161,7 +164,10 @@ pub(crate) fn read_attr(
         expected: "a scalar number, boolean or variable-length string",
     };
     if !attr.is_scalar() {
-        return Err(wrong(format!("{descriptor} array of shape {:?}", attr.shape())));
+        return Err(wrong(format!(
+            "{descriptor} array of shape {:?}",
+            attr.shape()
+        )));
     }
     let value = match descriptor {
         TypeDescriptor::Float(_) => attr.read_scalar::<f64>().map(AttrValue::F64),

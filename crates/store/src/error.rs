@@ -21,6 +21,18 @@ pub enum StoreError {
         source: std::io::Error,
     },
 
+    /// Renaming the finished `.partial` file to its final name failed.
+    #[error("cannot rename {} to {}: {source}", from.display(), to.display())]
+    Rename {
+        /// The `.partial` file.
+        from: PathBuf,
+        /// The final path.
+        to: PathBuf,
+        /// The underlying I/O error.
+        #[source]
+        source: std::io::Error,
+    },
+
     /// A call into the HDF5 library failed.
     #[error("HDF5 error in {} while {context}: {source}", path.display())]
     Hdf5 {

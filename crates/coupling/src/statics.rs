@@ -1,0 +1,137 @@
+//! The static, vibration-uncoupled state of a vertical well (seed eq. 3–5).
+
+use bitbounce_model::{Model, Section, STANDARD_GRAVITY};
+
+/// Seed eq. 5: buoyancy factor `β = 1 − ρ_fluid/ρ_string` (dimensionless).
+pub fn buoyancy_factor(fluid_density: f64, section_density: f64) -> f64 {
+    1.0 - fluid_density / section_density
+}
+
+/// Seed eq. 3 (vertical well, the integral term): buoyed weight of one
+/// section `β ρ g A L`, N.
+pub fn section_buoyed_weight(section: &Section, fluid_density: f64) -> f64 {
+    buoyancy_factor(fluid_density, section.density) * section.mass() * STANDARD_GRAVITY
+}
+
+/// Seed eq. 4: static hook load `HL0 = Σ β w_s Δs − WOB0 + F_fl`, N, with
+/// WOB0 the static bit force, compression positive (the seed's F₀ = −WOB).
+pub fn static_hook_load(buoyed_weight: f64, static_wob: f64, fluid_flow_force: f64) -> f64 {
+    buoyed_weight - static_wob + fluid_flow_force
+}
+
+/// What is wrong with a static state, though a run is still possible.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StaticWarning {
+    /// WOB0 exceeds the buoyed weight: the static hook load is negative and
+    /// the string would have to be pushed down from the surface.
+    NegativeHookLoad { wob: f64, buoyed_weight: f64, hook_load: f64 },
+}
+
+impl std::fmt::Display for StaticWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            StaticWarning::NegativeHookLoad { wob, buoyed_weight, hook_load } => write!(
+                f,
+                "static WOB {:.1} kN exceeds the buoyed string weight {:.1} kN: the static hook load \
+                 would be {:.1} kN (negative, the string cannot hang from the hook). Seed Table 1 read \
+                 in inches does this; reading L1, L2 in feet is consistent (configs/seed-table1-feet.toml)",
+                wob / 1e3,
+                buoyed_weight / 1e3,
+                hook_load / 1e3
+            ),
+        }
+    }
+}
+
+/// The static state every run starts from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StaticState {
+    /// β of each section.
+    pub buoyancy_factors: Vec<f64>,
+    /// Weight in air, N.
+    pub air_weight: f64,
+    /// Σ β ρ g A L, N.
+    pub buoyed_weight: f64,
+    /// WOB0, N (compression positive).
+    pub wob: f64,
+    /// Fluid-flow force F_fl, N (0: not modelled in a vertical well yet).
+    pub fluid_flow_force: f64,
+    /// HL0, N.
+    pub hook_load: f64,
+}
+
+impl StaticState {
+    /// Static state of a vertical well.
+    pub fn vertical(model: &Model) -> Self {
+        let fluid = model.fluid.density;
+        let buoyancy_factors = model.sections.iter().map(|s| buoyancy_factor(fluid, s.density)).collect();
+        let air_weight = model.string_mass() * STANDARD_GRAVITY;
+        let buoyed_weight = model.sections.iter().map(|s| section_buoyed_weight(s, fluid)).sum();
+        let fluid_flow_force = 0.0;
+        let wob = model.bit.wob;
+        StaticState {
+            buoyancy_factors,
+            air_weight,
+            buoyed_weight,
+            wob,
+            fluid_flow_force,
+            hook_load: static_hook_load(buoyed_weight, wob, fluid_flow_force),
+        }
+    }
+
+    pub fn warnings(&self) -> Vec<StaticWarning> {
+        let mut warnings = Vec::new();
+        if self.hook_load < 0.0 {
+            warnings.push(StaticWarning::NegativeHookLoad {
+                wob: self.wob,
+                buoyed_weight: self.buoyed_weight,
+                hook_load: self.hook_load,
+            });
+        }
+        warnings
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    /// Seed Table 1 read in feet, by hand: ρ = 0.730e-3 lbf·s²/in⁴ =
+    /// 7801.433 kg/m³; β = 1 − 1500/7801.433 = 0.807728; volume =
+    /// (5.87·9400·12 + 29.6·600·12) in³ = 875 256 in³ = 14.34288 m³;
+    /// weight = 7801.433 · 9.80665 · 14.34288 = 1 097 315 N; buoyed
+    /// = 886 332 N; HL0 = 886 332 − 150 000 = 736 332 N.
+    #[test]
+    fn seed_table1_feet_by_hand() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/seed-table1-feet.toml");
+        let model = bitbounce_model::load_file(std::path::Path::new(path), &[]).unwrap().model;
+        let density = 0.730e-3 * 4.448_221_615_260_5 / 0.0254f64.powi(4);
+        let beta = 1.0 - 1500.0 / density;
+        let volume = (5.87 * 9400.0 * 12.0 + 29.6 * 600.0 * 12.0) * 0.0254f64.powi(3);
+        let weight = density * 9.80665 * volume;
+        let state = StaticState::vertical(&model);
+        for b in &state.buoyancy_factors {
+            assert_relative_eq!(*b, beta, max_relative = 1e-14);
+        }
+        assert_relative_eq!(beta, 0.807_728, max_relative = 1e-6);
+        assert_relative_eq!(state.air_weight, weight, max_relative = 1e-12);
+        assert_relative_eq!(state.air_weight, 1_097_315.0, max_relative = 1e-6);
+        assert_relative_eq!(state.buoyed_weight, beta * weight, max_relative = 1e-12);
+        assert_relative_eq!(state.hook_load, beta * weight - 150e3, max_relative = 1e-12);
+        assert_relative_eq!(state.hook_load, 736_332.0, max_relative = 1e-6);
+        assert!(state.warnings().is_empty());
+    }
+
+    /// As printed (inches) the buoyed weight is ≈ 74 kN < 150 kN WOB0.
+    #[test]
+    fn seed_table1_as_printed_warns_of_negative_hook_load() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/seed-table1.toml");
+        let model = bitbounce_model::load_file(std::path::Path::new(path), &[]).unwrap().model;
+        let state = StaticState::vertical(&model);
+        assert_relative_eq!(state.buoyed_weight, 886_332.0 / 12.0, max_relative = 1e-6);
+        let warnings = state.warnings();
+        assert_eq!(warnings.len(), 1);
+        assert!(warnings[0].to_string().contains("exceeds the buoyed string weight"));
+    }
+}

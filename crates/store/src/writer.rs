@@ -1,0 +1,477 @@
+//! Streaming writer for one simulation run.
+//!
+//! A [`RunWriter`] creates `<final>.partial`, declares one extendable, chunked,
+//! deflate-compressed 1-D dataset per time series, buffers `chunk_len` samples per
+//! series in preallocated memory and appends each full buffer to its dataset, so
+//! memory stays flat however long the run. [`RunWriter::finish`] flushes what is
+//! left, records the run status and renames the file to its final name.
+
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+
+use hdf5::filters::deflate_available;
+use hdf5::{Dataset, Extent, File, Group, H5Type};
+
+use crate::attrs::{components, ensure_group, h5err, invalid, write_attr};
+use crate::{partial_path, AttrValue, StoreError};
+
+/// Deflate (zlib) level used for the time-series datasets.
+const DEFLATE_LEVEL: u8 = 4;
+
+/// Storage type of one time series.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SeriesType {
+    /// 64-bit float samples.
+    F64,
+    /// Unsigned byte samples, e.g. a contact flag pushed as 0.0 / 1.0.
+    U8,
+}
+
+/// Declaration of one time series of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeriesSpec {
+    /// Absolute dataset path, e.g. `/forces/wob` or `/probes/top/displacement`.
+    pub path: String,
+    /// Physical units, stored as the dataset's string attribute `units`.
+    pub units: String,
+    /// Storage type of the samples.
+    pub dtype: SeriesType,
+    /// Further scalar attributes of the dataset, e.g. `("depth", AttrValue::F64(254.0))`.
+    /// The name `units` is reserved.
+    pub attributes: Vec<(String, AttrValue)>,
+}
+
+/// How a run ended, written as the root string attribute `status`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RunStatus {
+    /// The run reached its end: `status = "complete"`.
+    Complete,
+    /// The run was stopped early, e.g. by Ctrl-C: `status = "interrupted"`.
+    Interrupted,
+}
+
+impl RunStatus {
+    /// The value stored in the root `status` attribute.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RunStatus::Complete => "complete",
+            RunStatus::Interrupted => "interrupted",
+        }
+    }
+}
+
+/// Value of the root `status` attribute while a run is being written.
+pub const STATUS_RUNNING: &str = "running";
+
+/// Root string attributes written into every file.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RootAttributes {
+    /// Name of the producing software, e.g. `bitbounce`.
+    pub software: String,
+    /// Version of the producing software.
+    pub version: String,
+    /// The resolved configuration, as TOML text.
+    pub config: String,
+}
+
+/// Preallocated per-series sample buffer.
+enum Buffer {
+    F64(Vec<f64>),
+    U8(Vec<u8>),
+}
+
+struct Series {
+    path: String,
+    dataset: Dataset,
+    buffer: Buffer,
+}
+
+/// Writes one run: a `.partial` HDF5 file that becomes the final file on [`finish`](Self::finish).
+///
+/// Dropping a writer without calling `finish` closes the file but leaves it as
+/// `<final>.partial` with `status = "running"`, and loses the samples still buffered
+/// (fewer than `chunk_len` per series) — the same state a crash leaves behind.
+/// After an error from [`push`](Self::push) the file may be incomplete; the writer
+/// can still be finished (typically as [`RunStatus::Interrupted`]) or dropped.
+pub struct RunWriter {
+    file: File,
+    final_path: PathBuf,
+    partial_path: PathBuf,
+    series: Vec<Series>,
+    chunk_len: usize,
+    buffered: usize,
+    flushed: usize,
+}
+
+impl RunWriter {
+    /// Creates `<final_path>.partial` and declares the run's datasets.
+    ///
+    /// Writes the root string attributes `software`, `version`, `config` and
+    /// `status = "running"` (so a crashed file says so), then creates one extendable,
+    /// chunked (`chunk_len` samples per chunk, at least 1), deflate-compressed 1-D
+    /// dataset per series, creating groups as needed, each with a string attribute
+    /// `units` plus the spec's attributes. Deflate is used when the HDF5 library offers
+    /// it (Debian's libhdf5 always does); otherwise the datasets are stored uncompressed.
+    ///
+    /// An existing `.partial` file is overwritten. Fails with [`StoreError::Io`] naming
+    /// the path if the file cannot be created (missing or unwritable directory), and
+    /// with [`StoreError::Invalid`] for a bad series path, a duplicate series path or a
+    /// duplicate or reserved (`units`) attribute name. On failure no `.partial` file is
+    /// left behind.
+    pub fn create(
+        final_path: &Path,
+        root: &RootAttributes,
+        series: &[SeriesSpec],
+        chunk_len: usize,
+    ) -> Result<Self, StoreError> {
+        let chunk_len = chunk_len.max(1);
+        let partial = partial_path(final_path);
+        validate_specs(&partial, series)?;
+
+        // Create the file through the OS first: its error message is the clear one.
+        std::fs::File::create(&partial).map_err(|source| StoreError::Io {
+            path: partial.clone(),
+            action: "create run file",
+            source,
+        })?;
+        let file = match File::create(&partial) {
+            Ok(file) => file,
+            Err(e) => {
+                let _ = std::fs::remove_file(&partial);
+                return Err(h5err(&partial, "creating the HDF5 file".into(), e));
+            }
+        };
+        match init_file(&file, &partial, root, series, chunk_len) {
+            Ok(series) => Ok(Self {
+                file,
+                final_path: final_path.to_path_buf(),
+                partial_path: partial,
+                series,
+                chunk_len,
+                buffered: 0,
+                flushed: 0,
+            }),
+            Err(e) => {
+                drop(file);
+                let _ = std::fs::remove_file(&partial);
+                Err(e)
+            }
+        }
+    }
+
+    /// Appends one sample: one value per series, in the order the series were declared.
+    ///
+    /// `U8` series are stored as the value rounded to the nearest integer and saturated
+    /// to `0..=255` (NaN gives 0), so flags pushed as 0.0 / 1.0 are stored as 0 / 1.
+    /// Does not allocate: the buffers are preallocated, and a full buffer is appended
+    /// to the datasets before the call returns.
+    pub fn push(&mut self, row: &[f64]) -> Result<(), StoreError> {
+        if row.len() != self.series.len() {
+            return Err(StoreError::RowLength {
+                path: self.partial_path.clone(),
+                expected: self.series.len(),
+                got: row.len(),
+            });
+        }
+        if self.buffered == self.chunk_len {
+            // A previous flush failed; retry it before buffering more.
+            self.write_buffers()?;
+        }
+        for (series, &value) in self.series.iter_mut().zip(row) {
+            match &mut series.buffer {
+                Buffer::F64(buf) => buf.push(value),
+                // `as` saturates and maps NaN to 0.
+                Buffer::U8(buf) => buf.push(value.round() as u8),
+            }
+        }
+        self.buffered += 1;
+        if self.buffered == self.chunk_len {
+            self.write_buffers()?;
+        }
+        Ok(())
+    }
+
+    /// Appends the buffered samples to the datasets and flushes the file to disk.
+    ///
+    /// Not needed for correctness ([`finish`](Self::finish) does it); useful to make the
+    /// samples so far durable. Each call with a partly filled buffer creates a short chunk.
+    pub fn flush(&mut self) -> Result<(), StoreError> {
+        self.write_buffers()?;
+        self.file
+            .flush()
+            .map_err(|e| h5err(&self.partial_path, "flushing the file".into(), e))
+    }
+
+    /// Writes a fixed-size 1-D f64 dataset (e.g. `/mesh/x`, units `m`) with a string
+    /// attribute `units`, creating parent groups as needed. Fails if the object exists.
+    pub fn write_array(
+        &mut self,
+        path: &str,
+        units: &str,
+        values: &[f64],
+    ) -> Result<(), StoreError> {
+        let file = self.partial_path.as_path();
+        let (parent, name) = self.parent_of(path)?;
+        if parent.link_exists(name) {
+            return Err(invalid(
+                file,
+                path,
+                "an object with this path already exists",
+            ));
+        }
+        let dataset = parent
+            .new_dataset_builder()
+            .with_data(values)
+            .create(name)
+            .map_err(|e| h5err(file, format!("creating dataset {path}"), e))?;
+        write_attr(
+            file,
+            path,
+            &dataset,
+            "units",
+            &AttrValue::Str(units.to_owned()),
+        )
+    }
+
+    /// Sets the given attributes on group `path` (e.g. `/summary`), creating the group
+    /// and its parents if missing. Attributes of the same name are replaced; other
+    /// attributes and the group's members are kept.
+    pub fn write_group_attributes(
+        &mut self,
+        path: &str,
+        attrs: &[(String, AttrValue)],
+    ) -> Result<(), StoreError> {
+        let file = self.partial_path.as_path();
+        let parts = components(file, path)?;
+        let group = ensure_group(file, &self.file, &parts)?;
+        for (name, value) in attrs {
+            write_attr(file, path, &group, name, value)?;
+        }
+        Ok(())
+    }
+
+    /// Number of samples pushed so far (written or still buffered).
+    pub fn len(&self) -> usize {
+        self.flushed + self.buffered
+    }
+
+    /// Whether no sample has been pushed yet.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Path of the file being written (`<final>.partial`).
+    pub fn partial_path(&self) -> &Path {
+        &self.partial_path
+    }
+
+    /// Flushes the buffers, sets the root attribute `status`, closes the file and
+    /// renames `<final>.partial` to the final path, which it returns.
+    ///
+    /// Used for both outcomes: an interrupted run still yields a readable file,
+    /// marked `status = "interrupted"`. On error the `.partial` file is left in place.
+    pub fn finish(mut self, status: RunStatus) -> Result<PathBuf, StoreError> {
+        self.write_buffers()?;
+        write_attr(
+            &self.partial_path,
+            "/",
+            &self.file,
+            "status",
+            &AttrValue::Str(status.as_str().to_owned()),
+        )?;
+        let RunWriter {
+            file,
+            final_path,
+            partial_path,
+            series,
+            ..
+        } = self;
+        drop(series);
+        file.flush()
+            .and_then(|()| file.close())
+            .map_err(|e| h5err(&partial_path, "closing the file".into(), e))?;
+        std::fs::rename(&partial_path, &final_path).map_err(|source| StoreError::Rename {
+            from: partial_path.clone(),
+            to: final_path.clone(),
+            source,
+        })?;
+        Ok(final_path)
+    }
+
+    /// Closes the file and removes it (used when building a file failed half-way).
+    pub(crate) fn abandon(self) {
+        let RunWriter {
+            file,
+            partial_path,
+            series,
+            ..
+        } = self;
+        drop(series);
+        drop(file);
+        let _ = std::fs::remove_file(partial_path);
+    }
+
+    /// The parent group of `path` (created if needed) and the last path component.
+    fn parent_of<'p>(&self, path: &'p str) -> Result<(Group, &'p str), StoreError> {
+        let file = self.partial_path.as_path();
+        let parts = components(file, path)?;
+        let Some((name, parents)) = parts.split_last() else {
+            return Err(invalid(file, path, "a dataset path needs a name after '/'"));
+        };
+        Ok((ensure_group(file, &self.file, parents)?, name))
+    }
+
+    /// Appends the buffered samples of every series to its dataset.
+    ///
+    /// Buffers are cleared only once every series has been written, so a failed
+    /// call can be retried and rewrites the same range.
+    fn write_buffers(&mut self) -> Result<(), StoreError> {
+        if self.buffered == 0 {
+            return Ok(());
+        }
+        let start = self.flushed;
+        let end = start + self.buffered;
+        for series in &self.series {
+            let ds = &series.dataset;
+            let written = ds.resize((end,)).and_then(|()| match &series.buffer {
+                Buffer::F64(buf) => ds.write_slice(buf.as_slice(), start..end),
+                Buffer::U8(buf) => ds.write_slice(buf.as_slice(), start..end),
+            });
+            written.map_err(|e| {
+                h5err(
+                    &self.partial_path,
+                    format!(
+                        "appending samples {start}..{end} to dataset {}",
+                        series.path
+                    ),
+                    e,
+                )
+            })?;
+        }
+        for series in &mut self.series {
+            match &mut series.buffer {
+                Buffer::F64(buf) => buf.clear(),
+                Buffer::U8(buf) => buf.clear(),
+            }
+        }
+        self.flushed = end;
+        self.buffered = 0;
+        Ok(())
+    }
+}
+
+/// Refuses bad paths, duplicate series and duplicate or reserved attribute names.
+fn validate_specs(file: &Path, series: &[SeriesSpec]) -> Result<(), StoreError> {
+    let mut paths = HashSet::new();
+    for spec in series {
+        if components(file, &spec.path)?.is_empty() {
+            return Err(invalid(
+                file,
+                &spec.path,
+                "a series path needs a name after '/'",
+            ));
+        }
+        if !paths.insert(spec.path.as_str()) {
+            return Err(invalid(file, &spec.path, "series declared twice"));
+        }
+        let mut names = HashSet::new();
+        for (name, _) in &spec.attributes {
+            if name == "units" {
+                return Err(invalid(
+                    file,
+                    &spec.path,
+                    "attribute name \"units\" is reserved (use SeriesSpec::units)",
+                ));
+            }
+            if !names.insert(name.as_str()) {
+                return Err(invalid(
+                    file,
+                    &spec.path,
+                    format!("attribute {name:?} given twice"),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Writes the root attributes and declares every series dataset.
+fn init_file(
+    file: &File,
+    path: &Path,
+    root: &RootAttributes,
+    specs: &[SeriesSpec],
+    chunk_len: usize,
+) -> Result<Vec<Series>, StoreError> {
+    let root_attrs = [
+        ("software", &root.software),
+        ("version", &root.version),
+        ("config", &root.config),
+    ];
+    for (name, value) in root_attrs {
+        write_attr(path, "/", file, name, &AttrValue::Str(value.clone()))?;
+    }
+    write_attr(
+        path,
+        "/",
+        file,
+        "status",
+        &AttrValue::Str(STATUS_RUNNING.into()),
+    )?;
+
+    let mut series = Vec::with_capacity(specs.len());
+    for spec in specs {
+        let parts = components(path, &spec.path)?;
+        let Some((name, parents)) = parts.split_last() else {
+            return Err(invalid(
+                path,
+                &spec.path,
+                "a series path needs a name after '/'",
+            ));
+        };
+        let group = ensure_group(path, file, parents)?;
+        let created = match spec.dtype {
+            SeriesType::F64 => extendable::<f64>(&group, name, chunk_len),
+            SeriesType::U8 => extendable::<u8>(&group, name, chunk_len),
+        };
+        let dataset =
+            created.map_err(|e| h5err(path, format!("creating dataset {}", spec.path), e))?;
+        write_attr(
+            path,
+            &spec.path,
+            &dataset,
+            "units",
+            &AttrValue::Str(spec.units.clone()),
+        )?;
+        for (attr, value) in &spec.attributes {
+            write_attr(path, &spec.path, &dataset, attr, value)?;
+        }
+        let buffer = match spec.dtype {
+            SeriesType::F64 => Buffer::F64(Vec::with_capacity(chunk_len)),
+            SeriesType::U8 => Buffer::U8(Vec::with_capacity(chunk_len)),
+        };
+        series.push(Series {
+            path: spec.path.clone(),
+            dataset,
+            buffer,
+        });
+    }
+    // Make the "running" state and the declarations durable before samples arrive.
+    file.flush()
+        .map_err(|e| h5err(path, "flushing the file".into(), e))?;
+    Ok(series)
+}
+
+/// Creates an empty, unlimited, chunked (and if possible deflated) 1-D dataset.
+fn extendable<T: H5Type>(group: &Group, name: &str, chunk_len: usize) -> hdf5::Result<Dataset> {
+    let builder = group
+        .new_dataset::<T>()
+        .chunk((chunk_len,))
+        .shape(Extent::resizable(0));
+    let builder = if deflate_available() {
+        builder.deflate(DEFLATE_LEVEL)
+    } else {
+        builder
+    };
+    builder.create(name)
+}
