@@ -1,0 +1,103 @@
+//! `bitbounce run CONFIG [-o OUT.h5] [--set K=V]… [--quiet]`: a time-domain
+//! run, written to HDF5 as it goes, with a summary at the end.
+
+use crate::failure::{Classify, Failure};
+use crate::prepare::prepare;
+use crate::progress::Progress;
+use crate::recorder::{run_series, Recorder};
+use crate::summary::{print_summary, summary_attributes};
+use anyhow::anyhow;
+use bitbounce_integrator::{run as run_steps, Bottom, ExplicitStepper, RockSurface, RunOutcome, Scheduled, Top};
+use bitbounce_store::{AttrValue, RootAttributes, RunStatus, RunWriter};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+/// Samples buffered per series before they are appended to the file.
+const CHUNK_SAMPLES: usize = 8192;
+
+/// Default output: the config's file name with `.h5`, in the current directory.
+fn default_output(config: &Path) -> PathBuf {
+    let stem = config.file_stem().map(|s| s.to_os_string()).unwrap_or_else(|| "run".into());
+    PathBuf::from(stem).with_extension("h5")
+}
+
+pub fn run(config: &Path, output: Option<PathBuf>, overrides: &[String], quiet: bool) -> Result<(), Failure> {
+    let prepared = prepare(config, overrides)?;
+    let output = output.unwrap_or_else(|| default_output(config));
+    let (model, mesh, plan) = (prepared.model(), &prepared.mesh, prepared.plan);
+    for warning in prepared.warnings() {
+        eprintln!("warning: {warning}");
+    }
+    let root = RootAttributes {
+        software: "bitbounce".into(),
+        version: env!("CARGO_PKG_VERSION").into(),
+        config: prepared.config.resolved.clone(),
+    };
+    let mut writer = RunWriter::create(&output, &root, &run_series(mesh), CHUNK_SAMPLES)
+        .bad_input_with(format!("cannot write the output file {}", output.display()))?;
+    writer.write_array("/mesh/x", "m", &mesh.x).runtime()?;
+
+    let stop = Arc::new(AtomicBool::new(false));
+    let handler_flag = Arc::clone(&stop);
+    // A second run in the same process (tests) finds the handler already set; that is fine.
+    let _ = ctrlc::set_handler(move || handler_flag.store(true, Ordering::Relaxed));
+
+    let mut stepper = ExplicitStepper::new(
+        mesh,
+        Top::from_model(model),
+        Bottom::from_model(model),
+        RockSurface::from_model(model),
+        plan.dt,
+    );
+    let mut recorder = Recorder::new(writer, prepared.statics.clone(), plan.output_stride);
+    let mut progress = Progress::new(plan.steps, mesh.nodes(), quiet);
+    let outcome = run_steps(
+        &mut stepper,
+        plan.steps,
+        &mut [
+            Scheduled { every: 1, observer: &mut recorder },
+            Scheduled { every: Progress::every(plan.steps), observer: &mut progress },
+        ],
+        Some(&stop),
+    );
+    progress.finish();
+    let statistics = recorder.statistics.clone();
+    let simulated = recorder.last_time;
+    let mut writer = recorder.into_writer();
+    let mut summary = summary_attributes(&statistics, &prepared.statics, &plan);
+    summary.push(("simulated_time".into(), AttrValue::F64(simulated)));
+    match outcome {
+        Ok(RunOutcome::Complete { .. }) => {
+            writer.write_group_attributes("/summary", &summary).runtime()?;
+            let path = writer.finish(RunStatus::Complete).runtime()?;
+            if !quiet {
+                println!("bitbounce run: {}", model.title);
+                println!(
+                    "{} elements, dt = {:.4e} s (Courant {:.3}), {} steps, {} samples every {:.4e} s → {}",
+                    mesh.elements(),
+                    plan.dt,
+                    plan.courant,
+                    plan.steps,
+                    plan.samples(),
+                    plan.output_interval(),
+                    path.display()
+                );
+                print_summary(&statistics, &prepared.statics, simulated);
+            }
+            Ok(())
+        }
+        Ok(RunOutcome::Interrupted { time, .. }) => {
+            writer.write_group_attributes("/summary", &summary).runtime()?;
+            let path = writer.finish(RunStatus::Interrupted).runtime()?;
+            Err(anyhow!("interrupted at t = {time:.4} s; the samples so far are in {} (status = interrupted)", path.display()))
+                .runtime()
+        }
+        Err(error) => {
+            summary.push(("failure".into(), AttrValue::Str(error.to_string())));
+            writer.write_group_attributes("/summary", &summary).runtime()?;
+            let path = writer.finish(RunStatus::Interrupted).runtime()?;
+            Err(anyhow!("{error}; the samples before it are in {} (status = interrupted)", path.display())).runtime()
+        }
+    }
+}

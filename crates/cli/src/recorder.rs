@@ -1,0 +1,100 @@
+//! The run's main observer: each step it couples the end forces to WOB and
+//! hook loads and updates the run statistics; every output stride it stores
+//! one sample of every series of the HDF5 layout (design.md §3).
+
+use bitbounce_coupling::{CoupledForces, ForceInputs, RunStatistics, StaticState};
+use bitbounce_integrator::{Observer, ObserverError, StateView};
+use bitbounce_mesh::Mesh;
+use bitbounce_store::{AttrValue, RunWriter, SeriesSpec, SeriesType};
+
+/// The probes of a run: (name, what it is).
+pub const PROBES: [&str; 3] = ["top", "collar_bottom", "bit"];
+
+/// The series of a run, in the order [`Recorder`] pushes them.
+pub fn run_series(mesh: &Mesh) -> Vec<SeriesSpec> {
+    let f64_series = |path: &str, units: &str, attributes: Vec<(String, AttrValue)>| SeriesSpec {
+        path: path.to_string(),
+        units: units.to_string(),
+        dtype: SeriesType::F64,
+        attributes,
+    };
+    let bottom_depth = mesh.x[mesh.collar_bottom()];
+    let mut series = vec![f64_series("/time", "s", vec![])];
+    for (probe, depth) in PROBES.iter().zip([0.0, bottom_depth, bottom_depth]) {
+        for (quantity, units) in [("displacement", "m"), ("velocity", "m/s"), ("acceleration", "m/s^2")] {
+            let depth_attr = vec![("depth".to_string(), AttrValue::F64(depth))];
+            series.push(f64_series(&format!("/probes/{probe}/{quantity}"), units, depth_attr));
+        }
+    }
+    for force in ["wob", "hook_load", "hook_load_scenario1", "hook_load_scenario2"] {
+        series.push(f64_series(&format!("/forces/{force}"), "N", vec![]));
+    }
+    series.push(SeriesSpec { path: "/bit/contact".into(), units: "1".into(), dtype: SeriesType::U8, attributes: vec![] });
+    series
+}
+
+/// Number of series in [`run_series`].
+const SERIES: usize = 1 + 3 * 3 + 4 + 1;
+
+pub struct Recorder {
+    writer: RunWriter,
+    statics: StaticState,
+    output_stride: u64,
+    pub statistics: RunStatistics,
+    /// Time of the last stored sample, s.
+    pub last_time: f64,
+}
+
+impl Recorder {
+    pub fn new(writer: RunWriter, statics: StaticState, output_stride: u64) -> Self {
+        Recorder { writer, statics, output_stride, statistics: RunStatistics::default(), last_time: 0.0 }
+    }
+
+    pub fn into_writer(self) -> RunWriter {
+        self.writer
+    }
+}
+
+impl Observer for Recorder {
+    fn observe(&mut self, view: &StateView<'_>) -> Result<(), ObserverError> {
+        let last = view.collar_bottom();
+        let ends = view.end_forces();
+        let forces = CoupledForces::new(&self.statics, ForceInputs { top: ends.top, bottom: ends.bottom, rig: ends.rig });
+        let (rock, rock_velocity, rock_acceleration) = view.rock_motion();
+        let (accel_top, accel_bottom) = (view.acceleration(0), view.acceleration(last));
+
+        let stats = &mut self.statistics;
+        stats.push_wob(view.time, forces.wob);
+        stats.hook_load.push(forces.hook_load);
+        stats.hook_load_scenario1.push(forces.hook_load_scenario1);
+        stats.hook_load_scenario2.push(forces.hook_load_scenario2);
+        stats.acceleration_top.push(accel_top);
+        stats.acceleration_collar_bottom.push(accel_bottom);
+        stats.acceleration_bit.push(rock_acceleration);
+
+        if view.step % self.output_stride == 0 {
+            // The bonded bit rides the rock surface, so it is always in contact.
+            let contact = 1.0;
+            let row: [f64; SERIES] = [
+                view.time,
+                view.displacement(0),
+                view.velocity(0),
+                accel_top,
+                view.displacement(last),
+                view.velocity(last),
+                accel_bottom,
+                rock,
+                rock_velocity,
+                rock_acceleration,
+                forces.wob,
+                forces.hook_load,
+                forces.hook_load_scenario1,
+                forces.hook_load_scenario2,
+                contact,
+            ];
+            self.writer.push(&row)?;
+            self.last_time = view.time;
+        }
+        Ok(())
+    }
+}
