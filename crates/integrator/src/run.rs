@@ -30,14 +30,25 @@ pub enum RunOutcome {
 
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
-    #[error("the solution became unstable at step {step} (t = {time:.6} s): displacement {value:e} m")]
+    #[error(
+        "the solution became unstable at step {step} (t = {time:.6} s): displacement {value:e} m"
+    )]
     Unstable { step: u64, time: f64, value: f64 },
     #[error("at step {step} (t = {time:.6} s): {source}")]
-    Observer { step: u64, time: f64, source: ObserverError },
+    Observer {
+        step: u64,
+        time: f64,
+        source: ObserverError,
+    },
 }
 
 /// Displacements beyond this (m) mean the run has blown up.
 pub const BLOW_UP_DISPLACEMENT: f64 = 1e6;
+
+/// Finite and below [`BLOW_UP_DISPLACEMENT`].
+fn is_sane(displacement: f64) -> bool {
+    displacement.is_finite() && displacement.abs() <= BLOW_UP_DISPLACEMENT
+}
 
 /// How often every node (not just the ends) is checked for blow-up, steps.
 const FULL_CHECK_EVERY: u64 = 4096;
@@ -51,28 +62,51 @@ pub fn run(
     observers: &mut [Scheduled<'_>],
     stop: Option<&AtomicBool>,
 ) -> Result<RunOutcome, RunError> {
-    let poll_every = observers.iter().map(|o| o.every.max(1)).min().unwrap_or(1024);
+    let poll_every = observers
+        .iter()
+        .map(|o| o.every.max(1))
+        .min()
+        .unwrap_or(1024);
     let first = stepper.step_index();
     for n in 0..=steps {
         stepper.compute_next();
         let view = stepper.view();
         let ends = [view.u_next[0], view.u_next[view.collar_bottom()]];
-        if ends.iter().any(|v| !v.is_finite() || v.abs() > BLOW_UP_DISPLACEMENT)
-            || (n % FULL_CHECK_EVERY == 0 && !view.u_next.iter().all(|v| v.abs() <= BLOW_UP_DISPLACEMENT))
+        if ends
+            .iter()
+            .any(|v| !v.is_finite() || v.abs() > BLOW_UP_DISPLACEMENT)
+            || (n % FULL_CHECK_EVERY == 0
+                && !view.u_next.iter().all(|v| v.abs() <= BLOW_UP_DISPLACEMENT))
         {
-            let value = view.u_next.iter().copied().find(|v| !(v.abs() <= BLOW_UP_DISPLACEMENT)).unwrap_or(f64::NAN);
-            return Err(RunError::Unstable { step: first + n + 1, time: (first + n + 1) as f64 * view.dt, value });
+            let value = view
+                .u_next
+                .iter()
+                .copied()
+                .find(|v| !is_sane(*v))
+                .unwrap_or(f64::NAN);
+            return Err(RunError::Unstable {
+                step: first + n + 1,
+                time: (first + n + 1) as f64 * view.dt,
+                value,
+            });
         }
         for scheduled in observers.iter_mut() {
             if n % scheduled.every.max(1) == 0 {
                 scheduled
                     .observer
                     .observe(&view)
-                    .map_err(|source| RunError::Observer { step: view.step, time: view.time, source })?;
+                    .map_err(|source| RunError::Observer {
+                        step: view.step,
+                        time: view.time,
+                        source,
+                    })?;
             }
         }
         if n % poll_every == 0 && stop.is_some_and(|flag| flag.load(Ordering::Relaxed)) {
-            return Ok(RunOutcome::Interrupted { step: view.step, time: view.time });
+            return Ok(RunOutcome::Interrupted {
+                step: view.step,
+                time: view.time,
+            });
         }
         stepper.rotate();
     }

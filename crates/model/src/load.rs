@@ -16,51 +16,57 @@ pub struct LoadedConfig {
 }
 
 /// Reads a config file and applies `--set` overrides (`KEY=VALUE` strings).
-pub fn load_file(path: &std::path::Path, overrides: &[String]) -> Result<LoadedConfig, ConfigError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|source| ConfigError::Read { path: path.display().to_string(), source })?;
+pub fn load_file(
+    path: &std::path::Path,
+    overrides: &[String],
+) -> Result<LoadedConfig, ConfigError> {
+    let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
+        path: path.display().to_string(),
+        source,
+    })?;
     load_str(&text, &path.display().to_string(), overrides)
 }
 
 /// Parses config text; `origin` names it in errors.
-pub fn load_str(text: &str, origin: &str, overrides: &[String]) -> Result<LoadedConfig, ConfigError> {
-    let mut root: toml::Table = text.parse().map_err(|e: toml::de::Error| ConfigError::Toml {
-        path: origin.to_string(),
-        message: e.to_string().trim().to_string(),
-    })?;
+pub fn load_str(
+    text: &str,
+    origin: &str,
+    overrides: &[String],
+) -> Result<LoadedConfig, ConfigError> {
+    let mut root: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| ConfigError::Toml {
+            path: origin.to_string(),
+            message: e.to_string().trim().to_string(),
+        })?;
     for text in overrides {
         let (key, value) = parse_override(text)?;
         apply_override(&mut root, &key, value)?;
     }
     let model = read_model(&root)?;
-    let resolved = toml::to_string(&root).map_err(|e| ConfigError::Toml { path: origin.to_string(), message: e.to_string() })?;
+    let resolved = toml::to_string(&root).map_err(|e| ConfigError::Toml {
+        path: origin.to_string(),
+        message: e.to_string(),
+    })?;
     Ok(LoadedConfig { model, resolved })
 }
 
 fn read_model(root: &toml::Table) -> Result<Model, ConfigError> {
     let mut top = TableReader::new("", root);
-    let title = top.optional_string("title")?.unwrap_or("untitled").to_string();
-    let mut string = top.optional_table("string")?.ok_or_else(|| ConfigError::Missing {
-        key: "string".into(),
-        hint: "a [string] table with [[string.sections]]".into(),
-    })?;
+    let title = top
+        .optional_string("title")?
+        .unwrap_or("untitled")
+        .to_string();
+    let mut string = top.required_table("string", "a [string] table with [[string.sections]]")?;
     let sections = read_sections(&mut string)?;
     string.finish()?;
 
-    let mut rig_table = top.optional_table("rig")?.ok_or_else(|| ConfigError::Missing {
-        key: "rig".into(),
-        hint: "a [rig] table with mass and stiffness".into(),
-    })?;
+    let mut rig_table = top.required_table("rig", "a [rig] table with mass and stiffness")?;
     let rig = Rig {
-        mass: rig_table.non_negative_quantity("mass", D::MASS, f64::NAN)?,
-        stiffness: rig_table.non_negative_quantity("stiffness", D::STIFFNESS, f64::NAN)?,
+        mass: rig_table.required_non_negative("mass", D::MASS)?,
+        stiffness: rig_table.required_non_negative("stiffness", D::STIFFNESS)?,
         damping: rig_table.non_negative_quantity("damping", D::DAMPING, 0.0)?,
     };
-    for (key, value) in [("mass", rig.mass), ("stiffness", rig.stiffness)] {
-        if value.is_nan() {
-            return Err(ConfigError::Missing { key: rig_table.key_path(key), hint: "a value with a unit".into() });
-        }
-    }
     rig_table.finish()?;
 
     let shock_sub = match top.optional_table("shock_sub")? {
@@ -72,26 +78,23 @@ fn read_model(root: &toml::Table) -> Result<Model, ConfigError> {
         }
     };
 
-    let mut bit_table = top.optional_table("bit")?.ok_or_else(|| ConfigError::Missing {
-        key: "bit".into(),
-        hint: "a [bit] table with rpm, amplitude and wob".into(),
-    })?;
+    let mut bit_table = top.required_table("bit", "a [bit] table with rpm, amplitude and wob")?;
     let bit = read_bit(&mut bit_table)?;
     bit_table.finish()?;
 
     let fluid = match top.optional_table("fluid")? {
         None => Fluid { density: 0.0 },
         Some(mut t) => {
-            let fluid = Fluid { density: t.non_negative_quantity("density", D::DENSITY, 0.0)? };
+            let fluid = Fluid {
+                density: t.non_negative_quantity("density", D::DENSITY, 0.0)?,
+            };
             t.finish()?;
             fluid
         }
     };
 
-    let mut sim_table = top.optional_table("simulation")?.ok_or_else(|| ConfigError::Missing {
-        key: "simulation".into(),
-        hint: "a [simulation] table with at least duration".into(),
-    })?;
+    let mut sim_table =
+        top.required_table("simulation", "a [simulation] table with at least duration")?;
     let simulation = read_simulation(&mut sim_table)?;
     sim_table.finish()?;
     top.finish()?;
@@ -110,16 +113,38 @@ fn read_model(root: &toml::Table) -> Result<Model, ConfigError> {
     if simulation.elements < sections.len() {
         return Err(ConfigError::Invalid {
             key: "simulation.elements".into(),
-            reason: format!("needs at least one element per section ({} sections)", sections.len()),
+            reason: format!(
+                "needs at least one element per section ({} sections)",
+                sections.len()
+            ),
         });
     }
-    Ok(Model { title, sections, rig, shock_sub, bit, fluid, simulation })
+    Ok(Model {
+        title,
+        sections,
+        rig,
+        shock_sub,
+        bit,
+        fluid,
+        simulation,
+    })
 }
 
 fn read_sections(string: &mut TableReader) -> Result<Vec<Section>, ConfigError> {
     let default_modulus = string.optional_quantity("youngs_modulus", D::PRESSURE)?;
     let default_density = string.optional_quantity("density", D::DENSITY)?;
     let default_damping = string.optional_quantity("damping", D::DAMPING_PER_LENGTH)?;
+    for (key, value) in [
+        ("youngs_modulus", default_modulus),
+        ("density", default_density),
+    ] {
+        string.require(key, value.is_none_or(|v| v > 0.0), "must be positive")?;
+    }
+    string.require(
+        "damping",
+        default_damping.is_none_or(|v| v >= 0.0),
+        "must not be negative",
+    )?;
     let tables = string.optional_table_array("sections")?.unwrap_or_default();
     if tables.is_empty() {
         return Err(ConfigError::Missing {
@@ -129,18 +154,28 @@ fn read_sections(string: &mut TableReader) -> Result<Vec<Section>, ConfigError> 
     }
     let mut sections = Vec::with_capacity(tables.len());
     for (i, mut t) in tables.into_iter().enumerate() {
-        let name = t.optional_string("name")?.map(str::to_string).unwrap_or_else(|| format!("section {i}"));
+        let name = t
+            .optional_string("name")?
+            .map(str::to_string)
+            .unwrap_or_else(|| format!("section {i}"));
         let length = t.positive_quantity("length", D::LENGTH)?;
         let area = t.positive_quantity("area", D::AREA)?;
         let youngs_modulus = inherited(&mut t, "youngs_modulus", D::PRESSURE, default_modulus)?;
         let density = inherited(&mut t, "density", D::DENSITY, default_density)?;
-        let damping = match t.optional_quantity("damping", D::DAMPING_PER_LENGTH)?.or(default_damping) {
-            Some(c) => c,
-            None => 0.0,
-        };
+        let damping = t
+            .optional_quantity("damping", D::DAMPING_PER_LENGTH)?
+            .or(default_damping)
+            .unwrap_or(0.0);
         t.require("damping", damping >= 0.0, "must not be negative")?;
         t.finish()?;
-        sections.push(Section { name, length, area, youngs_modulus, density, damping });
+        sections.push(Section {
+            name,
+            length,
+            area,
+            youngs_modulus,
+            density,
+            damping,
+        });
     }
     Ok(sections)
 }
@@ -152,10 +187,13 @@ fn inherited(
     dimension: D,
     default: Option<f64>,
 ) -> Result<f64, ConfigError> {
-    let value = t.optional_quantity(key, dimension)?.or(default).ok_or_else(|| ConfigError::Missing {
-        key: t.key_path(key),
-        hint: format!("a {dimension} here or as a default in [string]"),
-    })?;
+    let value = t
+        .optional_quantity(key, dimension)?
+        .or(default)
+        .ok_or_else(|| ConfigError::Missing {
+            key: t.key_path(key),
+            hint: format!("a {dimension} here or as a default in [string]"),
+        })?;
     t.require(key, value > 0.0, "must be positive")?;
     Ok(value)
 }
@@ -171,21 +209,15 @@ fn read_shock_sub(t: &mut TableReader) -> Result<Option<ShockSub>, ConfigError> 
 }
 
 fn read_bit(t: &mut TableReader) -> Result<Bit, ConfigError> {
-    let rpm = t.optional_number("rpm")?.ok_or_else(|| ConfigError::Missing {
-        key: "bit.rpm".into(),
-        hint: "the rotary speed in RPM, e.g. rpm = 126".into(),
-    })?;
+    let rpm = t.number("rpm", "the rotary speed in RPM, e.g. rpm = 126")?;
     t.require("rpm", rpm >= 0.0, "must not be negative")?;
     let lobes = t.optional_count("lobes", 1)?.unwrap_or(3);
-    let lobes = u32::try_from(lobes).map_err(|_| ConfigError::Invalid { key: "bit.lobes".into(), reason: "too large".into() })?;
-    let amplitude = t.non_negative_quantity("amplitude", D::LENGTH, f64::NAN)?;
-    if amplitude.is_nan() {
-        return Err(ConfigError::Missing { key: "bit.amplitude".into(), hint: "the rock-surface amplitude a0, e.g. \"1 in\"".into() });
-    }
-    let wob = t.non_negative_quantity("wob", D::FORCE, f64::NAN)?;
-    if wob.is_nan() {
-        return Err(ConfigError::Missing { key: "bit.wob".into(), hint: "the static weight on bit, e.g. \"150 kN\"".into() });
-    }
+    let lobes = u32::try_from(lobes).map_err(|_| ConfigError::Invalid {
+        key: "bit.lobes".into(),
+        reason: "too large".into(),
+    })?;
+    let amplitude = t.required_non_negative("amplitude", D::LENGTH)?;
+    let wob = t.required_non_negative("wob", D::FORCE)?;
     let contact = match t.optional_choice("contact", &["bonded", "unilateral"])? {
         None | Some("bonded") => Contact::Bonded,
         Some(_) => {
@@ -196,7 +228,14 @@ fn read_bit(t: &mut TableReader) -> Result<Bit, ConfigError> {
         }
     };
     let ramp = t.non_negative_quantity("ramp", D::TIME, 0.0)?;
-    Ok(Bit { rpm, lobes, amplitude, wob, contact, ramp })
+    Ok(Bit {
+        rpm,
+        lobes,
+        amplitude,
+        wob,
+        contact,
+        ramp,
+    })
 }
 
 fn read_simulation(t: &mut TableReader) -> Result<Simulation, ConfigError> {
@@ -211,15 +250,25 @@ fn read_simulation(t: &mut TableReader) -> Result<Simulation, ConfigError> {
         }
     };
     let elements = t.optional_count("elements", 1)?.unwrap_or(1000);
-    let elements = usize::try_from(elements)
-        .map_err(|_| ConfigError::Invalid { key: "simulation.elements".into(), reason: "too large".into() })?;
+    let elements = usize::try_from(elements).map_err(|_| ConfigError::Invalid {
+        key: "simulation.elements".into(),
+        reason: "too large".into(),
+    })?;
     let courant = t.optional_number("courant")?.unwrap_or(1.0);
     t.require(
         "courant",
         courant > 0.0 && courant <= 1.0,
         &format!("must be in (0, 1] for the explicit scheme (found {courant}); above 1 the central-difference scheme is unstable"),
     )?;
-    let output_interval = t.optional_quantity("output_interval", D::TIME)?.unwrap_or(1e-3);
+    let output_interval = t
+        .optional_quantity("output_interval", D::TIME)?
+        .unwrap_or(1e-3);
     t.require("output_interval", output_interval > 0.0, "must be positive")?;
-    Ok(Simulation { duration, scheme, elements, courant, output_interval })
+    Ok(Simulation {
+        duration,
+        scheme,
+        elements,
+        courant,
+        output_interval,
+    })
 }

@@ -24,7 +24,11 @@ fn join(path: &str, key: &str) -> String {
 
 impl<'a> TableReader<'a> {
     pub fn new(path: impl Into<String>, table: &'a toml::Table) -> Self {
-        Self { path: path.into(), table, known: Vec::new() }
+        Self {
+            path: path.into(),
+            table,
+            known: Vec::new(),
+        }
     }
 
     pub fn key_path(&self, key: &str) -> String {
@@ -36,12 +40,39 @@ impl<'a> TableReader<'a> {
         self.table.get(key)
     }
 
+    /// A required key is absent. If a key nobody knows looks like it, that
+    /// typo is the better message.
     fn missing(&self, key: &str, hint: &str) -> ConfigError {
-        ConfigError::Missing { key: self.key_path(key), hint: hint.to_string() }
+        let typo = self
+            .table
+            .keys()
+            .filter(|k| !self.known.contains(&k.as_str()))
+            .find(|k| strsim::damerau_levenshtein(k, key) <= close_enough(key));
+        match typo {
+            Some(typo) => ConfigError::UnknownKey {
+                key: self.key_path(typo),
+                suggestion: Some(format!("`{}`", self.key_path(key))),
+                known: self.known_list(),
+            },
+            None => ConfigError::Missing {
+                key: self.key_path(key),
+                hint: hint.to_string(),
+            },
+        }
+    }
+
+    fn known_list(&self) -> String {
+        let mut known: Vec<&str> = self.known.clone();
+        known.sort_unstable();
+        known.dedup();
+        known.join(", ")
     }
 
     fn invalid(&self, key: &str, reason: impl Into<String>) -> ConfigError {
-        ConfigError::Invalid { key: self.key_path(key), reason: reason.into() }
+        ConfigError::Invalid {
+            key: self.key_path(key),
+            reason: reason.into(),
+        }
     }
 
     /// A dimensional value such as `"9400 in"`; `None` when absent.
@@ -50,7 +81,9 @@ impl<'a> TableReader<'a> {
         key: &'static str,
         dimension: Dimension,
     ) -> Result<Option<f64>, ConfigError> {
-        let Some(value) = self.get(key) else { return Ok(None) };
+        let Some(value) = self.get(key) else {
+            return Ok(None);
+        };
         let text = match value {
             Value::String(s) => s.as_str(),
             Value::Integer(_) | Value::Float(_) => {
@@ -62,7 +95,12 @@ impl<'a> TableReader<'a> {
                     ),
                 ))
             }
-            other => return Err(self.invalid(key, format!("expected a string with a unit, found {}", other.type_str()))),
+            other => {
+                return Err(self.invalid(
+                    key,
+                    format!("expected a string with a unit, found {}", other.type_str()),
+                ))
+            }
         };
         let quantity = parse_quantity(text).map_err(|e| self.invalid(key, e.to_string()))?;
         if quantity.dimension != dimension {
@@ -78,13 +116,25 @@ impl<'a> TableReader<'a> {
     }
 
     /// A required dimensional value.
-    pub fn quantity(&mut self, key: &'static str, dimension: Dimension) -> Result<f64, ConfigError> {
-        self.optional_quantity(key, dimension)?
-            .ok_or_else(|| self.missing(key, &format!("a {dimension}, e.g. in {}", dimension.examples())))
+    pub fn quantity(
+        &mut self,
+        key: &'static str,
+        dimension: Dimension,
+    ) -> Result<f64, ConfigError> {
+        self.optional_quantity(key, dimension)?.ok_or_else(|| {
+            self.missing(
+                key,
+                &format!("a {dimension}, e.g. in {}", dimension.examples()),
+            )
+        })
     }
 
     /// A required value that must be strictly positive.
-    pub fn positive_quantity(&mut self, key: &'static str, dimension: Dimension) -> Result<f64, ConfigError> {
+    pub fn positive_quantity(
+        &mut self,
+        key: &'static str,
+        dimension: Dimension,
+    ) -> Result<f64, ConfigError> {
         let value = self.quantity(key, dimension)?;
         self.require(key, value > 0.0, "must be positive")?;
         Ok(value)
@@ -120,11 +170,19 @@ impl<'a> TableReader<'a> {
             Some(Value::String(s)) => {
                 let q = parse_quantity(s).map_err(|e| self.invalid(key, e.to_string()))?;
                 if q.dimension != Dimension::DIMENSIONLESS {
-                    return Err(self.invalid(key, format!("expected a plain number, found a {}", q.dimension)));
+                    return Err(self.invalid(
+                        key,
+                        format!("expected a plain number, found a {}", q.dimension),
+                    ));
                 }
                 q.value
             }
-            Some(other) => return Err(self.invalid(key, format!("expected a number, found {}", other.type_str()))),
+            Some(other) => {
+                return Err(self.invalid(
+                    key,
+                    format!("expected a number, found {}", other.type_str()),
+                ))
+            }
         };
         if !number.is_finite() {
             return Err(self.invalid(key, "must be a finite number"));
@@ -132,12 +190,24 @@ impl<'a> TableReader<'a> {
         Ok(Some(number))
     }
 
+    /// A required plain number; `hint` says what is expected.
+    pub fn number(&mut self, key: &'static str, hint: &str) -> Result<f64, ConfigError> {
+        self.optional_number(key)?
+            .ok_or_else(|| self.missing(key, hint))
+    }
+
     /// An optional whole number ≥ `min`.
-    pub fn optional_count(&mut self, key: &'static str, min: u64) -> Result<Option<u64>, ConfigError> {
+    pub fn optional_count(
+        &mut self,
+        key: &'static str,
+        min: u64,
+    ) -> Result<Option<u64>, ConfigError> {
         let value = match self.get(key) {
             None => return Ok(None),
             Some(Value::Integer(i)) => *i,
-            Some(other) => return Err(self.invalid(key, format!("expected a whole number, found {other}"))),
+            Some(other) => {
+                return Err(self.invalid(key, format!("expected a whole number, found {other}")))
+            }
         };
         if value < min as i64 {
             return Err(self.invalid(key, format!("must be at least {min}, found {value}")));
@@ -150,7 +220,10 @@ impl<'a> TableReader<'a> {
         match self.get(key) {
             None => Ok(None),
             Some(Value::String(s)) => Ok(Some(s.as_str())),
-            Some(other) => Err(self.invalid(key, format!("expected a string, found {}", other.type_str()))),
+            Some(other) => Err(self.invalid(
+                key,
+                format!("expected a string, found {}", other.type_str()),
+            )),
         }
     }
 
@@ -160,13 +233,20 @@ impl<'a> TableReader<'a> {
         key: &'static str,
         choices: &[&'static str],
     ) -> Result<Option<&'static str>, ConfigError> {
-        let Some(text) = self.optional_string(key)? else { return Ok(None) };
+        let Some(text) = self.optional_string(key)? else {
+            return Ok(None);
+        };
         choices
             .iter()
             .find(|c| **c == text)
             .copied()
             .map(Some)
-            .ok_or_else(|| self.invalid(key, format!("{text:?} is not one of {}", choices.join(", "))))
+            .ok_or_else(|| {
+                self.invalid(
+                    key,
+                    format!("{text:?} is not one of {}", choices.join(", ")),
+                )
+            })
     }
 
     /// The raw value of a key (for keys with more than one form, such as
@@ -176,12 +256,27 @@ impl<'a> TableReader<'a> {
     }
 
     /// A sub-table; `None` when absent.
-    pub fn optional_table(&mut self, key: &'static str) -> Result<Option<TableReader<'a>>, ConfigError> {
+    pub fn optional_table(
+        &mut self,
+        key: &'static str,
+    ) -> Result<Option<TableReader<'a>>, ConfigError> {
         match self.get(key) {
             None => Ok(None),
             Some(Value::Table(t)) => Ok(Some(TableReader::new(self.key_path(key), t))),
-            Some(other) => Err(self.invalid(key, format!("expected a table, found {}", other.type_str()))),
+            Some(other) => {
+                Err(self.invalid(key, format!("expected a table, found {}", other.type_str())))
+            }
         }
+    }
+
+    /// A required sub-table; `hint` says what it holds.
+    pub fn required_table(
+        &mut self,
+        key: &'static str,
+        hint: &str,
+    ) -> Result<TableReader<'a>, ConfigError> {
+        self.optional_table(key)?
+            .ok_or_else(|| self.missing(key, hint))
     }
 
     /// An array of tables (`[[string.sections]]`); `None` when absent.
@@ -189,43 +284,79 @@ impl<'a> TableReader<'a> {
         &mut self,
         key: &'static str,
     ) -> Result<Option<Vec<TableReader<'a>>>, ConfigError> {
-        let Some(value) = self.get(key) else { return Ok(None) };
+        let Some(value) = self.get(key) else {
+            return Ok(None);
+        };
         let Value::Array(items) = value else {
-            return Err(self.invalid(key, format!("expected an array of tables ([[{}]]), found {}", self.key_path(key), value.type_str())));
+            return Err(self.invalid(
+                key,
+                format!(
+                    "expected an array of tables ([[{}]]), found {}",
+                    self.key_path(key),
+                    value.type_str()
+                ),
+            ));
         };
         items
             .iter()
             .enumerate()
             .map(|(i, item)| match item {
                 Value::Table(t) => Ok(TableReader::new(format!("{}.{i}", self.key_path(key)), t)),
-                other => Err(self.invalid(key, format!("item {i} is a {}, expected a table", other.type_str()))),
+                other => Err(self.invalid(
+                    key,
+                    format!("item {i} is a {}, expected a table", other.type_str()),
+                )),
             })
             .collect::<Result<Vec<_>, _>>()
             .map(Some)
     }
 
-    /// Errors on the first key that nobody asked for, suggesting the nearest known key.
-    pub fn finish(self) -> Result<(), ConfigError> {
-        for key in self.table.keys() {
-            if self.known.contains(&key.as_str()) {
-                continue;
-            }
-            let suggestion = self
-                .known
-                .iter()
-                .map(|k| (strsim::jaro_winkler(k, key), *k))
-                .filter(|(score, _)| *score > 0.7)
-                .max_by(|a, b| a.0.total_cmp(&b.0))
-                .map(|(_, k)| join(&self.path, k));
-            let mut known: Vec<&str> = self.known.clone();
-            known.sort_unstable();
-            known.dedup();
-            return Err(ConfigError::UnknownKey {
-                key: join(&self.path, key),
-                suggestion,
-                known: known.join(", "),
-            });
-        }
-        Ok(())
+    /// A required value that must be ≥ 0.
+    pub fn required_non_negative(
+        &mut self,
+        key: &'static str,
+        dimension: Dimension,
+    ) -> Result<f64, ConfigError> {
+        let value = self.quantity(key, dimension)?;
+        self.require(key, value >= 0.0, "must not be negative")?;
+        Ok(value)
     }
+
+    /// Errors on the first key that nobody asked for, suggesting the nearest
+    /// known keys (all those equally near).
+    pub fn finish(self) -> Result<(), ConfigError> {
+        let Some(key) = self
+            .table
+            .keys()
+            .find(|k| !self.known.contains(&k.as_str()))
+        else {
+            return Ok(());
+        };
+        let distances: Vec<(usize, &str)> = self
+            .known
+            .iter()
+            .map(|k| (strsim::damerau_levenshtein(k, key), *k))
+            .collect();
+        let best = distances
+            .iter()
+            .map(|(d, _)| *d)
+            .min()
+            .unwrap_or(usize::MAX);
+        let mut near: Vec<String> = distances
+            .iter()
+            .filter(|(d, _)| *d == best && best <= close_enough(key))
+            .map(|(_, k)| format!("`{}`", join(&self.path, k)))
+            .collect();
+        near.dedup();
+        Err(ConfigError::UnknownKey {
+            key: join(&self.path, key),
+            suggestion: (!near.is_empty()).then(|| near.join(" or ")),
+            known: self.known_list(),
+        })
+    }
+}
+
+/// Edits within which a key counts as a typo of another.
+fn close_enough(key: &str) -> usize {
+    (key.chars().count() / 3).max(1)
 }

@@ -79,7 +79,10 @@ impl Dimension {
             (Dimension::DENSITY, "density"),
             (Dimension::STIFFNESS, "stiffness (force/length)"),
             (Dimension::DAMPING, "damping (force·time/length)"),
-            (Dimension::DAMPING_PER_LENGTH, "damping per length (force·time/length²)"),
+            (
+                Dimension::DAMPING_PER_LENGTH,
+                "damping per length (force·time/length²)",
+            ),
             (Dimension::VELOCITY, "velocity"),
         ];
         NAMES.iter().find(|(d, _)| *d == self).map(|(_, n)| *n)
@@ -233,7 +236,7 @@ pub fn parse_unit_expression(expr: &str, text: &str) -> Result<(f64, Dimension),
     let mut factor = 1.0;
     let mut dimension = Dimension::DIMENSIONLESS;
     let mut sign: i8 = 1;
-    let normalised = expr.replace('·', "*").replace(' ', "*");
+    let normalised = expr.replace(['·', ' '], "*");
     // Split on '*' and '/', remembering which operator precedes each factor.
     let mut rest = normalised.as_str();
     let mut first = true;
@@ -245,7 +248,8 @@ pub fn parse_unit_expression(expr: &str, text: &str) -> Result<(f64, Dimension),
                 return Err(UnitError::Malformed(text.to_string()));
             }
         } else {
-            let (name, power) = split_power(token).ok_or_else(|| UnitError::Malformed(text.to_string()))?;
+            let (name, power) =
+                split_power(token).ok_or_else(|| UnitError::Malformed(text.to_string()))?;
             let (f, d) = named_unit(name).ok_or_else(|| UnitError::UnknownUnit {
                 unit: name.to_string(),
                 text: text.to_string(),
@@ -312,7 +316,11 @@ mod tests {
             ("3 kPa", 3e3, D::PRESSURE),
             ("3 MPa", 3e6, D::PRESSURE),
             ("207 GPa", 2.07e11, D::PRESSURE),
-            ("3e7 psi", 3e7 * 4.448_221_615_260_5 / 6.4516e-4, D::PRESSURE),
+            (
+                "3e7 psi",
+                3e7 * 4.448_221_615_260_5 / 6.4516e-4,
+                D::PRESSURE,
+            ),
             ("10 N", 10.0, D::FORCE),
             ("150 kN", 1.5e5, D::FORCE),
             ("1 lbf", 4.448_221_615_260_5, D::FORCE),
@@ -324,13 +332,29 @@ mod tests {
             ("10 ppg", 10.0 * 0.453_592_37 / 3.785_411_784e-3, D::DENSITY),
             ("5 N/m", 5.0, D::STIFFNESS),
             ("5 kN/m", 5e3, D::STIFFNESS),
-            ("6.5e4 lbf/in", 6.5e4 * 4.448_221_615_260_5 / 0.0254, D::STIFFNESS),
+            (
+                "6.5e4 lbf/in",
+                6.5e4 * 4.448_221_615_260_5 / 0.0254,
+                D::STIFFNESS,
+            ),
             ("7 N*s/m", 7.0, D::DAMPING),
             ("1 lbf*s/in", 4.448_221_615_260_5 / 0.0254, D::DAMPING),
             ("7 N*s/m^2", 7.0, D::DAMPING_PER_LENGTH),
-            ("0.00888 lbf*s/in^2", 0.00888 * 4.448_221_615_260_5 / 6.4516e-4, D::DAMPING_PER_LENGTH),
-            ("38.9 lbf*s^2/in", 38.9 * 4.448_221_615_260_5 / 0.0254, D::MASS),
-            ("0.730e-3 lbf*s^2/in^4", 0.730e-3 * 4.448_221_615_260_5 / 0.0254f64.powi(4), D::DENSITY),
+            (
+                "0.00888 lbf*s/in^2",
+                0.00888 * 4.448_221_615_260_5 / 6.4516e-4,
+                D::DAMPING_PER_LENGTH,
+            ),
+            (
+                "38.9 lbf*s^2/in",
+                38.9 * 4.448_221_615_260_5 / 0.0254,
+                D::MASS,
+            ),
+            (
+                "0.730e-3 lbf*s^2/in^4",
+                0.730e-3 * 4.448_221_615_260_5 / 0.0254f64.powi(4),
+                D::DENSITY,
+            ),
             ("20 s", 20.0, D::TIME),
             ("1 ms", 1e-3, D::TIME),
             ("2 min", 120.0, D::TIME),
@@ -355,12 +379,27 @@ mod tests {
 
     #[test]
     fn errors_say_what_is_wrong() {
-        assert!(matches!(parse_quantity("3 furlongs"), Err(UnitError::UnknownUnit { .. })));
+        assert!(matches!(
+            parse_quantity("3 furlongs"),
+            Err(UnitError::UnknownUnit { .. })
+        ));
         assert!(matches!(parse_quantity("in"), Err(UnitError::NoNumber(_))));
-        assert!(matches!(parse_quantity("NaN m"), Err(UnitError::NoNumber(_))));
-        assert!(matches!(parse_quantity("1e400 m"), Err(UnitError::NotFinite(_))));
-        assert!(matches!(parse_quantity("3 lbf/"), Err(UnitError::Malformed(_))));
-        assert!(matches!(parse_quantity("3 in^x"), Err(UnitError::Malformed(_))));
+        assert!(matches!(
+            parse_quantity("NaN m"),
+            Err(UnitError::NoNumber(_))
+        ));
+        assert!(matches!(
+            parse_quantity("1e400 m"),
+            Err(UnitError::NotFinite(_))
+        ));
+        assert!(matches!(
+            parse_quantity("3 lbf/"),
+            Err(UnitError::Malformed(_))
+        ));
+        assert!(matches!(
+            parse_quantity("3 in^x"),
+            Err(UnitError::Malformed(_))
+        ));
     }
 
     #[test]

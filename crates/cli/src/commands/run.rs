@@ -7,7 +7,9 @@ use crate::progress::Progress;
 use crate::recorder::{run_series, Recorder};
 use crate::summary::{print_summary, summary_attributes};
 use anyhow::anyhow;
-use bitbounce_integrator::{run as run_steps, Bottom, ExplicitStepper, RockSurface, RunOutcome, Scheduled, Top};
+use bitbounce_integrator::{
+    run as run_steps, Bottom, ExplicitStepper, RockSurface, RunOutcome, Scheduled, Top,
+};
 use bitbounce_store::{AttrValue, RootAttributes, RunStatus, RunWriter};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -18,11 +20,19 @@ const CHUNK_SAMPLES: usize = 8192;
 
 /// Default output: the config's file name with `.h5`, in the current directory.
 fn default_output(config: &Path) -> PathBuf {
-    let stem = config.file_stem().map(|s| s.to_os_string()).unwrap_or_else(|| "run".into());
+    let stem = config
+        .file_stem()
+        .map(|s| s.to_os_string())
+        .unwrap_or_else(|| "run".into());
     PathBuf::from(stem).with_extension("h5")
 }
 
-pub fn run(config: &Path, output: Option<PathBuf>, overrides: &[String], quiet: bool) -> Result<(), Failure> {
+pub fn run(
+    config: &Path,
+    output: Option<PathBuf>,
+    overrides: &[String],
+    quiet: bool,
+) -> Result<(), Failure> {
     let prepared = prepare(config, overrides)?;
     let output = output.unwrap_or_else(|| default_output(config));
     let (model, mesh, plan) = (prepared.model(), &prepared.mesh, prepared.plan);
@@ -56,8 +66,14 @@ pub fn run(config: &Path, output: Option<PathBuf>, overrides: &[String], quiet: 
         &mut stepper,
         plan.steps,
         &mut [
-            Scheduled { every: 1, observer: &mut recorder },
-            Scheduled { every: Progress::every(plan.steps), observer: &mut progress },
+            Scheduled {
+                every: 1,
+                observer: &mut recorder,
+            },
+            Scheduled {
+                every: Progress::every(plan.steps),
+                observer: &mut progress,
+            },
         ],
         Some(&stop),
     );
@@ -69,7 +85,9 @@ pub fn run(config: &Path, output: Option<PathBuf>, overrides: &[String], quiet: 
     summary.push(("simulated_time".into(), AttrValue::F64(simulated)));
     match outcome {
         Ok(RunOutcome::Complete { .. }) => {
-            writer.write_group_attributes("/summary", &summary).runtime()?;
+            writer
+                .write_group_attributes("/summary", &summary)
+                .runtime()?;
             let path = writer.finish(RunStatus::Complete).runtime()?;
             if !quiet {
                 println!("bitbounce run: {}", model.title);
@@ -88,16 +106,24 @@ pub fn run(config: &Path, output: Option<PathBuf>, overrides: &[String], quiet: 
             Ok(())
         }
         Ok(RunOutcome::Interrupted { time, .. }) => {
-            writer.write_group_attributes("/summary", &summary).runtime()?;
+            writer
+                .write_group_attributes("/summary", &summary)
+                .runtime()?;
             let path = writer.finish(RunStatus::Interrupted).runtime()?;
             Err(anyhow!("interrupted at t = {time:.4} s; the samples so far are in {} (status = interrupted)", path.display()))
                 .runtime()
         }
         Err(error) => {
             summary.push(("failure".into(), AttrValue::Str(error.to_string())));
-            writer.write_group_attributes("/summary", &summary).runtime()?;
+            writer
+                .write_group_attributes("/summary", &summary)
+                .runtime()?;
             let path = writer.finish(RunStatus::Interrupted).runtime()?;
-            Err(anyhow!("{error}; the samples before it are in {} (status = interrupted)", path.display())).runtime()
+            Err(anyhow!(
+                "{error}; the samples before it are in {} (status = interrupted)",
+                path.display()
+            ))
+            .runtime()
         }
     }
 }

@@ -1,0 +1,41 @@
+# bitbounce — the first two targets are the README's first two commands.
+CARGO ?= cargo
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+BIN := target/release/bitbounce
+
+.PHONY: run test deps lint bench validate check-configs clean
+
+## make run: build, run the shipped seed Table 1 config, print the summary.
+run: deps
+	$(CARGO) build --release -p bitbounce
+	mkdir -p out
+	$(BIN) run configs/seed-table1.toml -o out/seed-table1.h5
+
+## make test: every test (release build: the physics tests step millions of
+## nodes), formatting and lints.
+test: deps
+	$(CARGO) fmt --all -- --check
+	$(CARGO) clippy --workspace --all-targets --release -- -D warnings
+	$(CARGO) test --workspace --release
+
+## System packages: HDF5 (for the hdf5 crate) and h5py (tests read our files
+## the way users do). Installed only when missing.
+deps:
+	@if ! (command -v pkg-config >/dev/null && pkg-config --exists hdf5); then \
+		echo "installing libhdf5-dev and pkg-config"; \
+		$(SUDO) apt-get update -qq && $(SUDO) apt-get install -y -qq --no-install-recommends libhdf5-dev pkg-config; \
+	fi
+	@if ! python3 -c 'import h5py, numpy' 2>/dev/null; then \
+		echo "installing h5py and numpy"; \
+		python3 -m pip install --quiet h5py numpy || (echo "pip install h5py numpy failed" && exit 1); \
+	fi
+
+lint:
+	$(CARGO) fmt --all -- --check
+	$(CARGO) clippy --workspace --all-targets -- -D warnings
+
+bench: deps
+	$(CARGO) bench -p bitbounce-benches
+
+clean:
+	rm -rf out target

@@ -1,0 +1,126 @@
+//! Bad input, table-driven: each case exits 2 with one message that names
+//! the key, file or argument, writes nothing and does not panic.
+
+use super::{bitbounce, config_text};
+
+/// How a case spoils the shipped config (seed Table 1, inches).
+enum Spoil {
+    /// Replace the first occurrence of `.0` with `.1` in the config text.
+    Replace(&'static str, &'static str),
+    /// Pass extra arguments after the config.
+    Args(&'static [&'static str]),
+    /// Use this text as the whole config.
+    Whole(&'static str),
+}
+
+struct Case {
+    name: &'static str,
+    spoil: Spoil,
+    /// Every one of these must appear in stderr.
+    expect: &'static [&'static str],
+}
+
+const CASES: &[Case] = &[
+    Case { name: "malformed TOML", spoil: Spoil::Replace("[rig]", "[rig"), expect: &["malformed TOML", "cfg.toml"] },
+    Case { name: "unknown key", spoil: Spoil::Replace("rpm = 126", "rpmm = 126"), expect: &["unknown key `bit.rpmm`", "did you mean `bit.rpm`"] },
+    Case { name: "missing required key", spoil: Spoil::Replace("wob = \"150 kN\"", ""), expect: &["missing key `bit.wob`"] },
+    Case { name: "no sections", spoil: Spoil::Whole("[string]\n[rig]\nmass=\"1 kg\"\nstiffness=\"1 N/m\"\n[bit]\nrpm=1\namplitude=\"1 in\"\nwob=\"1 N\"\n[simulation]\nduration=\"1 s\"\n"), expect: &["string.sections"] },
+    Case { name: "negative length", spoil: Spoil::Replace("\"9400 in\"", "\"-9400 in\""), expect: &["string.sections.0.length", "positive"] },
+    Case { name: "zero area", spoil: Spoil::Replace("\"29.6 in^2\"", "\"0 in^2\""), expect: &["string.sections.1.area", "positive"] },
+    Case { name: "zero density", spoil: Spoil::Replace("\"0.730e-3 lbf*s^2/in^4\"", "\"0 lbf*s^2/in^4\""), expect: &["string.density", "positive"] },
+    Case { name: "negative modulus", spoil: Spoil::Replace("\"3e7 psi\"", "\"-3e7 psi\""), expect: &["string.youngs_modulus", "positive"] },
+    Case { name: "negative damping", spoil: Spoil::Replace("\"0.00888 lbf*s/in^2\"", "\"-0.00888 lbf*s/in^2\""), expect: &["string.sections.0.damping", "negative"] },
+    Case { name: "unknown unit", spoil: Spoil::Replace("\"600 in\"", "\"600 furlong\""), expect: &["string.sections.1.length", "unknown unit \"furlong\""] },
+    Case { name: "wrong dimension", spoil: Spoil::Replace("\"600 in\"", "\"3 psi\""), expect: &["string.sections.1.length", "is a pressure, expected a length"] },
+    Case { name: "NaN", spoil: Spoil::Replace("rpm = 126", "rpm = nan"), expect: &["bit.rpm", "finite"] },
+    Case { name: "infinite", spoil: Spoil::Replace("\"1 in\"", "\"inf in\""), expect: &["bit.amplitude", "no number"] },
+    Case { name: "overflowing", spoil: Spoil::Replace("\"1 in\"", "\"1e999 in\""), expect: &["bit.amplitude", "not a finite number"] },
+    Case { name: "lobes = 0", spoil: Spoil::Replace("lobes = 3", "lobes = 0"), expect: &["bit.lobes", "at least 1"] },
+    Case { name: "courant = 1.5", spoil: Spoil::Replace("courant = 1.0", "courant = 1.5"), expect: &["simulation.courant", "(0, 1]"] },
+    Case { name: "elements = 0", spoil: Spoil::Replace("elements = 1000", "elements = 0"), expect: &["simulation.elements", "at least 1"] },
+    Case { name: "too many elements for memory", spoil: Spoil::Replace("elements = 1000", "elements = 100000000000"), expect: &["simulation.elements", "GiB", "memory"] },
+    Case { name: "zero duration", spoil: Spoil::Replace("\"20 s\"", "\"0 s\""), expect: &["simulation.duration", "positive"] },
+    Case { name: "negative duration", spoil: Spoil::Replace("\"20 s\"", "\"-2 s\""), expect: &["simulation.duration", "positive"] },
+    Case { name: "output interval below dt", spoil: Spoil::Replace("\"1 ms\"", "\"1e-6 s\""), expect: &["simulation.output_interval", "time step dt = 4.933e-5 s"] },
+    Case { name: "unwritable output", spoil: Spoil::Args(&["-o", "/proc/no-such-dir/out.h5"]), expect: &["/proc/no-such-dir/out.h5"] },
+    Case { name: "malformed --set", spoil: Spoil::Args(&["--set", "bit.rpm"]), expect: &["--set \"bit.rpm\"", "KEY=VALUE"] },
+    Case { name: "--set unknown key", spoil: Spoil::Args(&["--set", "bit.lobs=3"]), expect: &["unknown key `bit.lobs`", "did you mean `bit.lobes`"] },
+    Case { name: "--set out of range", spoil: Spoil::Args(&["--set", "string.sections.5.length=1 m"]), expect: &["string.sections.5", "out of range"] },
+    Case { name: "scheme not available", spoil: Spoil::Replace("scheme = \"explicit\"", "scheme = \"semi\""), expect: &["simulation.scheme", "not one of"] },
+];
+
+#[test]
+fn every_bad_input_exits_2_naming_the_problem_and_writes_nothing() {
+    let base = config_text("seed-table1.toml");
+    let mut failures = Vec::new();
+    for case in CASES {
+        let dir = tempfile::tempdir().unwrap();
+        let cfg = dir.path().join("cfg.toml");
+        let out = dir.path().join("out.h5");
+        let mut extra: &[&str] = &[];
+        let text = match &case.spoil {
+            Spoil::Replace(from, to) => {
+                assert!(
+                    base.contains(from),
+                    "{}: the base config has no {from:?}",
+                    case.name
+                );
+                base.replacen(from, to, 1)
+            }
+            Spoil::Whole(text) => text.to_string(),
+            Spoil::Args(args) => {
+                extra = args;
+                base.clone()
+            }
+        };
+        std::fs::write(&cfg, text).unwrap();
+        let mut command = bitbounce();
+        command.arg("run").arg(&cfg);
+        if !extra.contains(&"-o") {
+            command.arg("-o").arg(&out);
+        }
+        let output = command.args(extra).output().unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        let mut problems = Vec::new();
+        if output.status.code() != Some(2) {
+            problems.push(format!("exit {:?}", output.status.code()));
+        }
+        for needle in case.expect {
+            if !stderr.contains(needle) {
+                problems.push(format!("no {needle:?}"));
+            }
+        }
+        if stderr.contains("panicked") {
+            problems.push("panicked".into());
+        }
+        if stderr.lines().filter(|l| l.starts_with("error")).count() != 1 {
+            problems.push("not exactly one error line".into());
+        }
+        let written: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .map(|e| e.file_name())
+            .collect();
+        if written.len() != 1 {
+            problems.push(format!("files left: {written:?}"));
+        }
+        if !problems.is_empty() {
+            failures.push(format!(
+                "{}: {} — stderr: {stderr}",
+                case.name,
+                problems.join(", ")
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+#[test]
+fn a_missing_config_file_is_named() {
+    let assert = bitbounce()
+        .args(["check", "/no/such/config.toml"])
+        .assert()
+        .code(2);
+    let stderr = String::from_utf8_lossy(&assert.get_output().stderr).to_string();
+    assert!(stderr.contains("/no/such/config.toml"), "{stderr}");
+}

@@ -1,0 +1,24 @@
+//! Integration tests of the `bitbounce` binary, one module per topic.
+
+mod bad_input;
+mod check;
+mod interrupt;
+mod run;
+
+use std::path::PathBuf;
+
+/// A shipped config by file name.
+pub fn config(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../configs")
+        .join(name)
+}
+
+/// The text of a shipped config.
+pub fn config_text(name: &str) -> String {
+    std::fs::read_to_string(config(name)).expect("shipped config")
+}
+
+pub fn bitbounce() -> assert_cmd::Command {
+    assert_cmd::Command::cargo_bin("bitbounce").expect("binary built")
+}
