@@ -1,14 +1,8 @@
-//! The `bitbounce` command line: wires config → model → mesh → integrator →
-//! coupling → store, prints summaries and decides exit codes (0 success,
+//! The `bitbounce` binary: parses the command line, hands it to the
+//! library's commands, and turns their outcome into an exit code (0 success,
 //! 2 bad input, 1 failure while running).
 
-mod commands;
-mod failure;
-mod prepare;
-mod progress;
-mod recorder;
-mod summary;
-
+use bitbounce::commands;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;

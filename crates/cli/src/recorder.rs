@@ -58,6 +58,7 @@ pub struct Recorder {
     writer: RunWriter,
     statics: StaticState,
     output_stride: u64,
+    next_sample: u64,
     pub statistics: RunStatistics,
     /// Time of the last stored sample, s.
     pub last_time: f64,
@@ -69,6 +70,7 @@ impl Recorder {
             writer,
             statics,
             output_stride,
+            next_sample: 0,
             statistics: RunStatistics::default(),
             last_time: 0.0,
         }
@@ -103,7 +105,8 @@ impl Observer for Recorder {
         stats.acceleration_collar_bottom.push(accel_bottom);
         stats.acceleration_bit.push(rock_acceleration);
 
-        if view.step % self.output_stride == 0 {
+        if view.step == self.next_sample {
+            self.next_sample += self.output_stride;
             // The bonded bit rides the rock surface, so it is always in contact.
             let contact = 1.0;
             let row: [f64; SERIES] = [

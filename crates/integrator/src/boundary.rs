@@ -77,6 +77,24 @@ impl RockSurface {
     }
 }
 
+/// The rock surface's state at one time.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RockMotion {
+    /// s, m
+    pub displacement: f64,
+    /// ṡ, m/s
+    pub velocity: f64,
+    /// s̈, m/s²
+    pub acceleration: f64,
+}
+
+impl RockMotion {
+    pub fn of(rock: &RockSurface, t: f64) -> Self {
+        let (displacement, velocity, acceleration) = rock.motion(t);
+        RockMotion { displacement, velocity, acceleration }
+    }
+}
+
 impl Top {
     pub fn from_model(model: &Model) -> Self {
         Top {

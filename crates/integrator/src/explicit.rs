@@ -13,7 +13,7 @@
 //! any k, K and M ≥ 0. It conserves the discrete energy of
 //! [`ExplicitStepper::discrete_energy`] exactly when undamped and unforced.
 
-use crate::boundary::{Bottom, RockSurface, Top};
+use crate::boundary::{Bottom, RockMotion, RockSurface, Top};
 use crate::state::StateView;
 use bitbounce_mesh::Mesh;
 
@@ -32,6 +32,10 @@ pub struct ExplicitStepper {
     coef_prev: Vec<f64>,
     /// Shock sub: scale of the bottom node's forcing by the rock.
     bottom_force_scale: f64,
+    /// Rock surface (s, ṡ, s̈) at levels n−1, n, n+1: one evaluation per step.
+    rock_prev: RockMotion,
+    rock_now: RockMotion,
+    rock_next: RockMotion,
     u_prev: Vec<f64>,
     u: Vec<f64>,
     u_next: Vec<f64>,
@@ -59,6 +63,9 @@ impl ExplicitStepper {
             coef_right: vec![0.0; n],
             coef_prev: vec![0.0; n],
             bottom_force_scale: 0.0,
+            rock_prev: RockMotion::of(&rock, -dt),
+            rock_now: RockMotion::of(&rock, 0.0),
+            rock_next: RockMotion::of(&rock, dt),
             u_prev: vec![0.0; n],
             u: vec![0.0; n],
             u_next: vec![0.0; n],
@@ -106,8 +113,8 @@ impl ExplicitStepper {
         }
         if bottom == Bottom::Rigid {
             // Prescribed node: its history is the rock's (u⁻¹ = s(−dt)).
-            stepper.u_prev[last] = rock.displacement(-dt);
-            stepper.u[last] = rock.displacement(0.0);
+            stepper.u_prev[last] = stepper.rock_prev.displacement;
+            stepper.u[last] = stepper.rock_now.displacement;
         }
         stepper
     }
@@ -180,7 +187,7 @@ impl ExplicitStepper {
             u_next: &self.u_next,
             top: self.top,
             bottom: self.bottom,
-            rock: self.rock,
+            rock: self.rock_now,
             node_mass: &self.node_mass,
             node_damping: &self.node_damping,
             element_stiffness: &self.element_stiffness,
@@ -191,6 +198,8 @@ impl ExplicitStepper {
     pub fn rotate(&mut self) {
         std::mem::swap(&mut self.u_prev, &mut self.u);
         std::mem::swap(&mut self.u, &mut self.u_next);
+        self.rock_prev = self.rock_now;
+        self.rock_now = self.rock_next;
         self.step += 1;
     }
 

@@ -11,7 +11,7 @@ pub mod plan;
 pub mod run;
 pub mod state;
 
-pub use boundary::{Bottom, RockSurface, Top};
+pub use boundary::{Bottom, RockMotion, RockSurface, Top};
 pub use explicit::ExplicitStepper;
 pub use plan::{PlanError, StepPlan};
 pub use run::{run, Observer, ObserverError, RunError, RunOutcome, Scheduled};

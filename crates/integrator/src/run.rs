@@ -62,51 +62,38 @@ pub fn run(
     observers: &mut [Scheduled<'_>],
     stop: Option<&AtomicBool>,
 ) -> Result<RunOutcome, RunError> {
-    let poll_every = observers
-        .iter()
-        .map(|o| o.every.max(1))
-        .min()
-        .unwrap_or(1024);
+    let poll_every = observers.iter().map(|o| o.every.max(1)).min().unwrap_or(1024);
     let first = stepper.step_index();
+    // Next step at which each observer is due; counting avoids a division per step.
+    let mut due = vec![0u64; observers.len()];
+    let mut next_poll = 0;
+    let mut next_full_check = 0;
     for n in 0..=steps {
         stepper.compute_next();
         let view = stepper.view();
         let ends = [view.u_next[0], view.u_next[view.collar_bottom()]];
-        if ends
-            .iter()
-            .any(|v| !v.is_finite() || v.abs() > BLOW_UP_DISPLACEMENT)
-            || (n % FULL_CHECK_EVERY == 0
-                && !view.u_next.iter().all(|v| v.abs() <= BLOW_UP_DISPLACEMENT))
-        {
-            let value = view
-                .u_next
-                .iter()
-                .copied()
-                .find(|v| !is_sane(*v))
-                .unwrap_or(f64::NAN);
-            return Err(RunError::Unstable {
-                step: first + n + 1,
-                time: (first + n + 1) as f64 * view.dt,
-                value,
-            });
+        let full_check = n == next_full_check;
+        if full_check {
+            next_full_check += FULL_CHECK_EVERY;
         }
-        for scheduled in observers.iter_mut() {
-            if n % scheduled.every.max(1) == 0 {
+        if !ends.iter().all(|v| is_sane(*v)) || (full_check && !view.u_next.iter().all(|v| is_sane(*v))) {
+            let value = view.u_next.iter().copied().find(|v| !is_sane(*v)).unwrap_or(f64::NAN);
+            return Err(RunError::Unstable { step: first + n + 1, time: (first + n + 1) as f64 * view.dt, value });
+        }
+        for (scheduled, due) in observers.iter_mut().zip(due.iter_mut()) {
+            if n == *due {
+                *due += scheduled.every.max(1);
                 scheduled
                     .observer
                     .observe(&view)
-                    .map_err(|source| RunError::Observer {
-                        step: view.step,
-                        time: view.time,
-                        source,
-                    })?;
+                    .map_err(|source| RunError::Observer { step: view.step, time: view.time, source })?;
             }
         }
-        if n % poll_every == 0 && stop.is_some_and(|flag| flag.load(Ordering::Relaxed)) {
-            return Ok(RunOutcome::Interrupted {
-                step: view.step,
-                time: view.time,
-            });
+        if n == next_poll {
+            next_poll += poll_every;
+            if stop.is_some_and(|flag| flag.load(Ordering::Relaxed)) {
+                return Ok(RunOutcome::Interrupted { step: view.step, time: view.time });
+            }
         }
         stepper.rotate();
     }

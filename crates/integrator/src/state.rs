@@ -2,7 +2,7 @@
 //! displacement, velocity and acceleration by central differences, the rock
 //! surface, and the axial forces at the two ends of the string.
 
-use crate::boundary::{Bottom, RockSurface, Top};
+use crate::boundary::{Bottom, RockMotion, Top};
 
 /// Axial force `N = EA ∂u/∂x` (tension positive) at the ends of the string, N.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,7 +27,8 @@ pub struct StateView<'a> {
     pub u_next: &'a [f64],
     pub top: Top,
     pub bottom: Bottom,
-    pub rock: RockSurface,
+    /// The rock surface at tⁿ.
+    pub rock: RockMotion,
     pub node_mass: &'a [f64],
     pub node_damping: &'a [f64],
     pub element_stiffness: &'a [f64],
@@ -55,7 +56,7 @@ impl StateView<'_> {
 
     /// Rock surface displacement, velocity, acceleration at tⁿ.
     pub fn rock_motion(&self) -> (f64, f64, f64) {
-        self.rock.motion(self.time)
+        (self.rock.displacement, self.rock.velocity, self.rock.acceleration)
     }
 
     /// End forces, second-order accurate: the element force plus the

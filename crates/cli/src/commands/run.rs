@@ -2,7 +2,8 @@
 //! run, written to HDF5 as it goes, with a summary at the end.
 
 use crate::failure::{Classify, Failure};
-use crate::prepare::prepare;
+use crate::prepare::{prepare, Prepared};
+use bitbounce_coupling::RunStatistics;
 use crate::progress::Progress;
 use crate::recorder::{run_series, Recorder};
 use crate::summary::{print_summary, summary_attributes};
@@ -27,31 +28,55 @@ fn default_output(config: &Path) -> PathBuf {
     PathBuf::from(stem).with_extension("h5")
 }
 
-pub fn run(
-    config: &Path,
-    output: Option<PathBuf>,
-    overrides: &[String],
-    quiet: bool,
-) -> Result<(), Failure> {
+/// What a finished (or stopped) run produced.
+pub struct RunReport {
+    pub path: PathBuf,
+    pub statistics: RunStatistics,
+    /// Time of the last stored sample, s.
+    pub simulated: f64,
+}
+
+pub fn run(config: &Path, output: Option<PathBuf>, overrides: &[String], quiet: bool) -> Result<(), Failure> {
     let prepared = prepare(config, overrides)?;
     let output = output.unwrap_or_else(|| default_output(config));
-    let (model, mesh, plan) = (prepared.model(), &prepared.mesh, prepared.plan);
     for warning in prepared.warnings() {
         eprintln!("warning: {warning}");
     }
+    let stop = Arc::new(AtomicBool::new(false));
+    let handler_flag = Arc::clone(&stop);
+    // A second run in the same process (tests) finds the handler already set; that is fine.
+    let _ = ctrlc::set_handler(move || handler_flag.store(true, Ordering::Relaxed));
+    let report = execute(&prepared, &output, quiet, &stop)?;
+    if !quiet {
+        let (mesh, plan) = (&prepared.mesh, prepared.plan);
+        println!("bitbounce run: {}", prepared.model().title);
+        println!(
+            "{} elements, dt = {:.4e} s (Courant {:.3}), {} steps, {} samples every {:.4e} s → {}",
+            mesh.elements(),
+            plan.dt,
+            plan.courant,
+            plan.steps,
+            plan.samples(),
+            plan.output_interval(),
+            report.path.display()
+        );
+        print_summary(&report.statistics, &prepared.statics, report.simulated);
+    }
+    Ok(())
+}
+
+/// Runs a prepared model into an HDF5 file at `output` (written as
+/// `.partial`, renamed when closed). Stops cleanly when `stop` is raised.
+pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBool) -> Result<RunReport, Failure> {
+    let (model, mesh, plan) = (prepared.model(), &prepared.mesh, prepared.plan);
     let root = RootAttributes {
         software: "bitbounce".into(),
         version: env!("CARGO_PKG_VERSION").into(),
         config: prepared.config.resolved.clone(),
     };
-    let mut writer = RunWriter::create(&output, &root, &run_series(mesh), CHUNK_SAMPLES)
+    let mut writer = RunWriter::create(output, &root, &run_series(mesh), CHUNK_SAMPLES)
         .bad_input_with(format!("cannot write the output file {}", output.display()))?;
     writer.write_array("/mesh/x", "m", &mesh.x).runtime()?;
-
-    let stop = Arc::new(AtomicBool::new(false));
-    let handler_flag = Arc::clone(&stop);
-    // A second run in the same process (tests) finds the handler already set; that is fine.
-    let _ = ctrlc::set_handler(move || handler_flag.store(true, Ordering::Relaxed));
 
     let mut stepper = ExplicitStepper::new(
         mesh,
@@ -66,16 +91,10 @@ pub fn run(
         &mut stepper,
         plan.steps,
         &mut [
-            Scheduled {
-                every: 1,
-                observer: &mut recorder,
-            },
-            Scheduled {
-                every: Progress::every(plan.steps),
-                observer: &mut progress,
-            },
+            Scheduled { every: 1, observer: &mut recorder },
+            Scheduled { every: Progress::every(plan.steps), observer: &mut progress },
         ],
-        Some(&stop),
+        Some(stop),
     );
     progress.finish();
     let statistics = recorder.statistics.clone();
@@ -85,45 +104,21 @@ pub fn run(
     summary.push(("simulated_time".into(), AttrValue::F64(simulated)));
     match outcome {
         Ok(RunOutcome::Complete { .. }) => {
-            writer
-                .write_group_attributes("/summary", &summary)
-                .runtime()?;
+            writer.write_group_attributes("/summary", &summary).runtime()?;
             let path = writer.finish(RunStatus::Complete).runtime()?;
-            if !quiet {
-                println!("bitbounce run: {}", model.title);
-                println!(
-                    "{} elements, dt = {:.4e} s (Courant {:.3}), {} steps, {} samples every {:.4e} s → {}",
-                    mesh.elements(),
-                    plan.dt,
-                    plan.courant,
-                    plan.steps,
-                    plan.samples(),
-                    plan.output_interval(),
-                    path.display()
-                );
-                print_summary(&statistics, &prepared.statics, simulated);
-            }
-            Ok(())
+            Ok(RunReport { path, statistics, simulated })
         }
         Ok(RunOutcome::Interrupted { time, .. }) => {
-            writer
-                .write_group_attributes("/summary", &summary)
-                .runtime()?;
+            writer.write_group_attributes("/summary", &summary).runtime()?;
             let path = writer.finish(RunStatus::Interrupted).runtime()?;
             Err(anyhow!("interrupted at t = {time:.4} s; the samples so far are in {} (status = interrupted)", path.display()))
                 .runtime()
         }
         Err(error) => {
             summary.push(("failure".into(), AttrValue::Str(error.to_string())));
-            writer
-                .write_group_attributes("/summary", &summary)
-                .runtime()?;
+            writer.write_group_attributes("/summary", &summary).runtime()?;
             let path = writer.finish(RunStatus::Interrupted).runtime()?;
-            Err(anyhow!(
-                "{error}; the samples before it are in {} (status = interrupted)",
-                path.display()
-            ))
-            .runtime()
+            Err(anyhow!("{error}; the samples before it are in {} (status = interrupted)", path.display())).runtime()
         }
     }
 }
