@@ -160,14 +160,12 @@ impl ExplicitStepper {
                 &self.coef_prev[1..last],
             );
         }
-        let t_next = (self.step + 1) as f64 * self.dt;
+        self.rock_next = RockMotion::of(&self.rock, (self.step + 1) as f64 * self.dt);
         match self.bottom {
-            Bottom::Rigid => u_next[last] = self.rock.displacement(t_next),
+            Bottom::Rigid => u_next[last] = self.rock_next.displacement,
             Bottom::ShockSub { stiffness, damping } => {
-                let t = self.step as f64 * self.dt;
-                let (_, rock_velocity, _) = self.rock.motion(t);
-                let rock_mean =
-                    0.5 * (self.rock.displacement(t_next) + self.rock.displacement(t - self.dt));
+                let rock_velocity = self.rock_now.velocity;
+                let rock_mean = 0.5 * (self.rock_next.displacement + self.rock_prev.displacement);
                 u_next[last] = self.coef_self[last] * u[last] + self.coef_left[last] * u[last - 1]
                     - self.coef_prev[last] * u_prev[last]
                     + self.bottom_force_scale * (stiffness * rock_mean + damping * rock_velocity);
