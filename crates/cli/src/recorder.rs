@@ -2,7 +2,7 @@
 //! hook loads and updates the run statistics; every output stride it stores
 //! one sample of every series of the HDF5 layout (design.md §3).
 
-use bitbounce_coupling::{CoupledForces, ForceInputs, RunStatistics, StaticState};
+use bitbounce_coupling::{CoupledForces, ForceInputs, RunStatistics, StaticState, SteadyStateTracker};
 use bitbounce_integrator::{Observer, ObserverError, StateView};
 use bitbounce_mesh::Mesh;
 use bitbounce_store::{AttrValue, RunWriter, SeriesSpec, SeriesType};
@@ -51,6 +51,19 @@ pub fn run_series(mesh: &Mesh) -> Vec<SeriesSpec> {
     series
 }
 
+/// The series whose periodic steady state a run reports, in the order the
+/// recorder feeds them to its [`SteadyStateTracker`].
+pub const STEADY_SERIES: [&str; 8] = [
+    "displacement_top",
+    "displacement_collar_bottom",
+    "acceleration_top",
+    "acceleration_collar_bottom",
+    "wob",
+    "hook_load",
+    "hook_load_scenario1",
+    "hook_load_scenario2",
+];
+
 /// Number of series in [`run_series`].
 const SERIES: usize = 1 + 3 * 3 + 4 + 1;
 
@@ -60,18 +73,20 @@ pub struct Recorder {
     output_stride: u64,
     next_sample: u64,
     pub statistics: RunStatistics,
+    pub steady: SteadyStateTracker,
     /// Time of the last stored sample, s.
     pub last_time: f64,
 }
 
 impl Recorder {
-    pub fn new(writer: RunWriter, statics: StaticState, output_stride: u64) -> Self {
+    pub fn new(writer: RunWriter, statics: StaticState, output_stride: u64, steady: SteadyStateTracker) -> Self {
         Recorder {
             writer,
             statics,
             output_stride,
             next_sample: 0,
             statistics: RunStatistics::default(),
+            steady,
             last_time: 0.0,
         }
     }
@@ -127,6 +142,19 @@ impl Observer for Recorder {
                 contact,
             ];
             self.writer.push(&row)?;
+            self.steady.push(
+                view.time,
+                &[
+                    row[1],
+                    row[4],
+                    accel_top,
+                    accel_bottom,
+                    forces.wob,
+                    forces.hook_load,
+                    forces.hook_load_scenario1,
+                    forces.hook_load_scenario2,
+                ],
+            );
             self.last_time = view.time;
         }
         Ok(())

@@ -1,7 +1,8 @@
 //! The figures of a finished run: stored as attributes of `/summary` and
 //! printed as one screen. Both come from the same list.
 
-use bitbounce_coupling::{RunStatistics, SeriesStatistics, StaticState};
+use crate::recorder::STEADY_SERIES;
+use bitbounce_coupling::{RunStatistics, SeriesStatistics, StaticState, SteadyState};
 use bitbounce_integrator::StepPlan;
 use bitbounce_model::STANDARD_GRAVITY;
 use bitbounce_store::AttrValue;
@@ -161,4 +162,52 @@ pub fn print_summary(stats: &RunStatistics, statics: &StaticState, simulated: f6
             stats.first_tensile_wob_time.unwrap_or(f64::NAN)
         );
     }
+}
+
+/// `/summary` attributes of the steady state: `steady_settled`,
+/// `steady_period_change`, `steady_periods`, and per series
+/// `steady_<series>_{amplitude,phase,mean,peak}` (NaN where there is none).
+pub fn steady_attributes(steady: &SteadyState) -> Vec<(String, AttrValue)> {
+    let mut attrs = vec![
+        ("steady_settled".to_string(), AttrValue::Bool(steady.settled)),
+        ("steady_period_change".to_string(), AttrValue::F64(steady.period_change)),
+        ("steady_periods".to_string(), AttrValue::U64(steady.periods as u64)),
+    ];
+    for (name, harmonic) in STEADY_SERIES.iter().zip(&steady.harmonics) {
+        let pick = |f: fn(&bitbounce_coupling::Harmonic) -> f64| harmonic.as_ref().map(f).unwrap_or(f64::NAN);
+        attrs.extend([
+            (format!("steady_{name}_amplitude"), AttrValue::F64(pick(|h| h.amplitude))),
+            (format!("steady_{name}_phase"), AttrValue::F64(pick(|h| h.phase))),
+            (format!("steady_{name}_mean"), AttrValue::F64(pick(|h| h.mean))),
+            (format!("steady_{name}_peak"), AttrValue::F64(pick(|h| h.peak))),
+        ]);
+    }
+    attrs
+}
+
+/// One line on the steady state, or why there is none.
+pub fn print_steady_state(steady: &SteadyState, window: usize) {
+    let amplitude = |name: &str| {
+        STEADY_SERIES
+            .iter()
+            .position(|s| *s == name)
+            .and_then(|i| steady.harmonics[i])
+            .map(|h| h.amplitude)
+            .unwrap_or(f64::NAN)
+    };
+    if steady.periods < 2 {
+        println!("steady state: the run is shorter than two excitation periods");
+        return;
+    }
+    println!(
+        "steady state over the last {} of {window} periods ({}; change {:.1e} per period): amplitude top {:.3} mm, \
+         collar bottom {:.3} mm, WOB ±{:.2} kN, hook load ±{:.2} kN",
+        steady.periods,
+        if steady.settled { "settled" } else { "NOT settled: run longer" },
+        steady.period_change,
+        amplitude("displacement_top") * 1e3,
+        amplitude("displacement_collar_bottom") * 1e3,
+        amplitude("wob") / 1e3,
+        amplitude("hook_load") / 1e3
+    );
 }

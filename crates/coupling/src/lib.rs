@@ -7,7 +7,9 @@
 pub mod forces;
 pub mod statics;
 pub mod statistics;
+pub mod steady;
 
 pub use forces::{CoupledForces, ForceInputs};
 pub use statics::{StaticState, StaticWarning};
 pub use statistics::{RunStatistics, SeriesStatistics};
+pub use steady::{Harmonic, SteadyState, SteadyStateTracker};

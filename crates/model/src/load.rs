@@ -264,11 +264,10 @@ fn read_simulation(t: &mut TableReader) -> Result<Simulation, ConfigError> {
         .optional_quantity("output_interval", D::TIME)?
         .unwrap_or(1e-3);
     t.require("output_interval", output_interval > 0.0, "must be positive")?;
-    Ok(Simulation {
-        duration,
-        scheme,
-        elements,
-        courant,
-        output_interval,
-    })
+    let steady_periods = t.optional_count("steady_periods", 2)?.unwrap_or(5);
+    let steady_periods = usize::try_from(steady_periods)
+        .map_err(|_| ConfigError::Invalid { key: "simulation.steady_periods".into(), reason: "too large".into() })?;
+    let steady_tolerance = t.optional_number("steady_tolerance")?.unwrap_or(1e-3);
+    t.require("steady_tolerance", steady_tolerance > 0.0, "must be positive")?;
+    Ok(Simulation { duration, scheme, elements, courant, output_interval, steady_periods, steady_tolerance })
 }

@@ -139,6 +139,27 @@ pub struct Simulation {
     pub courant: f64,
     /// Time between stored samples, s.
     pub output_interval: f64,
+    /// Whole excitation periods at the end of a run over which its steady
+    /// state (first harmonics) is fitted.
+    pub steady_periods: usize,
+    /// Period-to-period change of the harmonic amplitudes below which the run
+    /// counts as settled.
+    pub steady_tolerance: f64,
+}
+
+impl Default for Simulation {
+    /// The config defaults, with a 1 s duration.
+    fn default() -> Self {
+        Simulation {
+            duration: 1.0,
+            scheme: Scheme::Explicit,
+            elements: 1000,
+            courant: 1.0,
+            output_interval: 1e-3,
+            steady_periods: 5,
+            steady_tolerance: 1e-3,
+        }
+    }
 }
 
 /// The whole problem.

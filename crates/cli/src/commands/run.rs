@@ -3,10 +3,10 @@
 
 use crate::failure::{Classify, Failure};
 use crate::prepare::{prepare, Prepared};
-use bitbounce_coupling::RunStatistics;
+use bitbounce_coupling::{RunStatistics, SteadyState, SteadyStateTracker};
 use crate::progress::Progress;
-use crate::recorder::{run_series, Recorder};
-use crate::summary::{print_summary, summary_attributes};
+use crate::recorder::{run_series, Recorder, STEADY_SERIES};
+use crate::summary::{print_steady_state, print_summary, steady_attributes, summary_attributes};
 use anyhow::anyhow;
 use bitbounce_integrator::{
     run as run_steps, Bottom, ExplicitStepper, RockSurface, RunOutcome, Scheduled, Top,
@@ -32,6 +32,8 @@ fn default_output(config: &Path) -> PathBuf {
 pub struct RunReport {
     pub path: PathBuf,
     pub statistics: RunStatistics,
+    /// The periodic steady state at the end, of [`STEADY_SERIES`].
+    pub steady: SteadyState,
     /// Time of the last stored sample, s.
     pub simulated: f64,
 }
@@ -61,6 +63,7 @@ pub fn run(config: &Path, output: Option<PathBuf>, overrides: &[String], quiet: 
             report.path.display()
         );
         print_summary(&report.statistics, &prepared.statics, report.simulated);
+        print_steady_state(&report.steady, prepared.model().simulation.steady_periods);
     }
     Ok(())
 }
@@ -85,7 +88,13 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
         RockSurface::from_model(model),
         plan.dt,
     );
-    let mut recorder = Recorder::new(writer, prepared.statics.clone(), plan.output_stride);
+    let steady = SteadyStateTracker::new(
+        STEADY_SERIES.len(),
+        model.bit.excitation_angular_frequency(),
+        model.simulation.steady_periods,
+        model.simulation.steady_tolerance,
+    );
+    let mut recorder = Recorder::new(writer, prepared.statics.clone(), plan.output_stride, steady);
     let mut progress = Progress::new(plan.steps, mesh.nodes(), quiet);
     let outcome = run_steps(
         &mut stepper,
@@ -98,15 +107,17 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
     );
     progress.finish();
     let statistics = recorder.statistics.clone();
+    let steady = recorder.steady.result();
     let simulated = recorder.last_time;
     let mut writer = recorder.into_writer();
     let mut summary = summary_attributes(&statistics, &prepared.statics, &plan);
     summary.push(("simulated_time".into(), AttrValue::F64(simulated)));
+    summary.extend(steady_attributes(&steady));
     match outcome {
         Ok(RunOutcome::Complete { .. }) => {
             writer.write_group_attributes("/summary", &summary).runtime()?;
             let path = writer.finish(RunStatus::Complete).runtime()?;
-            Ok(RunReport { path, statistics, simulated })
+            Ok(RunReport { path, statistics, steady, simulated })
         }
         Ok(RunOutcome::Interrupted { time, .. }) => {
             writer.write_group_attributes("/summary", &summary).runtime()?;
