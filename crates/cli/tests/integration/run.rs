@@ -11,12 +11,7 @@ fn run_writes_every_dataset_of_the_layout_with_units() {
         .args(["run", "--quiet", "-o"])
         .arg(&out)
         .arg(config("seed-table1.toml"))
-        .args([
-            "--set",
-            "simulation.duration=0.5 s",
-            "--set",
-            "simulation.elements=200",
-        ])
+        .args(["--set", "simulation.duration=0.5 s", "--set", "simulation.elements=200", "--set", "bit.ramp=0 s"])
         .assert()
         .success();
     assert!(
