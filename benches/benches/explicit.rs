@@ -12,8 +12,22 @@ const STEPS_PER_ITERATION: u64 = 200;
 
 fn stepper(nodes: usize) -> ExplicitStepper {
     let sections = [
-        Section { name: "pipe".into(), length: 2865.0, area: 3.787e-3, youngs_modulus: 2.068e11, density: 7801.4, damping: 61.2 },
-        Section { name: "collars".into(), length: 183.0, area: 1.9097e-2, youngs_modulus: 2.068e11, density: 7801.4, damping: 91.8 },
+        Section {
+            name: "pipe".into(),
+            length: 2865.0,
+            area: 3.787e-3,
+            youngs_modulus: 2.068e11,
+            density: 7801.4,
+            damping: 61.2,
+        },
+        Section {
+            name: "collars".into(),
+            length: 183.0,
+            area: 1.9097e-2,
+            youngs_modulus: 2.068e11,
+            density: 7801.4,
+            damping: 91.8,
+        },
     ];
     let mesh = Mesh::new(&sections, nodes - 1).expect("mesh");
     let top = Top { mass: 6812.0, stiffness: 1.138e7, damping: 0.0 };

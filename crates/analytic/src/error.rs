@@ -7,7 +7,7 @@ use bitbounce_mesh::MeshError;
 use bitbounce_model::Model;
 
 /// Errors of the analytic (frequency-domain) solvers.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, PartialEq, thiserror::Error)]
 pub enum AnalyticError {
     #[error("invalid model: {reason}")]
     InvalidModel { reason: String },
@@ -33,6 +33,8 @@ pub enum AnalyticError {
     NoLobes,
     #[error("asked for {requested} discrete modes but the mesh has only {available} degrees of freedom")]
     TooManyModes { requested: usize, available: usize },
+    #[error("{nodes} free nodes is too many for the dense eigensolver (at most {limit}; use EigenSolver::Sturm)")]
+    DenseTooLarge { nodes: usize, limit: usize },
     #[error("the dense eigensolver did not converge")]
     EigenNoConvergence,
     #[error(transparent)]
@@ -54,18 +56,18 @@ pub fn check_model(model: &Model) -> Result<(), AnalyticError> {
     let positive = |v: f64| v.is_finite() && v > 0.0;
     let non_negative = |v: f64| v.is_finite() && v >= 0.0;
     for (i, s) in model.sections.iter().enumerate() {
-        for (name, value) in [
-            ("length", s.length),
-            ("area", s.area),
-            ("youngs_modulus", s.youngs_modulus),
-            ("density", s.density),
-        ] {
+        for (name, value) in
+            [("length", s.length), ("area", s.area), ("youngs_modulus", s.youngs_modulus), ("density", s.density)]
+        {
             if !positive(value) {
                 return Err(invalid(format!("string.sections.{i}.{name} = {value}: must be positive and finite")));
             }
         }
         if !non_negative(s.damping) {
-            return Err(invalid(format!("string.sections.{i}.damping = {}: must be finite and not negative", s.damping)));
+            return Err(invalid(format!(
+                "string.sections.{i}.damping = {}: must be finite and not negative",
+                s.damping
+            )));
         }
     }
     let rig = &model.rig;

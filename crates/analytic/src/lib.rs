@@ -1,1 +1,32 @@
-//! placeholder
+//! The frequency-domain side of bitbounce: the exact damped steady state of
+//! the drill-string axial model (design.md §1; seed eq. 7a/7b with the rig
+//! mass-spring on top and a rigid or shock-sub bottom, Kreisle & Vance's
+//! solution) for any number of sections, its frequency response over RPM,
+//! the natural frequencies, critical RPMs and mode shapes of the undamped,
+//! bit-held system, and the same frequencies of the discretised mesh for
+//! cross-checks.
+//!
+//! Conventions: SI throughout; x downward from the top of the pipe, u
+//! downward from static equilibrium, N = EA u_x tension positive; the rock
+//! surface moves as `s(t) = a0 sin ωt = Im(a0 e^{iωt})` and every harmonic
+//! quantity is `q(t) = Im(Q e^{iωt})`, so amplitudes `|Q|` are peak values
+//! and `arg Q` is the phase lead over the rock motion.
+
+mod discrete;
+mod error;
+mod modes;
+mod response;
+mod roots;
+mod steady;
+mod transfer;
+
+#[cfg(test)]
+mod test_models;
+
+pub use discrete::{discrete_natural_frequencies, EigenSolver, LumpedChain, DENSE_LIMIT, DENSE_MAX};
+pub use error::{check_model, AnalyticError};
+pub use modes::{characteristic_function, critical_rpm, natural_frequencies, natural_frequencies_below, NaturalMode};
+pub use num_complex::Complex64;
+pub use response::{frequency_response, resonance_peak, response_at_rpm, ResponsePoint};
+pub use steady::{steady_state, Phasor, SteadyState};
+pub use transfer::WaveState;

@@ -98,9 +98,15 @@ pub fn frequency_response(model: &Model, rpms: &[f64]) -> Result<Vec<ResponsePoi
 
 /// The rotary speed in `rpm_min … rpm_max` where the damped top amplitude
 /// `amplitude_top` peaks: a scan with `samples` points, then a
-/// golden-section refinement around the largest sample (to ~10⁻¹⁰ RPM).
+/// golden-section refinement around the largest sample (a smooth maximum
+/// is defined to ~√ε relative, i.e. ~10⁻⁶ RPM).
 /// Finds the largest local peak the scan resolves.
-pub fn resonance_peak(model: &Model, rpm_min: f64, rpm_max: f64, samples: usize) -> Result<ResponsePoint, AnalyticError> {
+pub fn resonance_peak(
+    model: &Model,
+    rpm_min: f64,
+    rpm_max: f64,
+    samples: usize,
+) -> Result<ResponsePoint, AnalyticError> {
     for rpm in [rpm_min, rpm_max] {
         if !(rpm.is_finite() && rpm >= 0.0) {
             return Err(AnalyticError::InvalidRpm { rpm });
@@ -136,4 +142,57 @@ pub fn resonance_peak(model: &Model, rpm_min: f64, rpm_max: f64, samples: usize)
         return Err(e);
     }
     response_at_rpm(model, rpm)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_models::config;
+
+    /// RPM 0 is the static limit: finite, zero acceleration, the scenario-2
+    /// hook load twice scenario 1 (N uniform, N(0) = N(L)).
+    #[test]
+    fn zero_rpm_is_the_static_limit() {
+        for name in ["seed-table1.toml", "seed-table1-no-shock-sub.toml"] {
+            let point = response_at_rpm(&config(name), 0.0).unwrap();
+            assert!(point.values().iter().all(|v| v.is_finite()), "{point:?}");
+            assert_eq!(point.acceleration_top, 0.0);
+            assert!(
+                (point.hook_load_scenario2_amplitude - 2.0 * point.hook_load_scenario1_amplitude).abs()
+                    < 1e-9 * point.wob_amplitude
+            );
+            assert!((point.hook_load_amplitude - point.wob_amplitude).abs() < 1e-9 * point.wob_amplitude);
+        }
+    }
+
+    #[test]
+    fn sweep_has_the_hdf5_columns_and_rejects_bad_rpm() {
+        let model = config("seed-table1.toml");
+        let rpms: Vec<f64> = (0..=30).map(|i| f64::from(i) * 5.0).collect();
+        let points = frequency_response(&model, &rpms).unwrap();
+        assert_eq!(points.len(), rpms.len());
+        let names: Vec<&str> = ResponsePoint::COLUMNS.iter().map(|c| c.0).collect();
+        assert_eq!(
+            names[..7],
+            [
+                "rpm",
+                "frequency",
+                "amplitude_top",
+                "amplitude_collar_bottom",
+                "wob_amplitude",
+                "hook_load_amplitude",
+                "acceleration_top"
+            ]
+        );
+        let p = points[25];
+        assert_eq!(p.values()[0], 125.0);
+        assert!((p.frequency - 3.0 * 125.0 / 60.0).abs() < 1e-12);
+        assert!(
+            (p.acceleration_top - (p.frequency * std::f64::consts::TAU).powi(2) * p.amplitude_top).abs()
+                < 1e-12 * p.acceleration_top
+        );
+        for rpm in [-1.0, f64::NAN] {
+            assert!(matches!(frequency_response(&model, &[10.0, rpm]), Err(AnalyticError::InvalidRpm { .. })));
+        }
+    }
 }

@@ -67,7 +67,8 @@ pub fn steady_state(model: &Model, omega: f64) -> Result<SteadyState<'_>, Analyt
     }
     let frequency_hz = omega / TAU;
     let damping = Damping::Included;
-    let unit_top = WaveState { displacement: Complex64::new(1.0, 0.0), force: top_impedance(&model.rig, omega, damping) };
+    let unit_top =
+        WaveState { displacement: Complex64::new(1.0, 0.0), force: top_impedance(&model.rig, omega, damping) };
     let unit_bottom = state_at_bottom(&model.sections, omega, damping, unit_top);
     let rock = Complex64::new(model.bit.amplitude, 0.0);
     // Bottom condition on α·unit_bottom.
@@ -176,5 +177,224 @@ impl SteadyState<'_> {
     /// Seed eq. 11, dynamic part: `hook_load_scenario2 − HL0 = N(L) + N(0)`, N.
     pub fn hook_load_scenario2(&self) -> Phasor {
         Phasor(self.collar_bottom.force + self.top.force)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_models::{config, model, rig, section, steel, three_materials};
+    use bitbounce_mesh::Mesh;
+    use bitbounce_model::ShockSub;
+    use nalgebra::{DMatrix, DVector};
+
+    /// Series spring rate of the string `1/k_s = Σ l/(EA)`, N/m.
+    fn string_spring(model: &Model) -> f64 {
+        1.0 / model.sections.iter().map(|s| s.length / s.axial_stiffness()).sum::<f64>()
+    }
+
+    /// Rigid bottom, ω → 0: the string and the rig spring are springs in
+    /// series, U(0) = a0·k_s/(k_s + k), and N is uniform, N = k U(0). At ω = 0
+    /// exactly the transfer matrices are exact to rounding (1e-12 allowed);
+    /// at ω = 1e-6 rad/s the leading correction is the damping one,
+    /// O(ω·Σc·l/k) ≈ 1.4e-9 relative for the seed, so 1e-8 there.
+    #[test]
+    fn quasi_static_limit_rigid_bottom() {
+        let m = config("seed-table1-no-shock-sub.toml");
+        let (ks, k, a0) = (string_spring(&m), m.rig.stiffness, m.bit.amplitude);
+        let expected = a0 * ks / (ks + k);
+        for (omega, tol) in [(0.0, 1e-12), (1e-6, 1e-8)] {
+            let s = steady_state(&m, omega).unwrap();
+            assert!((s.top.displacement - expected).norm() < tol * expected, "ω = {omega}: {:?}", s.top);
+            assert!((s.top.force - k * expected).norm() < tol * k * expected);
+            assert!((s.collar_bottom.force - s.top.force).norm() < tol * k * expected);
+            assert!((s.collar_bottom.displacement - a0).norm() < 1e-15);
+        }
+    }
+
+    /// Shock sub, ω → 0: U(0) = a0·(1/k)/(1/K + Σl/(EA) + 1/k), same
+    /// tolerances and reasoning as the rigid case.
+    #[test]
+    fn quasi_static_limit_shock_sub() {
+        let m = config("seed-table1.toml");
+        let big_k = m.shock_sub.as_ref().unwrap().stiffness;
+        let (ks, k, a0) = (string_spring(&m), m.rig.stiffness, m.bit.amplitude);
+        let expected = a0 * (1.0 / k) / (1.0 / big_k + 1.0 / ks + 1.0 / k);
+        for (omega, tol) in [(0.0, 1e-12), (1e-6, 1e-8)] {
+            let s = steady_state(&m, omega).unwrap();
+            assert!((s.top.displacement - expected).norm() < tol * expected, "ω = {omega}: {:?}", s.top);
+            assert!((s.collar_bottom.force + big_k * (s.collar_bottom.displacement - a0)).norm() < tol * k * expected);
+        }
+    }
+
+    /// Two damped sections with rig damping and a damped shock sub (and the
+    /// same string with a rigid bottom) against an independent solution: the
+    /// standing-wave form `U_j = A_j cos λ_j ξ + B_j sin λ_j ξ` in each
+    /// section, the top impedance, interface continuity of U and N and the
+    /// bottom condition as a 4×4 complex system solved by LU. Agreement to
+    /// 1e-10 of the largest value (the 4×4 system is well conditioned away
+    /// from resonance; rounding is ~1e-14).
+    #[test]
+    fn two_sections_match_a_direct_solve_of_the_interface_conditions() {
+        let sub = ShockSub { stiffness: 7.0e6, damping: 3.0e3 };
+        for shock_sub in [None, Some(sub)] {
+            let m = model(
+                vec![steel("pipe", 900.0, 3.8e-3, 80.0), steel("collars", 150.0, 1.9e-2, 120.0)],
+                rig(5000.0, 1.1e7, 4.0e3),
+                shock_sub,
+            );
+            for omega in [0.3, 17.0, 41.0, 95.0] {
+                let s = steady_state(&m, omega).unwrap();
+                let (p, c) = (&m.sections[0], &m.sections[1]);
+                let lambda = |sec: &bitbounce_model::Section| {
+                    Complex64::new(sec.mass_per_length() * omega * omega, -omega * sec.damping).sqrt()
+                        / sec.axial_stiffness().sqrt()
+                };
+                let (l1, l2) = (lambda(p), lambda(c));
+                let (e1, e2) = (p.axial_stiffness() * l1, c.axial_stiffness() * l2);
+                let (c1, s1) = ((l1 * p.length).cos(), (l1 * p.length).sin());
+                let (c2, s2) = ((l2 * c.length).cos(), (l2 * c.length).sin());
+                let z_top = Complex64::new(m.rig.stiffness - m.rig.mass * omega * omega, omega * m.rig.damping);
+                let zero = Complex64::new(0.0, 0.0);
+                let a0 = Complex64::new(m.bit.amplitude, 0.0);
+                // Unknowns [A1, B1, A2, B2].
+                let mut rows = vec![
+                    [-z_top, e1, zero, zero],              // N1(0) = Z_top U1(0)
+                    [c1, s1, -Complex64::from(1.0), zero], // U1(l1) = U2(0)
+                    [-e1 * s1, e1 * c1, zero, -e2],        // N1(l1) = N2(0)
+                ];
+                // Bottom: U2(l2) = a0 (rigid) or N2(l2) + Z_s U2(l2) = Z_s a0.
+                let (bottom_row, rhs_bottom) = match &m.shock_sub {
+                    None => ([zero, zero, c2, s2], a0),
+                    Some(sub) => {
+                        let zs = Complex64::new(sub.stiffness, omega * sub.damping);
+                        ([zero, zero, -e2 * s2 + zs * c2, e2 * c2 + zs * s2], zs * a0)
+                    }
+                };
+                rows.push(bottom_row);
+                let a = DMatrix::from_fn(4, 4, |i, j| rows[i][j]);
+                let b = DVector::from_vec(vec![zero, zero, zero, rhs_bottom]);
+                let x = a.lu().solve(&b).unwrap();
+                let u_top = x[0];
+                let n_bottom = -e2 * (x[2] * s2) + e2 * (x[3] * c2);
+                let u_bottom = x[2] * c2 + x[3] * s2;
+                let u_mid = x[0] * (l1 * 450.0).cos() + x[1] * (l1 * 450.0).sin();
+                let scale_u = u_top.norm().max(u_bottom.norm());
+                assert!((s.top.displacement - u_top).norm() < 1e-10 * scale_u, "ω = {omega}");
+                assert!((s.collar_bottom.displacement - u_bottom).norm() < 1e-10 * scale_u, "ω = {omega}");
+                assert!((s.displacement_at(450.0).unwrap().0 - u_mid).norm() < 1e-10 * scale_u, "ω = {omega}");
+                assert!((s.collar_bottom.force - n_bottom).norm() < 1e-10 * n_bottom.norm().max(1.0), "ω = {omega}");
+            }
+        }
+    }
+
+    /// Complex amplitude U(0) of the damped mesh (lumped mass and damping,
+    /// element springs, rig at node 0) solved directly in the frequency
+    /// domain, `(K + iωC − ω²M) U = F`, by the Thomas algorithm.
+    fn mesh_top_displacement(model: &Model, elements: usize, omega: f64) -> Complex64 {
+        let mesh = Mesh::new(&model.sections, elements).unwrap();
+        let a0 = Complex64::new(model.bit.amplitude, 0.0);
+        let n = mesh.nodes();
+        let free = if model.shock_sub.is_some() { n } else { n - 1 };
+        let ke = &mesh.element_stiffness;
+        let mut diag: Vec<Complex64> = (0..free)
+            .map(|i| {
+                let springs = if i > 0 { ke[i - 1] } else { 0.0 } + if i < n - 1 { ke[i] } else { 0.0 };
+                Complex64::new(springs - omega * omega * mesh.node_mass[i], omega * mesh.node_damping[i])
+            })
+            .collect();
+        diag[0] += top_impedance(&model.rig, omega, Damping::Included);
+        let mut rhs = vec![Complex64::new(0.0, 0.0); free];
+        match &model.shock_sub {
+            None => rhs[free - 1] = ke[free - 1] * a0,
+            Some(sub) => {
+                let z = shock_sub_impedance(sub, omega, Damping::Included);
+                diag[free - 1] += z;
+                rhs[free - 1] = z * a0;
+            }
+        }
+        // Forward elimination with off-diagonals −ke[i], then back substitution.
+        for i in 1..free {
+            let w = -ke[i - 1] / diag[i - 1];
+            diag[i] -= w * -ke[i - 1];
+            let carried = w * rhs[i - 1];
+            rhs[i] -= carried;
+        }
+        let mut u = rhs[free - 1] / diag[free - 1];
+        for i in (0..free - 1).rev() {
+            u = (rhs[i] + ke[i] * u) / diag[i];
+        }
+        u
+    }
+
+    /// Three materials (steel, aluminium, steel collars), damped, both
+    /// bottoms: the damped mesh solved in the frequency domain converges to
+    /// the exact U(0) at order 2 (observed order 2 ± 0.1 between 1000 and
+    /// 2000 elements) and is within 1e-4 at 2000 elements.
+    #[test]
+    fn three_materials_damped_mesh_converges_to_the_exact_steady_state() {
+        for shock_sub in [None, Some(ShockSub { stiffness: 5e6, damping: 1e3 })] {
+            let m = three_materials(shock_sub);
+            for omega in [8.0, 23.0] {
+                let exact = steady_state(&m, omega).unwrap().top.displacement;
+                let error = |n| (mesh_top_displacement(&m, n, omega) - exact).norm() / exact.norm();
+                let (coarse, fine) = (error(1000), error(2000));
+                let order = (coarse / fine).log2();
+                assert!(fine < 1e-4, "ω = {omega}: {fine}");
+                assert!((order - 2.0).abs() < 0.1, "ω = {omega}: order {order} ({coarse}, {fine})");
+            }
+        }
+    }
+
+    #[test]
+    fn depth_queries_meet_the_ends_and_reject_outside_depths() {
+        let m = three_materials(None);
+        let s = steady_state(&m, 12.0).unwrap();
+        let l = m.string_length();
+        assert_eq!(s.state_at(0.0).unwrap(), s.top);
+        let bottom = s.state_at(l).unwrap();
+        assert!((bottom.displacement - s.collar_bottom.displacement).norm() < 1e-15 * s.amplitude_top().max(1.0));
+        assert!(matches!(s.state_at(-1.0), Err(AnalyticError::DepthOutOfRange { .. })));
+        assert!(matches!(s.state_at(l + 1.0), Err(AnalyticError::DepthOutOfRange { .. })));
+        assert!(matches!(s.state_at(f64::NAN), Err(AnalyticError::DepthOutOfRange { .. })));
+        // Continuity of U and N across the aluminium/collar interface (exact
+        // to rounding, 1e-12 of the local scale).
+        let interface = m.sections[0].length + m.sections[1].length;
+        let above = s.state_at(interface * (1.0 - 1e-15)).unwrap();
+        let at = s.state_at(interface).unwrap();
+        assert!((above.force - at.force).norm() < 1e-12 * at.force.norm());
+        assert!((above.displacement - at.displacement).norm() < 1e-12 * at.displacement.norm());
+    }
+
+    /// Phasor convention: `q(t) = Im(Q e^{iωt})`, the rock surface `a0 sin ωt`.
+    #[test]
+    fn phasor_convention_gives_the_rock_motion() {
+        let m = config("seed-table1.toml");
+        let s = steady_state(&m, 10.0).unwrap();
+        let rock = Phasor(s.bit);
+        for t in [0.0, 0.05, 0.13] {
+            assert!((rock.value_at(10.0, t) - m.bit.amplitude * (10.0 * t).sin()).abs() < 1e-15);
+        }
+        assert_eq!(rock.phase(), 0.0);
+        assert!(
+            (s.acceleration_top().amplitude() - 100.0 * s.amplitude_top()).abs() < 1e-12 * s.amplitude_top() * 100.0
+        );
+    }
+
+    #[test]
+    fn invalid_input_is_an_error_not_a_nan() {
+        let m = config("seed-table1.toml");
+        for omega in [-1.0, f64::NAN, f64::INFINITY] {
+            assert!(matches!(steady_state(&m, omega), Err(AnalyticError::InvalidFrequency { .. })));
+        }
+        let mut empty = m.clone();
+        empty.sections.clear();
+        assert!(matches!(steady_state(&empty, 1.0), Err(AnalyticError::InvalidModel { .. })));
+        let mut broken = m.clone();
+        broken.sections[0].length = f64::NAN;
+        assert!(matches!(steady_state(&broken, 1.0), Err(AnalyticError::InvalidModel { .. })));
+        // Absurd damping: cosh overflows; reported, not returned as inf/NaN.
+        let overdamped = model(vec![section("tar", 5000.0, 1e-3, 1e9, 8000.0, 1e12)], rig(0.0, 0.0, 0.0), None);
+        assert!(matches!(steady_state(&overdamped, 50.0), Err(AnalyticError::NonFinite { .. })));
     }
 }

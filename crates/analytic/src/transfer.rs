@@ -113,9 +113,7 @@ pub(crate) fn state_at_depth(
 
 /// Carries `top` through the whole string to the collar bottom.
 pub(crate) fn state_at_bottom(sections: &[Section], omega: f64, damping: Damping, top: WaveState) -> WaveState {
-    sections
-        .iter()
-        .fold(top, |state, section| propagate(section, omega, damping, section.length, state))
+    sections.iter().fold(top, |state, section| propagate(section, omega, damping, section.length, state))
 }
 
 #[cfg(test)]
@@ -151,8 +149,20 @@ mod tests {
         };
         for omega in [0.0, 1e-3, 5.0, 80.0] {
             let ea = s.axial_stiffness();
-            let a = propagate(&s, omega, Damping::Included, s.length, WaveState { displacement: 1.0.into(), force: 0.0.into() });
-            let b = propagate(&s, omega, Damping::Included, s.length, WaveState { displacement: 0.0.into(), force: ea.into() });
+            let a = propagate(
+                &s,
+                omega,
+                Damping::Included,
+                s.length,
+                WaveState { displacement: 1.0.into(), force: 0.0.into() },
+            );
+            let b = propagate(
+                &s,
+                omega,
+                Damping::Included,
+                s.length,
+                WaveState { displacement: 0.0.into(), force: ea.into() },
+            );
             let det = a.displacement * b.force / ea - b.displacement * a.force / ea;
             assert!((det - 1.0).norm() < 1e-13, "ω = {omega}: det = {det}");
         }

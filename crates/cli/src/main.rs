@@ -8,11 +8,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(
-    name = "bitbounce",
-    version,
-    about = "Drill-string axial vibration: bit bounce, hook load and WOB"
-)]
+#[command(name = "bitbounce", version, about = "Drill-string axial vibration: bit bounce, hook load and WOB")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -48,17 +44,8 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run {
-            config,
-            output,
-            overrides,
-            quiet,
-        } => commands::run::run(&config, output, &overrides, quiet),
-        Command::Check {
-            config,
-            overrides,
-            json,
-        } => commands::check::check(&config, &overrides, json),
+        Command::Run { config, output, overrides, quiet } => commands::run::run(&config, output, &overrides, quiet),
+        Command::Check { config, overrides, json } => commands::check::check(&config, &overrides, json),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

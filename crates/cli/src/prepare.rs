@@ -24,18 +24,10 @@ impl Prepared {
 
     /// Warnings about the input, one sentence each.
     pub fn warnings(&self) -> Vec<String> {
-        let mut warnings: Vec<String> = self
-            .statics
-            .warnings()
-            .iter()
-            .map(ToString::to_string)
-            .collect();
+        let mut warnings: Vec<String> = self.statics.warnings().iter().map(ToString::to_string).collect();
         let model = self.model();
         if model.bit.rpm == 0.0 || model.bit.amplitude == 0.0 {
-            warnings.push(
-                "the excitation is zero (bit.rpm or bit.amplitude is 0): the string stays at rest"
-                    .into(),
-            );
+            warnings.push("the excitation is zero (bit.rpm or bit.amplitude is 0): the string stays at rest".into());
         }
         warnings
     }
@@ -49,12 +41,7 @@ pub fn prepare(config_path: &Path, overrides: &[String]) -> Result<Prepared, Fai
     let mesh = Mesh::new(&model.sections, model.simulation.elements).bad_input()?;
     let plan = StepPlan::explicit(model, &mesh).bad_input()?;
     let statics = StaticState::vertical(model);
-    Ok(Prepared {
-        config,
-        mesh,
-        plan,
-        statics,
-    })
+    Ok(Prepared { config, mesh, plan, statics })
 }
 
 /// Refuses meshes whose stepper arrays would not fit in memory.

@@ -19,17 +19,11 @@ impl Progress {
         let visible = !quiet && std::io::stderr().is_terminal() && expected_seconds > 1.0;
         let bar = ProgressBar::with_draw_target(
             Some(steps),
-            if visible {
-                ProgressDrawTarget::stderr()
-            } else {
-                ProgressDrawTarget::hidden()
-            },
+            if visible { ProgressDrawTarget::stderr() } else { ProgressDrawTarget::hidden() },
         );
         bar.set_style(
-            ProgressStyle::with_template(
-                "{spinner} [{elapsed_precise}] {bar:40} {percent:>3}%  t = {msg}  eta {eta}",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+            ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:40} {percent:>3}%  t = {msg}  eta {eta}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
         );
         Progress { bar }
     }

@@ -21,25 +21,12 @@ pub fn run_series(mesh: &Mesh) -> Vec<SeriesSpec> {
     let bottom_depth = mesh.x[mesh.collar_bottom()];
     let mut series = vec![f64_series("/time", "s", vec![])];
     for (probe, depth) in PROBES.iter().zip([0.0, bottom_depth, bottom_depth]) {
-        for (quantity, units) in [
-            ("displacement", "m"),
-            ("velocity", "m/s"),
-            ("acceleration", "m/s^2"),
-        ] {
+        for (quantity, units) in [("displacement", "m"), ("velocity", "m/s"), ("acceleration", "m/s^2")] {
             let depth_attr = vec![("depth".to_string(), AttrValue::F64(depth))];
-            series.push(f64_series(
-                &format!("/probes/{probe}/{quantity}"),
-                units,
-                depth_attr,
-            ));
+            series.push(f64_series(&format!("/probes/{probe}/{quantity}"), units, depth_attr));
         }
     }
-    for force in [
-        "wob",
-        "hook_load",
-        "hook_load_scenario1",
-        "hook_load_scenario2",
-    ] {
+    for force in ["wob", "hook_load", "hook_load_scenario1", "hook_load_scenario2"] {
         series.push(f64_series(&format!("/forces/{force}"), "N", vec![]));
     }
     series.push(SeriesSpec {
@@ -100,14 +87,8 @@ impl Observer for Recorder {
     fn observe(&mut self, view: &StateView<'_>) -> Result<(), ObserverError> {
         let last = view.collar_bottom();
         let ends = view.end_forces();
-        let forces = CoupledForces::new(
-            &self.statics,
-            ForceInputs {
-                top: ends.top,
-                bottom: ends.bottom,
-                rig: ends.rig,
-            },
-        );
+        let forces =
+            CoupledForces::new(&self.statics, ForceInputs { top: ends.top, bottom: ends.bottom, rig: ends.rig });
         let (rock, rock_velocity, rock_acceleration) = view.rock_motion();
         let (accel_top, accel_bottom) = (view.acceleration(0), view.acceleration(last));
 

@@ -8,21 +8,11 @@ use bitbounce_model::STANDARD_GRAVITY;
 use bitbounce_store::AttrValue;
 
 /// `/summary` attributes (SI).
-pub fn summary_attributes(
-    stats: &RunStatistics,
-    statics: &StaticState,
-    plan: &StepPlan,
-) -> Vec<(String, AttrValue)> {
+pub fn summary_attributes(stats: &RunStatistics, statics: &StaticState, plan: &StepPlan) -> Vec<(String, AttrValue)> {
     let mut attrs = vec![
         ("static_wob".to_string(), AttrValue::F64(statics.wob)),
-        (
-            "static_hook_load".to_string(),
-            AttrValue::F64(statics.hook_load),
-        ),
-        (
-            "buoyed_weight".to_string(),
-            AttrValue::F64(statics.buoyed_weight),
-        ),
+        ("static_hook_load".to_string(), AttrValue::F64(statics.hook_load)),
+        ("buoyed_weight".to_string(), AttrValue::F64(statics.buoyed_weight)),
         ("dt".to_string(), AttrValue::F64(plan.dt)),
         ("courant".to_string(), AttrValue::F64(plan.courant)),
         ("steps".to_string(), AttrValue::U64(plan.steps)),
@@ -32,43 +22,22 @@ pub fn summary_attributes(
             (format!("{name}_min"), AttrValue::F64(series.min)),
             (format!("{name}_max"), AttrValue::F64(series.max)),
             (format!("{name}_mean"), AttrValue::F64(series.mean())),
-            (
-                format!("{name}_rms_fluctuation"),
-                AttrValue::F64(series.rms_fluctuation()),
-            ),
-            (
-                format!("{name}_fluctuation"),
-                AttrValue::F64(series.half_range()),
-            ),
-            (
-                format!("{name}_fluctuation_percent"),
-                AttrValue::F64(percent(series.half_range(), reference)),
-            ),
+            (format!("{name}_rms_fluctuation"), AttrValue::F64(series.rms_fluctuation())),
+            (format!("{name}_fluctuation"), AttrValue::F64(series.half_range())),
+            (format!("{name}_fluctuation_percent"), AttrValue::F64(percent(series.half_range(), reference))),
         ]);
     }
     for (probe, series) in acceleration_rows(stats) {
-        attrs.push((
-            format!("peak_acceleration_{probe}"),
-            AttrValue::F64(series.peak_magnitude()),
-        ));
+        attrs.push((format!("peak_acceleration_{probe}"), AttrValue::F64(series.peak_magnitude())));
     }
     attrs.extend([
-        (
-            "tensile_wob_steps".to_string(),
-            AttrValue::U64(stats.tensile_wob_steps),
-        ),
+        ("tensile_wob_steps".to_string(), AttrValue::U64(stats.tensile_wob_steps)),
         (
             "tensile_wob_fraction".to_string(),
             AttrValue::F64(stats.tensile_wob_steps as f64 / stats.wob.count.max(1) as f64),
         ),
-        (
-            "lift_off_count".to_string(),
-            AttrValue::U64(stats.tensile_wob_spells),
-        ),
-        (
-            "first_tensile_wob_time".to_string(),
-            AttrValue::F64(stats.first_tensile_wob_time.unwrap_or(f64::NAN)),
-        ),
+        ("lift_off_count".to_string(), AttrValue::U64(stats.tensile_wob_spells)),
+        ("first_tensile_wob_time".to_string(), AttrValue::F64(stats.first_tensile_wob_time.unwrap_or(f64::NAN))),
     ]);
     attrs
 }
@@ -82,23 +51,12 @@ fn percent(value: f64, reference: f64) -> f64 {
 }
 
 /// (attribute stem, statistics, reference for %) of each force.
-fn force_rows<'a>(
-    stats: &'a RunStatistics,
-    statics: &StaticState,
-) -> [(&'static str, &'a SeriesStatistics, f64); 4] {
+fn force_rows<'a>(stats: &'a RunStatistics, statics: &StaticState) -> [(&'static str, &'a SeriesStatistics, f64); 4] {
     [
         ("wob", &stats.wob, statics.wob),
         ("hook_load", &stats.hook_load, statics.hook_load),
-        (
-            "hook_load_scenario1",
-            &stats.hook_load_scenario1,
-            statics.hook_load,
-        ),
-        (
-            "hook_load_scenario2",
-            &stats.hook_load_scenario2,
-            statics.hook_load,
-        ),
+        ("hook_load_scenario1", &stats.hook_load_scenario1, statics.hook_load),
+        ("hook_load_scenario2", &stats.hook_load_scenario2, statics.hook_load),
     ]
 }
 
@@ -119,16 +77,8 @@ pub fn print_summary(stats: &RunStatistics, statics: &StaticState, simulated: f6
         statics.hook_load / 1e3
     );
     println!("over {simulated:.3} s, every step:");
-    println!(
-        "  {:<22} {:>10} {:>10} {:>10} {:>12} {:>9}",
-        "kN", "min", "max", "mean", "fluctuation", "% static"
-    );
-    let labels = [
-        "WOB",
-        "hook load (deadline)",
-        "hook load scenario 1",
-        "hook load scenario 2",
-    ];
+    println!("  {:<22} {:>10} {:>10} {:>10} {:>12} {:>9}", "kN", "min", "max", "mean", "fluctuation", "% static");
+    let labels = ["WOB", "hook load (deadline)", "hook load scenario 1", "hook load scenario 2"];
     for (label, (_, series, reference)) in labels.iter().zip(force_rows(stats, statics)) {
         println!(
             "  {:<22} {:>10.2} {:>10.2} {:>10.2} {:>12} {:>8.1}%",

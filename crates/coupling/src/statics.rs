@@ -24,11 +24,7 @@ pub fn static_hook_load(buoyed_weight: f64, static_wob: f64, fluid_flow_force: f
 pub enum StaticWarning {
     /// WOB0 exceeds the buoyed weight: the static hook load is negative and
     /// the string would have to be pushed down from the surface.
-    NegativeHookLoad {
-        wob: f64,
-        buoyed_weight: f64,
-        hook_load: f64,
-    },
+    NegativeHookLoad { wob: f64, buoyed_weight: f64, hook_load: f64 },
 }
 
 impl std::fmt::Display for StaticWarning {
@@ -68,17 +64,9 @@ impl StaticState {
     /// Static state of a vertical well.
     pub fn vertical(model: &Model) -> Self {
         let fluid = model.fluid.density;
-        let buoyancy_factors = model
-            .sections
-            .iter()
-            .map(|s| buoyancy_factor(fluid, s.density))
-            .collect();
+        let buoyancy_factors = model.sections.iter().map(|s| buoyancy_factor(fluid, s.density)).collect();
         let air_weight = model.string_mass() * STANDARD_GRAVITY;
-        let buoyed_weight = model
-            .sections
-            .iter()
-            .map(|s| section_buoyed_weight(s, fluid))
-            .sum();
+        let buoyed_weight = model.sections.iter().map(|s| section_buoyed_weight(s, fluid)).sum();
         let fluid_flow_force = 0.0;
         let wob = model.bit.wob;
         StaticState {
@@ -116,13 +104,8 @@ mod tests {
     /// = 886 332 N; HL0 = 886 332 − 150 000 = 736 332 N.
     #[test]
     fn seed_table1_feet_by_hand() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../configs/seed-table1-feet.toml"
-        );
-        let model = bitbounce_model::load_file(std::path::Path::new(path), &[])
-            .unwrap()
-            .model;
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/seed-table1-feet.toml");
+        let model = bitbounce_model::load_file(std::path::Path::new(path), &[]).unwrap().model;
         let density = 0.730e-3 * 4.448_221_615_260_5 / 0.0254f64.powi(4);
         let beta = 1.0 - 1500.0 / density;
         let volume = (5.87 * 9400.0 * 12.0 + 29.6 * 600.0 * 12.0) * 0.0254f64.powi(3);
@@ -143,19 +126,12 @@ mod tests {
     /// As printed (inches) the buoyed weight is ≈ 74 kN < 150 kN WOB0.
     #[test]
     fn seed_table1_as_printed_warns_of_negative_hook_load() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../configs/seed-table1.toml"
-        );
-        let model = bitbounce_model::load_file(std::path::Path::new(path), &[])
-            .unwrap()
-            .model;
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/seed-table1.toml");
+        let model = bitbounce_model::load_file(std::path::Path::new(path), &[]).unwrap().model;
         let state = StaticState::vertical(&model);
         assert_relative_eq!(state.buoyed_weight, 886_332.0 / 12.0, max_relative = 1e-6);
         let warnings = state.warnings();
         assert_eq!(warnings.len(), 1);
-        assert!(warnings[0]
-            .to_string()
-            .contains("exceeds the buoyed string weight"));
+        assert!(warnings[0].to_string().contains("exceeds the buoyed string weight"));
     }
 }

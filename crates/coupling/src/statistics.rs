@@ -14,13 +14,7 @@ pub struct SeriesStatistics {
 
 impl Default for SeriesStatistics {
     fn default() -> Self {
-        SeriesStatistics {
-            min: f64::INFINITY,
-            max: f64::NEG_INFINITY,
-            sum: 0.0,
-            sum_sq: 0.0,
-            count: 0,
-        }
+        SeriesStatistics { min: f64::INFINITY, max: f64::NEG_INFINITY, sum: 0.0, sum_sq: 0.0, count: 0 }
     }
 }
 
@@ -40,9 +34,7 @@ impl SeriesStatistics {
     /// Root-mean-square deviation from the mean.
     pub fn rms_fluctuation(&self) -> f64 {
         let mean = self.mean();
-        (self.sum_sq / self.count as f64 - mean * mean)
-            .max(0.0)
-            .sqrt()
+        (self.sum_sq / self.count as f64 - mean * mean).max(0.0).sqrt()
     }
 
     /// Half the peak-to-peak range: the fluctuation amplitude "±X".
@@ -107,11 +99,7 @@ mod tests {
             stats.push(3.0 + 2.0 * (std::f64::consts::TAU * i as f64 / n as f64 * 5.0).sin());
         }
         assert_relative_eq!(stats.mean(), 3.0, max_relative = 1e-12);
-        assert_relative_eq!(
-            stats.rms_fluctuation(),
-            2.0 / 2f64.sqrt(),
-            max_relative = 1e-9
-        );
+        assert_relative_eq!(stats.rms_fluctuation(), 2.0 / 2f64.sqrt(), max_relative = 1e-9);
         assert_relative_eq!(stats.half_range(), 2.0, max_relative = 1e-6);
     }
 

@@ -64,11 +64,7 @@ impl RockSurface {
         let s = a * sin;
         let ds = a * w * cos;
         let dds = -a * w * w * sin;
-        (
-            self.offset + r * s,
-            dr * s + r * ds,
-            ddr * s + 2.0 * dr * ds + r * dds,
-        )
+        (self.offset + r * s, dr * s + r * ds, ddr * s + 2.0 * dr * ds + r * dds)
     }
 
     /// `s(t)` alone, m.
@@ -97,11 +93,7 @@ impl RockMotion {
 
 impl Top {
     pub fn from_model(model: &Model) -> Self {
-        Top {
-            mass: model.rig.mass,
-            stiffness: model.rig.stiffness,
-            damping: model.rig.damping,
-        }
+        Top { mass: model.rig.mass, stiffness: model.rig.stiffness, damping: model.rig.damping }
     }
 }
 
@@ -109,10 +101,7 @@ impl Bottom {
     pub fn from_model(model: &Model) -> Self {
         match &model.shock_sub {
             None => Bottom::Rigid,
-            Some(sub) => Bottom::ShockSub {
-                stiffness: sub.stiffness,
-                damping: sub.damping,
-            },
+            Some(sub) => Bottom::ShockSub { stiffness: sub.stiffness, damping: sub.damping },
         }
     }
 }
@@ -135,25 +124,15 @@ mod tests {
     /// The ramped motion's derivatives match central differences of s(t).
     #[test]
     fn motion_derivatives_are_consistent() {
-        let rock = RockSurface {
-            amplitude: 0.0254,
-            angular_frequency: 39.6,
-            ramp: 0.5,
-            offset: 0.0,
-        };
+        let rock = RockSurface { amplitude: 0.0254, angular_frequency: 39.6, ramp: 0.5, offset: 0.0 };
         let h = 1e-5;
         for t in [0.01, 0.2, 0.49, 0.7] {
             let (_, v, a) = rock.motion(t);
             let fd_v = (rock.displacement(t + h) - rock.displacement(t - h)) / (2.0 * h);
-            let fd_a = (rock.displacement(t + h) - 2.0 * rock.displacement(t)
-                + rock.displacement(t - h))
-                / (h * h);
+            let fd_a = (rock.displacement(t + h) - 2.0 * rock.displacement(t) + rock.displacement(t - h)) / (h * h);
             // Central-difference truncation O(h²·s‴) ≈ 1e-10 · 0.0254 · 40³ ≈ 2e-7.
             assert!((v - fd_v).abs() < 1e-6, "t={t}: {v} vs {fd_v}");
-            assert!(
-                (a - fd_a).abs() < 1e-3 * a.abs().max(1.0),
-                "t={t}: {a} vs {fd_a}"
-            );
+            assert!((a - fd_a).abs() < 1e-3 * a.abs().max(1.0), "t={t}: {a} vs {fd_a}");
         }
         assert_eq!(rock.motion(0.0).0, 0.0);
     }

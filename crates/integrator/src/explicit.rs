@@ -74,29 +74,16 @@ impl ExplicitStepper {
             element_stiffness: mesh.element_stiffness.clone(),
         };
         for i in 0..n {
-            let k_left = if i > 0 {
-                mesh.element_stiffness[i - 1]
-            } else {
-                0.0
-            };
-            let k_right = if i < last {
-                mesh.element_stiffness[i]
-            } else {
-                0.0
-            };
-            let (mut mass, mut damping, mut spring) =
-                (mesh.node_mass[i], mesh.node_damping[i], 0.0);
+            let k_left = if i > 0 { mesh.element_stiffness[i - 1] } else { 0.0 };
+            let k_right = if i < last { mesh.element_stiffness[i] } else { 0.0 };
+            let (mut mass, mut damping, mut spring) = (mesh.node_mass[i], mesh.node_damping[i], 0.0);
             if i == 0 {
                 mass += top.mass;
                 damping += top.damping;
                 spring += top.stiffness;
             }
             if i == last {
-                if let Bottom::ShockSub {
-                    stiffness,
-                    damping: c_s,
-                } = bottom
-                {
+                if let Bottom::ShockSub { stiffness, damping: c_s } = bottom {
                     damping += c_s;
                     spring += stiffness;
                 }
@@ -105,8 +92,7 @@ impl ExplicitStepper {
             stepper.coef_self[i] = (2.0 * mass * inv_dt2 - k_left - k_right) / denominator;
             stepper.coef_left[i] = k_left / denominator;
             stepper.coef_right[i] = k_right / denominator;
-            stepper.coef_prev[i] =
-                (mass * inv_dt2 - damping * half_inv_dt + 0.5 * spring) / denominator;
+            stepper.coef_prev[i] = (mass * inv_dt2 - damping * half_inv_dt + 0.5 * spring) / denominator;
             if i == last {
                 stepper.bottom_force_scale = 1.0 / denominator;
             }
@@ -144,11 +130,7 @@ impl ExplicitStepper {
         let (u, u_prev, u_next) = (&self.u, &self.u_prev, &mut self.u_next);
         // Node 0 has no left neighbour.
         u_next[0] = self.coef_self[0] * u[0] - self.coef_prev[0] * u_prev[0]
-            + if n > 1 {
-                self.coef_right[0] * u[1]
-            } else {
-                0.0
-            };
+            + if n > 1 { self.coef_right[0] * u[1] } else { 0.0 };
         if n > 2 {
             interior_update(
                 &mut u_next[1..last],
@@ -271,15 +253,10 @@ fn interior_update(
 ) {
     let m = u_next.len();
     let (left, centre, right) = (&u[..m], &u[1..m + 1], &u[2..m + 2]);
-    let (u_prev, coef_self, coef_left, coef_right, coef_prev) = (
-        &u_prev[..m],
-        &coef_self[..m],
-        &coef_left[..m],
-        &coef_right[..m],
-        &coef_prev[..m],
-    );
+    let (u_prev, coef_self, coef_left, coef_right, coef_prev) =
+        (&u_prev[..m], &coef_self[..m], &coef_left[..m], &coef_right[..m], &coef_prev[..m]);
     for i in 0..m {
-        u_next[i] = coef_self[i] * centre[i] + coef_left[i] * left[i] + coef_right[i] * right[i]
-            - coef_prev[i] * u_prev[i];
+        u_next[i] =
+            coef_self[i] * centre[i] + coef_left[i] * left[i] + coef_right[i] * right[i] - coef_prev[i] * u_prev[i];
     }
 }

@@ -9,12 +9,7 @@ pub enum PlanError {
     #[error("`simulation.output_interval` = {interval:.3e} s is smaller than the time step dt = {dt:.3e} s; use at least dt")]
     OutputIntervalBelowStep { interval: f64, dt: f64 },
     #[error("`simulation.duration` = {duration} s needs {steps:.3e} steps of dt = {dt:.3e} s, more than the {limit:.0e} a run may take")]
-    TooManySteps {
-        duration: f64,
-        dt: f64,
-        steps: f64,
-        limit: f64,
-    },
+    TooManySteps { duration: f64, dt: f64, steps: f64, limit: f64 },
 }
 
 /// Most steps a run may take (about 10 h of stepping at 10⁸ node-steps/s for
@@ -45,25 +40,14 @@ impl StepPlan {
         let duration = model.simulation.duration;
         let steps = (duration / dt - 1e-9).ceil().max(1.0);
         if steps > MAX_STEPS {
-            return Err(PlanError::TooManySteps {
-                duration,
-                dt,
-                steps,
-                limit: MAX_STEPS,
-            });
+            return Err(PlanError::TooManySteps { duration, dt, steps, limit: MAX_STEPS });
         }
         let interval = model.simulation.output_interval;
         if interval < dt * (1.0 - 1e-12) {
             return Err(PlanError::OutputIntervalBelowStep { interval, dt });
         }
         let output_stride = ((interval / dt).round() as u64).max(1);
-        Ok(StepPlan {
-            dt,
-            wave_time_step,
-            courant: mesh.max_courant(dt),
-            steps: steps as u64,
-            output_stride,
-        })
+        Ok(StepPlan { dt, wave_time_step, courant: mesh.max_courant(dt), steps: steps as u64, output_stride })
     }
 
     /// Stored samples: every `output_stride` steps from step 0 to `steps`.

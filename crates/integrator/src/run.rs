@@ -30,16 +30,10 @@ pub enum RunOutcome {
 
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
-    #[error(
-        "the solution became unstable at step {step} (t = {time:.6} s): displacement {value:e} m"
-    )]
+    #[error("the solution became unstable at step {step} (t = {time:.6} s): displacement {value:e} m")]
     Unstable { step: u64, time: f64, value: f64 },
     #[error("at step {step} (t = {time:.6} s): {source}")]
-    Observer {
-        step: u64,
-        time: f64,
-        source: ObserverError,
-    },
+    Observer { step: u64, time: f64, source: ObserverError },
 }
 
 /// Displacements beyond this (m) mean the run has blown up.
@@ -83,10 +77,11 @@ pub fn run(
         for (scheduled, due) in observers.iter_mut().zip(due.iter_mut()) {
             if n == *due {
                 *due += scheduled.every.max(1);
-                scheduled
-                    .observer
-                    .observe(&view)
-                    .map_err(|source| RunError::Observer { step: view.step, time: view.time, source })?;
+                scheduled.observer.observe(&view).map_err(|source| RunError::Observer {
+                    step: view.step,
+                    time: view.time,
+                    source,
+                })?;
             }
         }
         if n == next_poll {

@@ -65,9 +65,8 @@ impl StateView<'_> {
     /// law where the end rides on one.
     pub fn end_forces(&self) -> EndForces {
         let last = self.collar_bottom();
-        let node_inertia = |i: usize| {
-            self.node_mass[i] * self.acceleration(i) + self.node_damping[i] * self.velocity(i)
-        };
+        let node_inertia =
+            |i: usize| self.node_mass[i] * self.acceleration(i) + self.node_damping[i] * self.velocity(i);
         let (top, bottom) = if last == 0 {
             (0.0, 0.0)
         } else {
@@ -79,8 +78,7 @@ impl StateView<'_> {
                 // with the prescribed motion's exact ü, u̇.
                 Bottom::Rigid => {
                     let (_, v, a) = self.rock_motion();
-                    let last_element =
-                        self.element_stiffness[last - 1] * (self.u[last] - self.u[last - 1]);
+                    let last_element = self.element_stiffness[last - 1] * (self.u[last] - self.u[last - 1]);
                     last_element + self.node_mass[last] * a + self.node_damping[last] * v
                 }
                 Bottom::ShockSub { stiffness, damping } => {
@@ -96,8 +94,6 @@ impl StateView<'_> {
 
     /// Whether the probed ends are finite (a cheap per-sample blow-up check).
     pub fn ends_finite(&self) -> bool {
-        self.u[0].is_finite()
-            && self.u[self.collar_bottom()].is_finite()
-            && self.u_next[0].is_finite()
+        self.u[0].is_finite() && self.u[self.collar_bottom()].is_finite() && self.u_next[0].is_finite()
     }
 }

@@ -47,10 +47,7 @@ pub fn element_counts(sections: &[Section], total: usize) -> Result<Vec<usize>, 
         return Err(MeshError::NoSections);
     }
     if total < sections.len() {
-        return Err(MeshError::TooFewElements {
-            elements: total,
-            sections: sections.len(),
-        });
+        return Err(MeshError::TooFewElements { elements: total, sections: sections.len() });
     }
     let times: Vec<f64> = sections.iter().map(Section::travel_time).collect();
     let sum: f64 = times.iter().sum();
@@ -59,18 +56,14 @@ pub fn element_counts(sections: &[Section], total: usize) -> Result<Vec<usize>, 
     // Hand out (or take back) the rest where the rounding lost (gained) most.
     while counts.iter().sum::<usize>() < total {
         let i = (0..counts.len())
-            .max_by(|&a, &b| {
-                (ideal[a] - counts[a] as f64).total_cmp(&(ideal[b] - counts[b] as f64))
-            })
+            .max_by(|&a, &b| (ideal[a] - counts[a] as f64).total_cmp(&(ideal[b] - counts[b] as f64)))
             .unwrap_or(0);
         counts[i] += 1;
     }
     while counts.iter().sum::<usize>() > total {
         let i = (0..counts.len())
             .filter(|&i| counts[i] > 1)
-            .min_by(|&a, &b| {
-                (ideal[a] - counts[a] as f64).total_cmp(&(ideal[b] - counts[b] as f64))
-            })
+            .min_by(|&a, &b| (ideal[a] - counts[a] as f64).total_cmp(&(ideal[b] - counts[b] as f64)))
             .unwrap_or(0);
         counts[i] -= 1;
     }
@@ -109,11 +102,7 @@ impl Mesh {
                     mesh.node_damping[node] += half_damping;
                 }
                 // Depth from the section top, so rounding does not drift along the string.
-                mesh.x.push(if j + 1 == count {
-                    top + section.length
-                } else {
-                    top + (j + 1) as f64 * dx
-                });
+                mesh.x.push(if j + 1 == count { top + section.length } else { top + (j + 1) as f64 * dx });
             }
             top += section.length;
         }
@@ -136,11 +125,7 @@ impl Mesh {
     /// The wave-limited step `min dx/a` over all elements, s: the explicit
     /// step at Courant number 1.
     pub fn wave_time_step(&self) -> f64 {
-        self.element_length
-            .iter()
-            .zip(&self.element_wave_speed)
-            .map(|(dx, a)| dx / a)
-            .fold(f64::INFINITY, f64::min)
+        self.element_length.iter().zip(&self.element_wave_speed).map(|(dx, a)| dx / a).fold(f64::INFINITY, f64::min)
     }
 
     /// Largest Courant number `a·dt/dx` over all elements for step `dt`.
@@ -165,21 +150,11 @@ mod tests {
     use approx::assert_relative_eq;
 
     fn section(length: f64, area: f64, modulus: f64, density: f64) -> Section {
-        Section {
-            name: "s".into(),
-            length,
-            area,
-            youngs_modulus: modulus,
-            density,
-            damping: 0.3,
-        }
+        Section { name: "s".into(), length, area, youngs_modulus: modulus, density, damping: 0.3 }
     }
 
     fn seed() -> Vec<Section> {
-        vec![
-            section(238.76, 3.787e-3, 2.068e11, 7801.4),
-            section(15.24, 1.9097e-2, 2.068e11, 7801.4),
-        ]
+        vec![section(238.76, 3.787e-3, 2.068e11, 7801.4), section(15.24, 1.9097e-2, 2.068e11, 7801.4)]
     }
 
     #[test]
@@ -220,10 +195,7 @@ mod tests {
     /// At dt = wave_time_step the Courant number is ≤ 1 in every element.
     #[test]
     fn courant_at_most_one_everywhere() {
-        let sections = vec![
-            section(1000.0, 3.8e-3, 2.07e11, 7850.0),
-            section(333.0, 5.0e-3, 1.1e11, 4500.0),
-        ];
+        let sections = vec![section(1000.0, 3.8e-3, 2.07e11, 7850.0), section(333.0, 5.0e-3, 1.1e11, 4500.0)];
         let mesh = Mesh::new(&sections, 777).unwrap();
         let dt = mesh.wave_time_step();
         for (dx, a) in mesh.element_length.iter().zip(&mesh.element_wave_speed) {
@@ -234,12 +206,6 @@ mod tests {
 
     #[test]
     fn too_few_elements_is_an_error() {
-        assert_eq!(
-            Mesh::new(&seed(), 1),
-            Err(MeshError::TooFewElements {
-                elements: 1,
-                sections: 2
-            })
-        );
+        assert_eq!(Mesh::new(&seed(), 1), Err(MeshError::TooFewElements { elements: 1, sections: 2 }));
     }
 }

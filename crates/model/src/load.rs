@@ -16,47 +16,31 @@ pub struct LoadedConfig {
 }
 
 /// Reads a config file and applies `--set` overrides (`KEY=VALUE` strings).
-pub fn load_file(
-    path: &std::path::Path,
-    overrides: &[String],
-) -> Result<LoadedConfig, ConfigError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
-        path: path.display().to_string(),
-        source,
-    })?;
+pub fn load_file(path: &std::path::Path, overrides: &[String]) -> Result<LoadedConfig, ConfigError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|source| ConfigError::Read { path: path.display().to_string(), source })?;
     load_str(&text, &path.display().to_string(), overrides)
 }
 
 /// Parses config text; `origin` names it in errors.
-pub fn load_str(
-    text: &str,
-    origin: &str,
-    overrides: &[String],
-) -> Result<LoadedConfig, ConfigError> {
-    let mut root: toml::Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| ConfigError::Toml {
-            path: origin.to_string(),
-            message: e.to_string().trim().to_string(),
-        })?;
+pub fn load_str(text: &str, origin: &str, overrides: &[String]) -> Result<LoadedConfig, ConfigError> {
+    let mut root: toml::Table = text.parse().map_err(|e: toml::de::Error| ConfigError::Toml {
+        path: origin.to_string(),
+        message: e.to_string().trim().to_string(),
+    })?;
     for text in overrides {
         let (key, value) = parse_override(text)?;
         apply_override(&mut root, &key, value)?;
     }
     let model = read_model(&root)?;
-    let resolved = toml::to_string(&root).map_err(|e| ConfigError::Toml {
-        path: origin.to_string(),
-        message: e.to_string(),
-    })?;
+    let resolved =
+        toml::to_string(&root).map_err(|e| ConfigError::Toml { path: origin.to_string(), message: e.to_string() })?;
     Ok(LoadedConfig { model, resolved })
 }
 
 fn read_model(root: &toml::Table) -> Result<Model, ConfigError> {
     let mut top = TableReader::new("", root);
-    let title = top
-        .optional_string("title")?
-        .unwrap_or("untitled")
-        .to_string();
+    let title = top.optional_string("title")?.unwrap_or("untitled").to_string();
     let mut string = top.required_table("string", "a [string] table with [[string.sections]]")?;
     let sections = read_sections(&mut string)?;
     string.finish()?;
@@ -85,16 +69,13 @@ fn read_model(root: &toml::Table) -> Result<Model, ConfigError> {
     let fluid = match top.optional_table("fluid")? {
         None => Fluid { density: 0.0 },
         Some(mut t) => {
-            let fluid = Fluid {
-                density: t.non_negative_quantity("density", D::DENSITY, 0.0)?,
-            };
+            let fluid = Fluid { density: t.non_negative_quantity("density", D::DENSITY, 0.0)? };
             t.finish()?;
             fluid
         }
     };
 
-    let mut sim_table =
-        top.required_table("simulation", "a [simulation] table with at least duration")?;
+    let mut sim_table = top.required_table("simulation", "a [simulation] table with at least duration")?;
     let simulation = read_simulation(&mut sim_table)?;
     sim_table.finish()?;
     top.finish()?;
@@ -113,38 +94,20 @@ fn read_model(root: &toml::Table) -> Result<Model, ConfigError> {
     if simulation.elements < sections.len() {
         return Err(ConfigError::Invalid {
             key: "simulation.elements".into(),
-            reason: format!(
-                "needs at least one element per section ({} sections)",
-                sections.len()
-            ),
+            reason: format!("needs at least one element per section ({} sections)", sections.len()),
         });
     }
-    Ok(Model {
-        title,
-        sections,
-        rig,
-        shock_sub,
-        bit,
-        fluid,
-        simulation,
-    })
+    Ok(Model { title, sections, rig, shock_sub, bit, fluid, simulation })
 }
 
 fn read_sections(string: &mut TableReader) -> Result<Vec<Section>, ConfigError> {
     let default_modulus = string.optional_quantity("youngs_modulus", D::PRESSURE)?;
     let default_density = string.optional_quantity("density", D::DENSITY)?;
     let default_damping = string.optional_quantity("damping", D::DAMPING_PER_LENGTH)?;
-    for (key, value) in [
-        ("youngs_modulus", default_modulus),
-        ("density", default_density),
-    ] {
+    for (key, value) in [("youngs_modulus", default_modulus), ("density", default_density)] {
         string.require(key, value.is_none_or(|v| v > 0.0), "must be positive")?;
     }
-    string.require(
-        "damping",
-        default_damping.is_none_or(|v| v >= 0.0),
-        "must not be negative",
-    )?;
+    string.require("damping", default_damping.is_none_or(|v| v >= 0.0), "must not be negative")?;
     let tables = string.optional_table_array("sections")?.unwrap_or_default();
     if tables.is_empty() {
         return Err(ConfigError::Missing {
@@ -154,46 +117,25 @@ fn read_sections(string: &mut TableReader) -> Result<Vec<Section>, ConfigError> 
     }
     let mut sections = Vec::with_capacity(tables.len());
     for (i, mut t) in tables.into_iter().enumerate() {
-        let name = t
-            .optional_string("name")?
-            .map(str::to_string)
-            .unwrap_or_else(|| format!("section {i}"));
+        let name = t.optional_string("name")?.map(str::to_string).unwrap_or_else(|| format!("section {i}"));
         let length = t.positive_quantity("length", D::LENGTH)?;
         let area = t.positive_quantity("area", D::AREA)?;
         let youngs_modulus = inherited(&mut t, "youngs_modulus", D::PRESSURE, default_modulus)?;
         let density = inherited(&mut t, "density", D::DENSITY, default_density)?;
-        let damping = t
-            .optional_quantity("damping", D::DAMPING_PER_LENGTH)?
-            .or(default_damping)
-            .unwrap_or(0.0);
+        let damping = t.optional_quantity("damping", D::DAMPING_PER_LENGTH)?.or(default_damping).unwrap_or(0.0);
         t.require("damping", damping >= 0.0, "must not be negative")?;
         t.finish()?;
-        sections.push(Section {
-            name,
-            length,
-            area,
-            youngs_modulus,
-            density,
-            damping,
-        });
+        sections.push(Section { name, length, area, youngs_modulus, density, damping });
     }
     Ok(sections)
 }
 
 /// A per-section value that falls back to the `[string]` default.
-fn inherited(
-    t: &mut TableReader,
-    key: &'static str,
-    dimension: D,
-    default: Option<f64>,
-) -> Result<f64, ConfigError> {
-    let value = t
-        .optional_quantity(key, dimension)?
-        .or(default)
-        .ok_or_else(|| ConfigError::Missing {
-            key: t.key_path(key),
-            hint: format!("a {dimension} here or as a default in [string]"),
-        })?;
+fn inherited(t: &mut TableReader, key: &'static str, dimension: D, default: Option<f64>) -> Result<f64, ConfigError> {
+    let value = t.optional_quantity(key, dimension)?.or(default).ok_or_else(|| ConfigError::Missing {
+        key: t.key_path(key),
+        hint: format!("a {dimension} here or as a default in [string]"),
+    })?;
     t.require(key, value > 0.0, "must be positive")?;
     Ok(value)
 }
@@ -212,10 +154,8 @@ fn read_bit(t: &mut TableReader) -> Result<Bit, ConfigError> {
     let rpm = t.number("rpm", "the rotary speed in RPM, e.g. rpm = 126")?;
     t.require("rpm", rpm >= 0.0, "must not be negative")?;
     let lobes = t.optional_count("lobes", 1)?.unwrap_or(3);
-    let lobes = u32::try_from(lobes).map_err(|_| ConfigError::Invalid {
-        key: "bit.lobes".into(),
-        reason: "too large".into(),
-    })?;
+    let lobes = u32::try_from(lobes)
+        .map_err(|_| ConfigError::Invalid { key: "bit.lobes".into(), reason: "too large".into() })?;
     let amplitude = t.required_non_negative("amplitude", D::LENGTH)?;
     let wob = t.required_non_negative("wob", D::FORCE)?;
     let contact = match t.optional_choice("contact", &["bonded", "unilateral"])? {
@@ -228,14 +168,7 @@ fn read_bit(t: &mut TableReader) -> Result<Bit, ConfigError> {
         }
     };
     let ramp = t.non_negative_quantity("ramp", D::TIME, 0.0)?;
-    Ok(Bit {
-        rpm,
-        lobes,
-        amplitude,
-        wob,
-        contact,
-        ramp,
-    })
+    Ok(Bit { rpm, lobes, amplitude, wob, contact, ramp })
 }
 
 fn read_simulation(t: &mut TableReader) -> Result<Simulation, ConfigError> {
@@ -250,19 +183,15 @@ fn read_simulation(t: &mut TableReader) -> Result<Simulation, ConfigError> {
         }
     };
     let elements = t.optional_count("elements", 1)?.unwrap_or(1000);
-    let elements = usize::try_from(elements).map_err(|_| ConfigError::Invalid {
-        key: "simulation.elements".into(),
-        reason: "too large".into(),
-    })?;
+    let elements = usize::try_from(elements)
+        .map_err(|_| ConfigError::Invalid { key: "simulation.elements".into(), reason: "too large".into() })?;
     let courant = t.optional_number("courant")?.unwrap_or(1.0);
     t.require(
         "courant",
         courant > 0.0 && courant <= 1.0,
         &format!("must be in (0, 1] for the explicit scheme (found {courant}); above 1 the central-difference scheme is unstable"),
     )?;
-    let output_interval = t
-        .optional_quantity("output_interval", D::TIME)?
-        .unwrap_or(1e-3);
+    let output_interval = t.optional_quantity("output_interval", D::TIME)?.unwrap_or(1e-3);
     t.require("output_interval", output_interval > 0.0, "must be positive")?;
     let steady_periods = t.optional_count("steady_periods", 2)?.unwrap_or(5);
     let steady_periods = usize::try_from(steady_periods)

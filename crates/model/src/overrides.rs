@@ -8,13 +8,8 @@ use toml::Value;
 
 /// Splits `KEY=VALUE` into the dotted key and the value.
 pub fn parse_override(text: &str) -> Result<(String, Value), ConfigError> {
-    let fail = |reason: &str| ConfigError::Override {
-        text: text.to_string(),
-        reason: reason.to_string(),
-    };
-    let (key, raw) = text
-        .split_once('=')
-        .ok_or_else(|| fail("expected KEY=VALUE"))?;
+    let fail = |reason: &str| ConfigError::Override { text: text.to_string(), reason: reason.to_string() };
+    let (key, raw) = text.split_once('=').ok_or_else(|| fail("expected KEY=VALUE"))?;
     let key = key.trim();
     if key.is_empty() || key.split('.').any(str::is_empty) {
         return Err(fail("the key is empty or has an empty part"));
@@ -31,10 +26,7 @@ pub fn parse_override(text: &str) -> Result<(String, Value), ConfigError> {
 /// Sets `key` (dotted, array indices as numbers) to `value` in `root`,
 /// creating tables on the way where none exist.
 pub fn apply_override(root: &mut toml::Table, key: &str, value: Value) -> Result<(), ConfigError> {
-    let fail = |reason: String| ConfigError::Override {
-        text: format!("{key}={value}"),
-        reason,
-    };
+    let fail = |reason: String| ConfigError::Override { text: format!("{key}={value}"), reason };
     let parts: Vec<&str> = key.split('.').collect();
     let (last, parents) = parts.split_last().ok_or_else(|| fail("empty key".into()))?;
     // Work on a copy so that an error leaves `root` as it was.
@@ -49,23 +41,14 @@ pub fn apply_override(root: &mut toml::Table, key: &str, value: Value) -> Result
             t.insert((*last).to_string(), value.clone());
         }
         Value::Array(items) => {
-            let index: usize = last
-                .parse()
-                .map_err(|_| fail(format!("`{last}` is not an array index")))?;
+            let index: usize = last.parse().map_err(|_| fail(format!("`{last}` is not an array index")))?;
             let len = items.len();
-            let slot = items.get_mut(index).ok_or_else(|| {
-                fail(format!(
-                    "index {index} is out of range (the array has {len} items)"
-                ))
-            })?;
+            let slot = items
+                .get_mut(index)
+                .ok_or_else(|| fail(format!("index {index} is out of range (the array has {len} items)")))?;
             *slot = value.clone();
         }
-        other => {
-            return Err(fail(format!(
-                "cannot set a key inside a {}",
-                other.type_str()
-            )))
-        }
+        other => return Err(fail(format!("cannot set a key inside a {}", other.type_str()))),
     }
     if let Value::Table(t) = owned {
         *root = t;
@@ -75,22 +58,13 @@ pub fn apply_override(root: &mut toml::Table, key: &str, value: Value) -> Result
 
 fn step_into<'v>(node: &'v mut Value, part: &str) -> Result<&'v mut Value, String> {
     match node {
-        Value::Table(t) => Ok(t
-            .entry(part.to_string())
-            .or_insert_with(|| Value::Table(toml::Table::new()))),
+        Value::Table(t) => Ok(t.entry(part.to_string()).or_insert_with(|| Value::Table(toml::Table::new()))),
         Value::Array(items) => {
             let len = items.len();
-            let index: usize = part
-                .parse()
-                .map_err(|_| format!("`{part}` is not an array index"))?;
-            items
-                .get_mut(index)
-                .ok_or_else(|| format!("index {index} is out of range (the array has {len} items)"))
+            let index: usize = part.parse().map_err(|_| format!("`{part}` is not an array index"))?;
+            items.get_mut(index).ok_or_else(|| format!("index {index} is out of range (the array has {len} items)"))
         }
-        other => Err(format!(
-            "`{part}` is inside a {}, not a table",
-            other.type_str()
-        )),
+        other => Err(format!("`{part}` is inside a {}, not a table", other.type_str())),
     }
 }
 
@@ -114,28 +88,11 @@ mod tests {
 
     #[test]
     fn sets_array_items_and_creates_tables() {
-        let mut root =
-            table("[[string.sections]]\nlength = \"1 m\"\n[[string.sections]]\nlength = \"2 m\"\n");
-        apply_override(
-            &mut root,
-            "string.sections.1.length",
-            Value::String("3 m".into()),
-        )
-        .unwrap();
-        apply_override(
-            &mut root,
-            "shock_sub.stiffness",
-            Value::String("1 N/m".into()),
-        )
-        .unwrap();
-        assert_eq!(
-            root["string"]["sections"][1]["length"].as_str(),
-            Some("3 m")
-        );
-        assert_eq!(
-            root["string"]["sections"][0]["length"].as_str(),
-            Some("1 m")
-        );
+        let mut root = table("[[string.sections]]\nlength = \"1 m\"\n[[string.sections]]\nlength = \"2 m\"\n");
+        apply_override(&mut root, "string.sections.1.length", Value::String("3 m".into())).unwrap();
+        apply_override(&mut root, "shock_sub.stiffness", Value::String("1 N/m".into())).unwrap();
+        assert_eq!(root["string"]["sections"][1]["length"].as_str(), Some("3 m"));
+        assert_eq!(root["string"]["sections"][0]["length"].as_str(), Some("1 m"));
         assert_eq!(root["shock_sub"]["stiffness"].as_str(), Some("1 N/m"));
     }
 
@@ -143,8 +100,7 @@ mod tests {
     fn bad_paths_are_errors_that_leave_the_config_alone() {
         let mut root = table("[[string.sections]]\nlength = \"1 m\"\n");
         let before = root.clone();
-        let err =
-            apply_override(&mut root, "string.sections.4.length", Value::Integer(1)).unwrap_err();
+        let err = apply_override(&mut root, "string.sections.4.length", Value::Integer(1)).unwrap_err();
         assert!(err.to_string().contains("out of range"), "{err}");
         assert_eq!(root, before);
         assert!(parse_override("bit.rpm").is_err());

@@ -24,11 +24,7 @@ fn join(path: &str, key: &str) -> String {
 
 impl<'a> TableReader<'a> {
     pub fn new(path: impl Into<String>, table: &'a toml::Table) -> Self {
-        Self {
-            path: path.into(),
-            table,
-            known: Vec::new(),
-        }
+        Self { path: path.into(), table, known: Vec::new() }
     }
 
     pub fn key_path(&self, key: &str) -> String {
@@ -54,10 +50,7 @@ impl<'a> TableReader<'a> {
                 suggestion: Some(format!("`{}`", self.key_path(key))),
                 known: self.known_list(),
             },
-            None => ConfigError::Missing {
-                key: self.key_path(key),
-                hint: hint.to_string(),
-            },
+            None => ConfigError::Missing { key: self.key_path(key), hint: hint.to_string() },
         }
     }
 
@@ -69,18 +62,11 @@ impl<'a> TableReader<'a> {
     }
 
     fn invalid(&self, key: &str, reason: impl Into<String>) -> ConfigError {
-        ConfigError::Invalid {
-            key: self.key_path(key),
-            reason: reason.into(),
-        }
+        ConfigError::Invalid { key: self.key_path(key), reason: reason.into() }
     }
 
     /// A dimensional value such as `"9400 in"`; `None` when absent.
-    pub fn optional_quantity(
-        &mut self,
-        key: &'static str,
-        dimension: Dimension,
-    ) -> Result<Option<f64>, ConfigError> {
+    pub fn optional_quantity(&mut self, key: &'static str, dimension: Dimension) -> Result<Option<f64>, ConfigError> {
         let Some(value) = self.get(key) else {
             return Ok(None);
         };
@@ -96,10 +82,7 @@ impl<'a> TableReader<'a> {
                 ))
             }
             other => {
-                return Err(self.invalid(
-                    key,
-                    format!("expected a string with a unit, found {}", other.type_str()),
-                ))
+                return Err(self.invalid(key, format!("expected a string with a unit, found {}", other.type_str())))
             }
         };
         let quantity = parse_quantity(text).map_err(|e| self.invalid(key, e.to_string()))?;
@@ -116,25 +99,13 @@ impl<'a> TableReader<'a> {
     }
 
     /// A required dimensional value.
-    pub fn quantity(
-        &mut self,
-        key: &'static str,
-        dimension: Dimension,
-    ) -> Result<f64, ConfigError> {
-        self.optional_quantity(key, dimension)?.ok_or_else(|| {
-            self.missing(
-                key,
-                &format!("a {dimension}, e.g. in {}", dimension.examples()),
-            )
-        })
+    pub fn quantity(&mut self, key: &'static str, dimension: Dimension) -> Result<f64, ConfigError> {
+        self.optional_quantity(key, dimension)?
+            .ok_or_else(|| self.missing(key, &format!("a {dimension}, e.g. in {}", dimension.examples())))
     }
 
     /// A required value that must be strictly positive.
-    pub fn positive_quantity(
-        &mut self,
-        key: &'static str,
-        dimension: Dimension,
-    ) -> Result<f64, ConfigError> {
+    pub fn positive_quantity(&mut self, key: &'static str, dimension: Dimension) -> Result<f64, ConfigError> {
         let value = self.quantity(key, dimension)?;
         self.require(key, value > 0.0, "must be positive")?;
         Ok(value)
@@ -170,19 +141,11 @@ impl<'a> TableReader<'a> {
             Some(Value::String(s)) => {
                 let q = parse_quantity(s).map_err(|e| self.invalid(key, e.to_string()))?;
                 if q.dimension != Dimension::DIMENSIONLESS {
-                    return Err(self.invalid(
-                        key,
-                        format!("expected a plain number, found a {}", q.dimension),
-                    ));
+                    return Err(self.invalid(key, format!("expected a plain number, found a {}", q.dimension)));
                 }
                 q.value
             }
-            Some(other) => {
-                return Err(self.invalid(
-                    key,
-                    format!("expected a number, found {}", other.type_str()),
-                ))
-            }
+            Some(other) => return Err(self.invalid(key, format!("expected a number, found {}", other.type_str()))),
         };
         if !number.is_finite() {
             return Err(self.invalid(key, "must be a finite number"));
@@ -192,22 +155,15 @@ impl<'a> TableReader<'a> {
 
     /// A required plain number; `hint` says what is expected.
     pub fn number(&mut self, key: &'static str, hint: &str) -> Result<f64, ConfigError> {
-        self.optional_number(key)?
-            .ok_or_else(|| self.missing(key, hint))
+        self.optional_number(key)?.ok_or_else(|| self.missing(key, hint))
     }
 
     /// An optional whole number ≥ `min`.
-    pub fn optional_count(
-        &mut self,
-        key: &'static str,
-        min: u64,
-    ) -> Result<Option<u64>, ConfigError> {
+    pub fn optional_count(&mut self, key: &'static str, min: u64) -> Result<Option<u64>, ConfigError> {
         let value = match self.get(key) {
             None => return Ok(None),
             Some(Value::Integer(i)) => *i,
-            Some(other) => {
-                return Err(self.invalid(key, format!("expected a whole number, found {other}")))
-            }
+            Some(other) => return Err(self.invalid(key, format!("expected a whole number, found {other}"))),
         };
         if value < min as i64 {
             return Err(self.invalid(key, format!("must be at least {min}, found {value}")));
@@ -220,10 +176,7 @@ impl<'a> TableReader<'a> {
         match self.get(key) {
             None => Ok(None),
             Some(Value::String(s)) => Ok(Some(s.as_str())),
-            Some(other) => Err(self.invalid(
-                key,
-                format!("expected a string, found {}", other.type_str()),
-            )),
+            Some(other) => Err(self.invalid(key, format!("expected a string, found {}", other.type_str()))),
         }
     }
 
@@ -241,12 +194,7 @@ impl<'a> TableReader<'a> {
             .find(|c| **c == text)
             .copied()
             .map(Some)
-            .ok_or_else(|| {
-                self.invalid(
-                    key,
-                    format!("{text:?} is not one of {}", choices.join(", ")),
-                )
-            })
+            .ok_or_else(|| self.invalid(key, format!("{text:?} is not one of {}", choices.join(", "))))
     }
 
     /// The raw value of a key (for keys with more than one form, such as
@@ -256,45 +204,28 @@ impl<'a> TableReader<'a> {
     }
 
     /// A sub-table; `None` when absent.
-    pub fn optional_table(
-        &mut self,
-        key: &'static str,
-    ) -> Result<Option<TableReader<'a>>, ConfigError> {
+    pub fn optional_table(&mut self, key: &'static str) -> Result<Option<TableReader<'a>>, ConfigError> {
         match self.get(key) {
             None => Ok(None),
             Some(Value::Table(t)) => Ok(Some(TableReader::new(self.key_path(key), t))),
-            Some(other) => {
-                Err(self.invalid(key, format!("expected a table, found {}", other.type_str())))
-            }
+            Some(other) => Err(self.invalid(key, format!("expected a table, found {}", other.type_str()))),
         }
     }
 
     /// A required sub-table; `hint` says what it holds.
-    pub fn required_table(
-        &mut self,
-        key: &'static str,
-        hint: &str,
-    ) -> Result<TableReader<'a>, ConfigError> {
-        self.optional_table(key)?
-            .ok_or_else(|| self.missing(key, hint))
+    pub fn required_table(&mut self, key: &'static str, hint: &str) -> Result<TableReader<'a>, ConfigError> {
+        self.optional_table(key)?.ok_or_else(|| self.missing(key, hint))
     }
 
     /// An array of tables (`[[string.sections]]`); `None` when absent.
-    pub fn optional_table_array(
-        &mut self,
-        key: &'static str,
-    ) -> Result<Option<Vec<TableReader<'a>>>, ConfigError> {
+    pub fn optional_table_array(&mut self, key: &'static str) -> Result<Option<Vec<TableReader<'a>>>, ConfigError> {
         let Some(value) = self.get(key) else {
             return Ok(None);
         };
         let Value::Array(items) = value else {
             return Err(self.invalid(
                 key,
-                format!(
-                    "expected an array of tables ([[{}]]), found {}",
-                    self.key_path(key),
-                    value.type_str()
-                ),
+                format!("expected an array of tables ([[{}]]), found {}", self.key_path(key), value.type_str()),
             ));
         };
         items
@@ -302,21 +233,14 @@ impl<'a> TableReader<'a> {
             .enumerate()
             .map(|(i, item)| match item {
                 Value::Table(t) => Ok(TableReader::new(format!("{}.{i}", self.key_path(key)), t)),
-                other => Err(self.invalid(
-                    key,
-                    format!("item {i} is a {}, expected a table", other.type_str()),
-                )),
+                other => Err(self.invalid(key, format!("item {i} is a {}, expected a table", other.type_str()))),
             })
             .collect::<Result<Vec<_>, _>>()
             .map(Some)
     }
 
     /// A required value that must be ≥ 0.
-    pub fn required_non_negative(
-        &mut self,
-        key: &'static str,
-        dimension: Dimension,
-    ) -> Result<f64, ConfigError> {
+    pub fn required_non_negative(&mut self, key: &'static str, dimension: Dimension) -> Result<f64, ConfigError> {
         let value = self.quantity(key, dimension)?;
         self.require(key, value >= 0.0, "must not be negative")?;
         Ok(value)
@@ -325,23 +249,12 @@ impl<'a> TableReader<'a> {
     /// Errors on the first key that nobody asked for, suggesting the nearest
     /// known keys (all those equally near).
     pub fn finish(self) -> Result<(), ConfigError> {
-        let Some(key) = self
-            .table
-            .keys()
-            .find(|k| !self.known.contains(&k.as_str()))
-        else {
+        let Some(key) = self.table.keys().find(|k| !self.known.contains(&k.as_str())) else {
             return Ok(());
         };
-        let distances: Vec<(usize, &str)> = self
-            .known
-            .iter()
-            .map(|k| (strsim::damerau_levenshtein(k, key), *k))
-            .collect();
-        let best = distances
-            .iter()
-            .map(|(d, _)| *d)
-            .min()
-            .unwrap_or(usize::MAX);
+        let distances: Vec<(usize, &str)> =
+            self.known.iter().map(|k| (strsim::damerau_levenshtein(k, key), *k)).collect();
+        let best = distances.iter().map(|(d, _)| *d).min().unwrap_or(usize::MAX);
         let mut near: Vec<String> = distances
             .iter()
             .filter(|(d, _)| *d == best && best <= close_enough(key))

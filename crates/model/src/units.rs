@@ -58,11 +58,7 @@ impl Dimension {
         Self::new(self.length * p, self.mass * p, self.time * p)
     }
     fn mul(self, o: Self) -> Self {
-        Self::new(
-            self.length + o.length,
-            self.mass + o.mass,
-            self.time + o.time,
-        )
+        Self::new(self.length + o.length, self.mass + o.mass, self.time + o.time)
     }
 
     /// A word for the dimension where there is one, for error messages.
@@ -79,10 +75,7 @@ impl Dimension {
             (Dimension::DENSITY, "density"),
             (Dimension::STIFFNESS, "stiffness (force/length)"),
             (Dimension::DAMPING, "damping (force·time/length)"),
-            (
-                Dimension::DAMPING_PER_LENGTH,
-                "damping per length (force·time/length²)",
-            ),
+            (Dimension::DAMPING_PER_LENGTH, "damping per length (force·time/length²)"),
             (Dimension::VELOCITY, "velocity"),
         ];
         NAMES.iter().find(|(d, _)| *d == self).map(|(_, n)| *n)
@@ -184,9 +177,7 @@ pub fn parse_quantity(text: &str) -> Result<Quantity, UnitError> {
     if split == 0 {
         return Err(UnitError::NoNumber(text.to_string()));
     }
-    let value: f64 = trimmed[..split]
-        .parse()
-        .map_err(|_| UnitError::NoNumber(text.to_string()))?;
+    let value: f64 = trimmed[..split].parse().map_err(|_| UnitError::NoNumber(text.to_string()))?;
     if !value.is_finite() {
         return Err(UnitError::NotFinite(text.to_string()));
     }
@@ -248,12 +239,9 @@ pub fn parse_unit_expression(expr: &str, text: &str) -> Result<(f64, Dimension),
                 return Err(UnitError::Malformed(text.to_string()));
             }
         } else {
-            let (name, power) =
-                split_power(token).ok_or_else(|| UnitError::Malformed(text.to_string()))?;
-            let (f, d) = named_unit(name).ok_or_else(|| UnitError::UnknownUnit {
-                unit: name.to_string(),
-                text: text.to_string(),
-            })?;
+            let (name, power) = split_power(token).ok_or_else(|| UnitError::Malformed(text.to_string()))?;
+            let (f, d) = named_unit(name)
+                .ok_or_else(|| UnitError::UnknownUnit { unit: name.to_string(), text: text.to_string() })?;
             let p = sign * power;
             factor *= f.powi(i32::from(p));
             dimension = dimension.mul(d.pow(p));
@@ -316,11 +304,7 @@ mod tests {
             ("3 kPa", 3e3, D::PRESSURE),
             ("3 MPa", 3e6, D::PRESSURE),
             ("207 GPa", 2.07e11, D::PRESSURE),
-            (
-                "3e7 psi",
-                3e7 * 4.448_221_615_260_5 / 6.4516e-4,
-                D::PRESSURE,
-            ),
+            ("3e7 psi", 3e7 * 4.448_221_615_260_5 / 6.4516e-4, D::PRESSURE),
             ("10 N", 10.0, D::FORCE),
             ("150 kN", 1.5e5, D::FORCE),
             ("1 lbf", 4.448_221_615_260_5, D::FORCE),
@@ -332,29 +316,13 @@ mod tests {
             ("10 ppg", 10.0 * 0.453_592_37 / 3.785_411_784e-3, D::DENSITY),
             ("5 N/m", 5.0, D::STIFFNESS),
             ("5 kN/m", 5e3, D::STIFFNESS),
-            (
-                "6.5e4 lbf/in",
-                6.5e4 * 4.448_221_615_260_5 / 0.0254,
-                D::STIFFNESS,
-            ),
+            ("6.5e4 lbf/in", 6.5e4 * 4.448_221_615_260_5 / 0.0254, D::STIFFNESS),
             ("7 N*s/m", 7.0, D::DAMPING),
             ("1 lbf*s/in", 4.448_221_615_260_5 / 0.0254, D::DAMPING),
             ("7 N*s/m^2", 7.0, D::DAMPING_PER_LENGTH),
-            (
-                "0.00888 lbf*s/in^2",
-                0.00888 * 4.448_221_615_260_5 / 6.4516e-4,
-                D::DAMPING_PER_LENGTH,
-            ),
-            (
-                "38.9 lbf*s^2/in",
-                38.9 * 4.448_221_615_260_5 / 0.0254,
-                D::MASS,
-            ),
-            (
-                "0.730e-3 lbf*s^2/in^4",
-                0.730e-3 * 4.448_221_615_260_5 / 0.0254f64.powi(4),
-                D::DENSITY,
-            ),
+            ("0.00888 lbf*s/in^2", 0.00888 * 4.448_221_615_260_5 / 6.4516e-4, D::DAMPING_PER_LENGTH),
+            ("38.9 lbf*s^2/in", 38.9 * 4.448_221_615_260_5 / 0.0254, D::MASS),
+            ("0.730e-3 lbf*s^2/in^4", 0.730e-3 * 4.448_221_615_260_5 / 0.0254f64.powi(4), D::DENSITY),
             ("20 s", 20.0, D::TIME),
             ("1 ms", 1e-3, D::TIME),
             ("2 min", 120.0, D::TIME),
@@ -379,27 +347,12 @@ mod tests {
 
     #[test]
     fn errors_say_what_is_wrong() {
-        assert!(matches!(
-            parse_quantity("3 furlongs"),
-            Err(UnitError::UnknownUnit { .. })
-        ));
+        assert!(matches!(parse_quantity("3 furlongs"), Err(UnitError::UnknownUnit { .. })));
         assert!(matches!(parse_quantity("in"), Err(UnitError::NoNumber(_))));
-        assert!(matches!(
-            parse_quantity("NaN m"),
-            Err(UnitError::NoNumber(_))
-        ));
-        assert!(matches!(
-            parse_quantity("1e400 m"),
-            Err(UnitError::NotFinite(_))
-        ));
-        assert!(matches!(
-            parse_quantity("3 lbf/"),
-            Err(UnitError::Malformed(_))
-        ));
-        assert!(matches!(
-            parse_quantity("3 in^x"),
-            Err(UnitError::Malformed(_))
-        ));
+        assert!(matches!(parse_quantity("NaN m"), Err(UnitError::NoNumber(_))));
+        assert!(matches!(parse_quantity("1e400 m"), Err(UnitError::NotFinite(_))));
+        assert!(matches!(parse_quantity("3 lbf/"), Err(UnitError::Malformed(_))));
+        assert!(matches!(parse_quantity("3 in^x"), Err(UnitError::Malformed(_))));
     }
 
     #[test]

@@ -30,20 +30,12 @@ pub enum AttrValue {
 
 /// Builds a [`StoreError::Hdf5`] for file `path`.
 pub(crate) fn h5err(path: &Path, context: String, source: hdf5::Error) -> StoreError {
-    StoreError::Hdf5 {
-        path: path.to_path_buf(),
-        context,
-        source,
-    }
+    StoreError::Hdf5 { path: path.to_path_buf(), context, source }
 }
 
 /// Builds a [`StoreError::Invalid`] for file `path` and object `object`.
 pub(crate) fn invalid(path: &Path, object: &str, reason: impl Into<String>) -> StoreError {
-    StoreError::Invalid {
-        path: path.to_path_buf(),
-        object: object.to_owned(),
-        reason: reason.into(),
-    }
+    StoreError::Invalid { path: path.to_path_buf(), object: object.to_owned(), reason: reason.into() }
 }
 
 /// Splits an absolute object path such as `/probes/top/displacement` into its components.
@@ -58,15 +50,8 @@ pub(crate) fn components<'a>(file: &Path, object: &'a str) -> Result<Vec<&'a str
         return Ok(Vec::new());
     }
     let parts: Vec<&str> = rest.split('/').collect();
-    if parts
-        .iter()
-        .any(|p| p.is_empty() || *p == "." || *p == "..")
-    {
-        return Err(invalid(
-            file,
-            object,
-            "object paths must not contain empty, '.' or '..' components",
-        ));
+    if parts.iter().any(|p| p.is_empty() || *p == "." || *p == "..") {
+        return Err(invalid(file, object, "object paths must not contain empty, '.' or '..' components"));
     }
     Ok(parts)
 }
@@ -78,11 +63,7 @@ pub(crate) fn ensure_group(file: &Path, root: &Group, parts: &[&str]) -> Result<
     for part in parts {
         walked.push('/');
         walked.push_str(part);
-        let next = if group.link_exists(part) {
-            group.group(part)
-        } else {
-            group.create_group(part)
-        };
+        let next = if group.link_exists(part) { group.group(part) } else { group.create_group(part) };
         group = next.map_err(|e| h5err(file, format!("opening or creating group {walked}"), e))?;
     }
     Ok(group)
@@ -98,11 +79,7 @@ pub(crate) fn write_attr(
     value: &AttrValue,
 ) -> Result<(), StoreError> {
     let ctx = || format!("writing attribute {name:?} of {object}");
-    let exists = loc
-        .attr_names()
-        .map_err(|e| h5err(file, ctx(), e))?
-        .iter()
-        .any(|n| n == name);
+    let exists = loc.attr_names().map_err(|e| h5err(file, ctx(), e))?.iter().any(|n| n == name);
     if exists {
         loc.delete_attr(name).map_err(|e| h5err(file, ctx(), e))?;
     }
@@ -112,13 +89,8 @@ pub(crate) fn write_attr(
         AttrValue::I64(v) => scalar(loc, name, v),
         AttrValue::Bool(v) => scalar(loc, name, v),
         AttrValue::Str(s) => {
-            let v = VarLenUnicode::from_str(s).map_err(|_| {
-                invalid(
-                    file,
-                    object,
-                    format!("string attribute {name:?} contains a NUL byte"),
-                )
-            })?;
+            let v = VarLenUnicode::from_str(s)
+                .map_err(|_| invalid(file, object, format!("string attribute {name:?} contains a NUL byte")))?;
             scalar(loc, name, &v)
         }
     };
@@ -126,25 +98,13 @@ pub(crate) fn write_attr(
 }
 
 fn scalar<T: H5Type>(loc: &Location, name: &str, value: &T) -> hdf5::Result<()> {
-    loc.new_attr::<T>()
-        .shape(())
-        .create(name)?
-        .write_scalar(value)
+    loc.new_attr::<T>().shape(()).create(name)?.write_scalar(value)
 }
 
 /// Reads the scalar attribute `name` of `loc` (named `object` in messages).
-pub(crate) fn read_attr(
-    file: &Path,
-    object: &str,
-    loc: &Location,
-    name: &str,
-) -> Result<AttrValue, StoreError> {
+pub(crate) fn read_attr(file: &Path, object: &str, loc: &Location, name: &str) -> Result<AttrValue, StoreError> {
     let ctx = || format!("reading attribute {name:?} of {object}");
-    let exists = loc
-        .attr_names()
-        .map_err(|e| h5err(file, ctx(), e))?
-        .iter()
-        .any(|n| n == name);
+    let exists = loc.attr_names().map_err(|e| h5err(file, ctx(), e))?.iter().any(|n| n == name);
     if !exists {
         return Err(StoreError::MissingAttribute {
             path: file.to_path_buf(),
@@ -153,10 +113,7 @@ pub(crate) fn read_attr(
         });
     }
     let attr = loc.attr(name).map_err(|e| h5err(file, ctx(), e))?;
-    let descriptor = attr
-        .dtype()
-        .and_then(|t| t.to_descriptor())
-        .map_err(|e| h5err(file, ctx(), e))?;
+    let descriptor = attr.dtype().and_then(|t| t.to_descriptor()).map_err(|e| h5err(file, ctx(), e))?;
     let wrong = |found: String| StoreError::WrongType {
         path: file.to_path_buf(),
         what: format!("attribute {name:?} of {object}"),
@@ -164,22 +121,17 @@ pub(crate) fn read_attr(
         expected: "a scalar number, boolean or variable-length string",
     };
     if !attr.is_scalar() {
-        return Err(wrong(format!(
-            "{descriptor} array of shape {:?}",
-            attr.shape()
-        )));
+        return Err(wrong(format!("{descriptor} array of shape {:?}", attr.shape())));
     }
     let value = match descriptor {
         TypeDescriptor::Float(_) => attr.read_scalar::<f64>().map(AttrValue::F64),
         TypeDescriptor::Unsigned(_) => attr.read_scalar::<u64>().map(AttrValue::U64),
         TypeDescriptor::Integer(_) => attr.read_scalar::<i64>().map(AttrValue::I64),
         TypeDescriptor::Boolean => attr.read_scalar::<bool>().map(AttrValue::Bool),
-        TypeDescriptor::VarLenUnicode => attr
-            .read_scalar::<VarLenUnicode>()
-            .map(|s| AttrValue::Str(s.as_str().to_owned())),
-        TypeDescriptor::VarLenAscii => attr
-            .read_scalar::<VarLenAscii>()
-            .map(|s| AttrValue::Str(s.as_str().to_owned())),
+        TypeDescriptor::VarLenUnicode => {
+            attr.read_scalar::<VarLenUnicode>().map(|s| AttrValue::Str(s.as_str().to_owned()))
+        }
+        TypeDescriptor::VarLenAscii => attr.read_scalar::<VarLenAscii>().map(|s| AttrValue::Str(s.as_str().to_owned())),
         other => return Err(wrong(other.to_string())),
     };
     value.map_err(|e| h5err(file, ctx(), e))

@@ -39,10 +39,7 @@ impl RunReader {
             source,
         })?;
         let file = File::open(path).map_err(|e| h5err(path, "opening the file".into(), e))?;
-        Ok(Self {
-            file,
-            path: path.to_path_buf(),
-        })
+        Ok(Self { file, path: path.to_path_buf() })
     }
 
     /// The path the file was opened from.
@@ -90,15 +87,10 @@ impl RunReader {
             Object::Dataset(d) => d,
             Object::Group(_) => return Err(self.not_a_dataset(path, "group".into())),
         };
-        let descriptor = dataset
-            .dtype()
-            .and_then(|t| t.to_descriptor())
-            .map_err(|e| h5err(&self.path, ctx(), e))?;
+        let descriptor = dataset.dtype().and_then(|t| t.to_descriptor()).map_err(|e| h5err(&self.path, ctx(), e))?;
         match descriptor {
             TypeDescriptor::Float(_) | TypeDescriptor::Integer(_) | TypeDescriptor::Unsigned(_) => {
-                dataset
-                    .read_raw::<f64>()
-                    .map_err(|e| h5err(&self.path, ctx(), e))
+                dataset.read_raw::<f64>().map_err(|e| h5err(&self.path, ctx(), e))
             }
             other => Err(self.not_a_dataset(path, other.to_string())),
         }
@@ -112,10 +104,7 @@ impl RunReader {
     /// Every dataset in the file, found recursively, as sorted absolute paths (`/a/b`).
     pub fn dataset_paths(&self) -> Result<Vec<String>, StoreError> {
         let mut out = Vec::new();
-        let root = self
-            .file
-            .group("/")
-            .map_err(|e| h5err(&self.path, "opening the root group".into(), e))?;
+        let root = self.file.group("/").map_err(|e| h5err(&self.path, "opening the root group".into(), e))?;
         self.collect_datasets(&root, &mut out)?;
         out.sort();
         Ok(out)
@@ -134,9 +123,8 @@ impl RunReader {
                 })
             }
         };
-        let mut names = group
-            .attr_names()
-            .map_err(|e| h5err(&self.path, format!("listing attributes of {path}"), e))?;
+        let mut names =
+            group.attr_names().map_err(|e| h5err(&self.path, format!("listing attributes of {path}"), e))?;
         names.sort();
         Ok(names)
     }
@@ -155,22 +143,13 @@ impl RunReader {
     fn object(&self, object_path: &str) -> Result<Object, StoreError> {
         let ctx = || format!("opening object {object_path}");
         if components(&self.path, object_path)?.is_empty() {
-            let root = self
-                .file
-                .group("/")
-                .map_err(|e| h5err(&self.path, ctx(), e))?;
+            let root = self.file.group("/").map_err(|e| h5err(&self.path, ctx(), e))?;
             return Ok(Object::Group(root));
         }
         if !self.file.link_exists(object_path) {
-            return Err(StoreError::MissingObject {
-                path: self.path.clone(),
-                object: object_path.to_owned(),
-            });
+            return Err(StoreError::MissingObject { path: self.path.clone(), object: object_path.to_owned() });
         }
-        let kind = self
-            .file
-            .loc_type_by_name(object_path)
-            .map_err(|e| h5err(&self.path, ctx(), e))?;
+        let kind = self.file.loc_type_by_name(object_path).map_err(|e| h5err(&self.path, ctx(), e))?;
         match kind {
             LocationType::Group => self.file.group(object_path).map(Object::Group),
             LocationType::Dataset => self.file.dataset(object_path).map(Object::Dataset),
@@ -186,13 +165,7 @@ impl RunReader {
         .map_err(|e| h5err(&self.path, ctx(), e))
     }
 
-    fn wrong(
-        &self,
-        object: &str,
-        name: &str,
-        found: &AttrValue,
-        expected: &'static str,
-    ) -> StoreError {
+    fn wrong(&self, object: &str, name: &str, found: &AttrValue, expected: &'static str) -> StoreError {
         let found = match found {
             AttrValue::F64(_) => "f64",
             AttrValue::U64(_) => "u64",

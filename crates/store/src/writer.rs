@@ -197,50 +197,29 @@ impl RunWriter {
     /// samples so far durable. Each call with a partly filled buffer creates a short chunk.
     pub fn flush(&mut self) -> Result<(), StoreError> {
         self.write_buffers()?;
-        self.file
-            .flush()
-            .map_err(|e| h5err(&self.partial_path, "flushing the file".into(), e))
+        self.file.flush().map_err(|e| h5err(&self.partial_path, "flushing the file".into(), e))
     }
 
     /// Writes a fixed-size 1-D f64 dataset (e.g. `/mesh/x`, units `m`) with a string
     /// attribute `units`, creating parent groups as needed. Fails if the object exists.
-    pub fn write_array(
-        &mut self,
-        path: &str,
-        units: &str,
-        values: &[f64],
-    ) -> Result<(), StoreError> {
+    pub fn write_array(&mut self, path: &str, units: &str, values: &[f64]) -> Result<(), StoreError> {
         let file = self.partial_path.as_path();
         let (parent, name) = self.parent_of(path)?;
         if parent.link_exists(name) {
-            return Err(invalid(
-                file,
-                path,
-                "an object with this path already exists",
-            ));
+            return Err(invalid(file, path, "an object with this path already exists"));
         }
         let dataset = parent
             .new_dataset_builder()
             .with_data(values)
             .create(name)
             .map_err(|e| h5err(file, format!("creating dataset {path}"), e))?;
-        write_attr(
-            file,
-            path,
-            &dataset,
-            "units",
-            &AttrValue::Str(units.to_owned()),
-        )
+        write_attr(file, path, &dataset, "units", &AttrValue::Str(units.to_owned()))
     }
 
     /// Sets the given attributes on group `path` (e.g. `/summary`), creating the group
     /// and its parents if missing. Attributes of the same name are replaced; other
     /// attributes and the group's members are kept.
-    pub fn write_group_attributes(
-        &mut self,
-        path: &str,
-        attrs: &[(String, AttrValue)],
-    ) -> Result<(), StoreError> {
+    pub fn write_group_attributes(&mut self, path: &str, attrs: &[(String, AttrValue)]) -> Result<(), StoreError> {
         let file = self.partial_path.as_path();
         let parts = components(file, path)?;
         let group = ensure_group(file, &self.file, &parts)?;
@@ -272,24 +251,10 @@ impl RunWriter {
     /// marked `status = "interrupted"`. On error the `.partial` file is left in place.
     pub fn finish(mut self, status: RunStatus) -> Result<PathBuf, StoreError> {
         self.write_buffers()?;
-        write_attr(
-            &self.partial_path,
-            "/",
-            &self.file,
-            "status",
-            &AttrValue::Str(status.as_str().to_owned()),
-        )?;
-        let RunWriter {
-            file,
-            final_path,
-            partial_path,
-            series,
-            ..
-        } = self;
+        write_attr(&self.partial_path, "/", &self.file, "status", &AttrValue::Str(status.as_str().to_owned()))?;
+        let RunWriter { file, final_path, partial_path, series, .. } = self;
         drop(series);
-        file.flush()
-            .and_then(|()| file.close())
-            .map_err(|e| h5err(&partial_path, "closing the file".into(), e))?;
+        file.flush().and_then(|()| file.close()).map_err(|e| h5err(&partial_path, "closing the file".into(), e))?;
         std::fs::rename(&partial_path, &final_path).map_err(|source| StoreError::Rename {
             from: partial_path.clone(),
             to: final_path.clone(),
@@ -300,12 +265,7 @@ impl RunWriter {
 
     /// Closes the file and removes it (used when building a file failed half-way).
     pub(crate) fn abandon(self) {
-        let RunWriter {
-            file,
-            partial_path,
-            series,
-            ..
-        } = self;
+        let RunWriter { file, partial_path, series, .. } = self;
         drop(series);
         drop(file);
         let _ = std::fs::remove_file(partial_path);
@@ -338,14 +298,7 @@ impl RunWriter {
                 Buffer::U8(buf) => ds.write_slice(buf.as_slice(), start..end),
             });
             written.map_err(|e| {
-                h5err(
-                    &self.partial_path,
-                    format!(
-                        "appending samples {start}..{end} to dataset {}",
-                        series.path
-                    ),
-                    e,
-                )
+                h5err(&self.partial_path, format!("appending samples {start}..{end} to dataset {}", series.path), e)
             })?;
         }
         for series in &mut self.series {
@@ -365,11 +318,7 @@ fn validate_specs(file: &Path, series: &[SeriesSpec]) -> Result<(), StoreError> 
     let mut paths = HashSet::new();
     for spec in series {
         if components(file, &spec.path)?.is_empty() {
-            return Err(invalid(
-                file,
-                &spec.path,
-                "a series path needs a name after '/'",
-            ));
+            return Err(invalid(file, &spec.path, "a series path needs a name after '/'"));
         }
         if !paths.insert(spec.path.as_str()) {
             return Err(invalid(file, &spec.path, "series declared twice"));
@@ -377,18 +326,10 @@ fn validate_specs(file: &Path, series: &[SeriesSpec]) -> Result<(), StoreError> 
         let mut names = HashSet::new();
         for (name, _) in &spec.attributes {
             if name == "units" {
-                return Err(invalid(
-                    file,
-                    &spec.path,
-                    "attribute name \"units\" is reserved (use SeriesSpec::units)",
-                ));
+                return Err(invalid(file, &spec.path, "attribute name \"units\" is reserved (use SeriesSpec::units)"));
             }
             if !names.insert(name.as_str()) {
-                return Err(invalid(
-                    file,
-                    &spec.path,
-                    format!("attribute {name:?} given twice"),
-                ));
+                return Err(invalid(file, &spec.path, format!("attribute {name:?} given twice")));
             }
         }
     }
@@ -403,46 +344,25 @@ fn init_file(
     specs: &[SeriesSpec],
     chunk_len: usize,
 ) -> Result<Vec<Series>, StoreError> {
-    let root_attrs = [
-        ("software", &root.software),
-        ("version", &root.version),
-        ("config", &root.config),
-    ];
+    let root_attrs = [("software", &root.software), ("version", &root.version), ("config", &root.config)];
     for (name, value) in root_attrs {
         write_attr(path, "/", file, name, &AttrValue::Str(value.clone()))?;
     }
-    write_attr(
-        path,
-        "/",
-        file,
-        "status",
-        &AttrValue::Str(STATUS_RUNNING.into()),
-    )?;
+    write_attr(path, "/", file, "status", &AttrValue::Str(STATUS_RUNNING.into()))?;
 
     let mut series = Vec::with_capacity(specs.len());
     for spec in specs {
         let parts = components(path, &spec.path)?;
         let Some((name, parents)) = parts.split_last() else {
-            return Err(invalid(
-                path,
-                &spec.path,
-                "a series path needs a name after '/'",
-            ));
+            return Err(invalid(path, &spec.path, "a series path needs a name after '/'"));
         };
         let group = ensure_group(path, file, parents)?;
         let created = match spec.dtype {
             SeriesType::F64 => extendable::<f64>(&group, name, chunk_len),
             SeriesType::U8 => extendable::<u8>(&group, name, chunk_len),
         };
-        let dataset =
-            created.map_err(|e| h5err(path, format!("creating dataset {}", spec.path), e))?;
-        write_attr(
-            path,
-            &spec.path,
-            &dataset,
-            "units",
-            &AttrValue::Str(spec.units.clone()),
-        )?;
+        let dataset = created.map_err(|e| h5err(path, format!("creating dataset {}", spec.path), e))?;
+        write_attr(path, &spec.path, &dataset, "units", &AttrValue::Str(spec.units.clone()))?;
         for (attr, value) in &spec.attributes {
             write_attr(path, &spec.path, &dataset, attr, value)?;
         }
@@ -450,28 +370,16 @@ fn init_file(
             SeriesType::F64 => Buffer::F64(Vec::with_capacity(chunk_len)),
             SeriesType::U8 => Buffer::U8(Vec::with_capacity(chunk_len)),
         };
-        series.push(Series {
-            path: spec.path.clone(),
-            dataset,
-            buffer,
-        });
+        series.push(Series { path: spec.path.clone(), dataset, buffer });
     }
     // Make the "running" state and the declarations durable before samples arrive.
-    file.flush()
-        .map_err(|e| h5err(path, "flushing the file".into(), e))?;
+    file.flush().map_err(|e| h5err(path, "flushing the file".into(), e))?;
     Ok(series)
 }
 
 /// Creates an empty, unlimited, chunked (and if possible deflated) 1-D dataset.
 fn extendable<T: H5Type>(group: &Group, name: &str, chunk_len: usize) -> hdf5::Result<Dataset> {
-    let builder = group
-        .new_dataset::<T>()
-        .chunk((chunk_len,))
-        .shape(Extent::resizable(0));
-    let builder = if deflate_available() {
-        builder.deflate(DEFLATE_LEVEL)
-    } else {
-        builder
-    };
+    let builder = group.new_dataset::<T>().chunk((chunk_len,)).shape(Extent::resizable(0));
+    let builder = if deflate_available() { builder.deflate(DEFLATE_LEVEL) } else { builder };
     builder.create(name)
 }

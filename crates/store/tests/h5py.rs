@@ -10,27 +10,14 @@ use std::process::Command;
 
 use bitbounce_store::{AttrValue, RootAttributes, RunStatus, RunWriter, SeriesSpec, SeriesType};
 
-fn series(
-    path: &str,
-    units: &str,
-    dtype: SeriesType,
-    attributes: Vec<(String, AttrValue)>,
-) -> SeriesSpec {
-    SeriesSpec {
-        path: path.into(),
-        units: units.into(),
-        dtype,
-        attributes,
-    }
+fn series(path: &str, units: &str, dtype: SeriesType, attributes: Vec<(String, AttrValue)>) -> SeriesSpec {
+    SeriesSpec { path: path.into(), units: units.into(), dtype, attributes }
 }
 
 #[test]
 fn h5py_reads_run_file() {
-    let have_h5py = Command::new("python3")
-        .args(["-c", "import h5py"])
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
+    let have_h5py =
+        Command::new("python3").args(["-c", "import h5py"]).output().map(|o| o.status.success()).unwrap_or(false);
     if !have_h5py {
         eprintln!("h5py not available; skipping the h5py cross-check");
         return;
@@ -64,16 +51,11 @@ fn h5py_reads_run_file() {
         w.push(&[x * 0.5, x.sin(), f64::from(i % 2)]).expect("push");
     }
     w.write_array("/mesh/x", "m", &[0.0, 1.0]).expect("array");
-    w.write_group_attributes("/summary", &[("max_wob".into(), AttrValue::F64(12.5))])
-        .expect("group attributes");
+    w.write_group_attributes("/summary", &[("max_wob".into(), AttrValue::F64(12.5))]).expect("group attributes");
     let path = w.finish(RunStatus::Complete).expect("finish");
 
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/h5py_check.py");
-    let out = Command::new("python3")
-        .arg(script)
-        .arg(&path)
-        .output()
-        .expect("run python3");
+    let out = Command::new("python3").arg(script).arg(&path).output().expect("run python3");
     assert!(
         out.status.success(),
         "h5py check failed:\n{}\n{}",

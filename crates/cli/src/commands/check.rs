@@ -8,8 +8,7 @@ use serde_json::json;
 use std::path::Path;
 
 /// How the explicit scheme keeps the boundary springs from lowering the step.
-const BOUNDARY_TREATMENT: &str =
-    "boundary springs (rig k, shock sub K) and dashpots are implicit at their node, \
+const BOUNDARY_TREATMENT: &str = "boundary springs (rig k, shock sub K) and dashpots are implicit at their node, \
 so dt = courant · min(dx/a) is stable with any k, K, M";
 
 pub fn check(config: &Path, overrides: &[String], json: bool) -> Result<(), Failure> {
@@ -71,23 +70,9 @@ fn print_report(p: &Prepared) {
     );
     println!(
         "  {:<16} {:>9} {:>10} {:>9} {:>9} {:>10} {:>12} {:>8} {:>6} {:>8}",
-        "section",
-        "length m",
-        "area cm²",
-        "E GPa",
-        "ρ kg/m³",
-        "a m/s",
-        "Z N·s/m",
-        "β",
-        "elems",
-        "dx m"
+        "section", "length m", "area cm²", "E GPa", "ρ kg/m³", "a m/s", "Z N·s/m", "β", "elems", "dx m"
     );
-    for ((s, beta), elements) in model
-        .sections
-        .iter()
-        .zip(&p.statics.buoyancy_factors)
-        .zip(&p.mesh.section_elements)
-    {
+    for ((s, beta), elements) in model.sections.iter().zip(&p.statics.buoyancy_factors).zip(&p.mesh.section_elements) {
         println!(
             "  {:<16} {:>9.2} {:>10.2} {:>9.1} {:>9.1} {:>10.1} {:>12.4e} {:>8.5} {:>6} {:>8.4}",
             s.name,
@@ -103,16 +88,10 @@ fn print_report(p: &Prepared) {
         );
     }
     let rig = &model.rig;
-    println!(
-        "rig: M = {:.1} kg, k = {:.4e} N/m, c_r = {:.4e} N·s/m",
-        rig.mass, rig.stiffness, rig.damping
-    );
+    println!("rig: M = {:.1} kg, k = {:.4e} N/m, c_r = {:.4e} N·s/m", rig.mass, rig.stiffness, rig.damping);
     match &model.shock_sub {
         None => println!("shock sub: none (rigid: the collar bottom rides the rock)"),
-        Some(sub) => println!(
-            "shock sub: K = {:.4e} N/m, c_s = {:.4e} N·s/m",
-            sub.stiffness, sub.damping
-        ),
+        Some(sub) => println!("shock sub: K = {:.4e} N/m, c_s = {:.4e} N·s/m", sub.stiffness, sub.damping),
     }
     let omega = model.bit.excitation_angular_frequency();
     println!(

@@ -3,14 +3,12 @@
 
 use crate::failure::{Classify, Failure};
 use crate::prepare::{prepare, Prepared};
-use bitbounce_coupling::{RunStatistics, SteadyState, SteadyStateTracker};
 use crate::progress::Progress;
 use crate::recorder::{run_series, Recorder, STEADY_SERIES};
 use crate::summary::{print_steady_state, print_summary, steady_attributes, summary_attributes};
 use anyhow::anyhow;
-use bitbounce_integrator::{
-    run as run_steps, Bottom, ExplicitStepper, RockSurface, RunOutcome, Scheduled, Top,
-};
+use bitbounce_coupling::{RunStatistics, SteadyState, SteadyStateTracker};
+use bitbounce_integrator::{run as run_steps, Bottom, ExplicitStepper, RockSurface, RunOutcome, Scheduled, Top};
 use bitbounce_store::{AttrValue, RootAttributes, RunStatus, RunWriter};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -21,10 +19,7 @@ const CHUNK_SAMPLES: usize = 8192;
 
 /// Default output: the config's file name with `.h5`, in the current directory.
 fn default_output(config: &Path) -> PathBuf {
-    let stem = config
-        .file_stem()
-        .map(|s| s.to_os_string())
-        .unwrap_or_else(|| "run".into());
+    let stem = config.file_stem().map(|s| s.to_os_string()).unwrap_or_else(|| "run".into());
     PathBuf::from(stem).with_extension("h5")
 }
 
@@ -122,8 +117,11 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
         Ok(RunOutcome::Interrupted { time, .. }) => {
             writer.write_group_attributes("/summary", &summary).runtime()?;
             let path = writer.finish(RunStatus::Interrupted).runtime()?;
-            Err(anyhow!("interrupted at t = {time:.4} s; the samples so far are in {} (status = interrupted)", path.display()))
-                .runtime()
+            Err(anyhow!(
+                "interrupted at t = {time:.4} s; the samples so far are in {} (status = interrupted)",
+                path.display()
+            ))
+            .runtime()
         }
         Err(error) => {
             summary.push(("failure".into(), AttrValue::Str(error.to_string())));

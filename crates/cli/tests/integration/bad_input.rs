@@ -60,11 +60,7 @@ fn every_bad_input_exits_2_naming_the_problem_and_writes_nothing() {
         let mut extra: &[&str] = &[];
         let text = match &case.spoil {
             Spoil::Replace(from, to) => {
-                assert!(
-                    base.contains(from),
-                    "{}: the base config has no {from:?}",
-                    case.name
-                );
+                assert!(base.contains(from), "{}: the base config has no {from:?}", case.name);
                 base.replacen(from, to, 1)
             }
             Spoil::Whole(text) => text.to_string(),
@@ -96,20 +92,13 @@ fn every_bad_input_exits_2_naming_the_problem_and_writes_nothing() {
         if stderr.lines().filter(|l| l.starts_with("error")).count() != 1 {
             problems.push("not exactly one error line".into());
         }
-        let written: Vec<_> = std::fs::read_dir(dir.path())
-            .unwrap()
-            .filter_map(|e| e.ok())
-            .map(|e| e.file_name())
-            .collect();
+        let written: Vec<_> =
+            std::fs::read_dir(dir.path()).unwrap().filter_map(|e| e.ok()).map(|e| e.file_name()).collect();
         if written.len() != 1 {
             problems.push(format!("files left: {written:?}"));
         }
         if !problems.is_empty() {
-            failures.push(format!(
-                "{}: {} — stderr: {stderr}",
-                case.name,
-                problems.join(", ")
-            ));
+            failures.push(format!("{}: {} — stderr: {stderr}", case.name, problems.join(", ")));
         }
     }
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
@@ -117,10 +106,7 @@ fn every_bad_input_exits_2_naming_the_problem_and_writes_nothing() {
 
 #[test]
 fn a_missing_config_file_is_named() {
-    let assert = bitbounce()
-        .args(["check", "/no/such/config.toml"])
-        .assert()
-        .code(2);
+    let assert = bitbounce().args(["check", "/no/such/config.toml"]).assert().code(2);
     let stderr = String::from_utf8_lossy(&assert.get_output().stderr).to_string();
     assert!(stderr.contains("/no/such/config.toml"), "{stderr}");
 }

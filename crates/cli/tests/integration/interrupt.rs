@@ -25,10 +25,7 @@ fn ctrl_c_leaves_a_readable_file_marked_interrupted() {
     }
     assert!(partial.exists(), "the run never created its .partial file");
     std::thread::sleep(Duration::from_millis(700));
-    let status = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
+    let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
     assert!(status.success());
     let output = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr);
@@ -39,11 +36,6 @@ fn ctrl_c_leaves_a_readable_file_marked_interrupted() {
     assert_eq!(file.root_attribute("status").unwrap(), "interrupted");
     let time = file.series_f64("/time").unwrap();
     let wob = file.series_f64("/forces/wob").unwrap();
-    assert!(
-        !time.is_empty() && time.len() == wob.len(),
-        "{} times, {} wob",
-        time.len(),
-        wob.len()
-    );
+    assert!(!time.is_empty() && time.len() == wob.len(), "{} times, {} wob", time.len(), wob.len());
     assert!(wob.iter().all(|w| w.is_finite()));
 }

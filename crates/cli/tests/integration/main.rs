@@ -9,9 +9,7 @@ use std::path::PathBuf;
 
 /// A shipped config by file name.
 pub fn config(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../configs")
-        .join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../configs").join(name)
 }
 
 /// The text of a shipped config.

@@ -7,14 +7,9 @@ use crate::*;
 fn missing_directory_error_names_the_path() {
     let dir = tempfile::tempdir().unwrap();
     let final_path = dir.path().join("no/such/dir/run.h5");
-    let err = RunWriter::create(&final_path, &root(), &specs(), CHUNK)
-        .err()
-        .expect("must fail");
+    let err = RunWriter::create(&final_path, &root(), &specs(), CHUNK).err().expect("must fail");
     let msg = err.to_string();
-    assert!(
-        msg.contains(&partial_path(&final_path).display().to_string()),
-        "{msg}"
-    );
+    assert!(msg.contains(&partial_path(&final_path).display().to_string()), "{msg}");
     assert!(matches!(err, StoreError::Io { .. }), "{err:?}");
 }
 
@@ -25,13 +20,8 @@ fn unwritable_directory_error_names_the_path() {
     let not_a_dir = dir.path().join("plain-file");
     std::fs::write(&not_a_dir, b"x").unwrap();
     let final_path = not_a_dir.join("run.h5");
-    let err = RunWriter::create(&final_path, &root(), &specs(), CHUNK)
-        .err()
-        .expect("must fail");
-    assert!(
-        err.to_string().contains(&final_path.display().to_string()),
-        "{err}"
-    );
+    let err = RunWriter::create(&final_path, &root(), &specs(), CHUNK).err().expect("must fail");
+    assert!(err.to_string().contains(&final_path.display().to_string()), "{err}");
 
     // A read-only directory: only meaningful when not running as root.
     #[cfg(unix)]
@@ -43,13 +33,8 @@ fn unwritable_directory_error_names_the_path() {
         let probe = ro.join("probe");
         if std::fs::write(&probe, b"x").is_err() {
             let final_path = ro.join("run.h5");
-            let err = RunWriter::create(&final_path, &root(), &specs(), CHUNK)
-                .err()
-                .expect("must fail");
-            assert!(
-                err.to_string().contains(&final_path.display().to_string()),
-                "{err}"
-            );
+            let err = RunWriter::create(&final_path, &root(), &specs(), CHUNK).err().expect("must fail");
+            assert!(err.to_string().contains(&final_path.display().to_string()), "{err}");
         }
         std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o755)).unwrap();
     }
@@ -62,15 +47,11 @@ fn bad_requests_are_refused_with_clear_errors() {
     let mut dup = specs();
     dup.push(dup[0].clone());
     let mut reserved = specs();
-    reserved[0]
-        .attributes
-        .push(("units".into(), AttrValue::Str("kN".into())));
+    reserved[0].attributes.push(("units".into(), AttrValue::Str("kN".into())));
     let mut relative = specs();
     relative[0].path = "forces/wob".into();
     for bad in [dup, reserved, relative] {
-        let err = RunWriter::create(&final_path, &root(), &bad, CHUNK)
-            .err()
-            .expect("fail");
+        let err = RunWriter::create(&final_path, &root(), &bad, CHUNK).err().expect("fail");
         assert!(matches!(err, StoreError::Invalid { .. }), "{err:?}");
         assert!(err.to_string().contains("bad.h5.partial"), "{err}");
         assert!(!partial_path(&final_path).exists());
@@ -78,28 +59,14 @@ fn bad_requests_are_refused_with_clear_errors() {
 
     let mut w = RunWriter::create(&final_path, &root(), &specs(), CHUNK).unwrap();
     let err = w.push(&[1.0, 2.0]).unwrap_err();
-    assert!(
-        matches!(
-            err,
-            StoreError::RowLength {
-                expected: 3,
-                got: 2,
-                ..
-            }
-        ),
-        "{err:?}"
-    );
+    assert!(matches!(err, StoreError::RowLength { expected: 3, got: 2, .. }), "{err:?}");
     let err = w.write_array("/forces/wob", "N", &[1.0]).unwrap_err();
     assert!(err.to_string().contains("/forces/wob"), "{err}");
-    let err = w
-        .write_group_attributes("/s", &[("x".into(), AttrValue::Str("a\0b".into()))])
-        .unwrap_err();
+    let err = w.write_group_attributes("/s", &[("x".into(), AttrValue::Str("a\0b".into()))]).unwrap_err();
     assert!(matches!(err, StoreError::Invalid { .. }), "{err:?}");
     // Re-setting an attribute replaces it.
-    w.write_group_attributes("/s", &[("x".into(), AttrValue::F64(1.0))])
-        .unwrap();
-    w.write_group_attributes("/s", &[("x".into(), AttrValue::I64(2))])
-        .unwrap();
+    w.write_group_attributes("/s", &[("x".into(), AttrValue::F64(1.0))]).unwrap();
+    w.write_group_attributes("/s", &[("x".into(), AttrValue::I64(2))]).unwrap();
     let path = w.finish(RunStatus::Complete).unwrap();
     let r = RunReader::open(&path).unwrap();
     assert_eq!(r.attribute("/s", "x").unwrap(), AttrValue::I64(2));
@@ -118,10 +85,7 @@ fn reader_errors_name_file_and_object() {
     assert!(msg.contains(&file) && msg.contains("/forces/nope"), "{msg}");
 
     let err = r.attribute_f64("/forces/wob", "depth").unwrap_err();
-    assert!(
-        matches!(err, StoreError::MissingAttribute { .. }),
-        "{err:?}"
-    );
+    assert!(matches!(err, StoreError::MissingAttribute { .. }), "{err:?}");
     assert!(err.to_string().contains(&file), "{err}");
 
     let err = r.attribute_f64("/forces/wob", "units").unwrap_err();
@@ -132,15 +96,9 @@ fn reader_errors_name_file_and_object() {
 
     let missing = dir.path().join("missing.h5");
     let err = RunReader::open(&missing).err().expect("fail");
-    assert!(
-        err.to_string().contains(&missing.display().to_string()),
-        "{err}"
-    );
+    assert!(err.to_string().contains(&missing.display().to_string()), "{err}");
     let junk = dir.path().join("junk.h5");
     std::fs::write(&junk, b"not hdf5").unwrap();
     let err = RunReader::open(&junk).err().expect("fail");
-    assert!(
-        err.to_string().contains(&junk.display().to_string()),
-        "{err}"
-    );
+    assert!(err.to_string().contains(&junk.display().to_string()), "{err}");
 }

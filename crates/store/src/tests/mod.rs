@@ -21,12 +21,7 @@ pub(super) fn root() -> RootAttributes {
 
 pub(super) fn specs() -> Vec<SeriesSpec> {
     vec![
-        SeriesSpec {
-            path: "/forces/wob".into(),
-            units: "N".into(),
-            dtype: SeriesType::F64,
-            attributes: vec![],
-        },
+        SeriesSpec { path: "/forces/wob".into(), units: "N".into(), dtype: SeriesType::F64, attributes: vec![] },
         SeriesSpec {
             path: "/probes/top/displacement".into(),
             units: "m".into(),
@@ -39,22 +34,13 @@ pub(super) fn specs() -> Vec<SeriesSpec> {
                 ("surface".into(), AttrValue::Bool(true)),
             ],
         },
-        SeriesSpec {
-            path: "/contact/bit".into(),
-            units: "1".into(),
-            dtype: SeriesType::U8,
-            attributes: vec![],
-        },
+        SeriesSpec { path: "/contact/bit".into(), units: "1".into(), dtype: SeriesType::U8, attributes: vec![] },
     ]
 }
 
 pub(super) fn row(i: usize) -> [f64; 3] {
     let x = i as f64;
-    [
-        x * 0.5,
-        (x * 0.01).sin() * 1e-3 + 1e-300,
-        f64::from(i % 3 == 0),
-    ]
+    [x * 0.5, (x * 0.01).sin() * 1e-3 + 1e-300, f64::from(i % 3 == 0)]
 }
 
 /// Writes the standard 3-series run and returns its final path.
@@ -65,14 +51,10 @@ pub(super) fn write_run(dir: &Path, status: RunStatus, samples: usize) -> PathBu
         w.push(&row(i)).expect("push");
     }
     assert_eq!(w.len(), samples);
-    w.write_array("/mesh/x", "m", &[0.0, 9.5, 19.0])
-        .expect("array");
+    w.write_array("/mesh/x", "m", &[0.0, 9.5, 19.0]).expect("array");
     w.write_group_attributes(
         "/summary",
-        &[
-            ("max_wob".into(), AttrValue::F64(12.5)),
-            ("steps".into(), AttrValue::U64(samples as u64)),
-        ],
+        &[("max_wob".into(), AttrValue::F64(12.5)), ("steps".into(), AttrValue::U64(samples as u64))],
     )
     .expect("group attrs");
     let out = w.finish(status).expect("finish");
@@ -96,10 +78,7 @@ fn run_round_trips_exactly() {
     let wob = r.series_f64("/forces/wob").unwrap();
     let disp = r.series_f64("/probes/top/displacement").unwrap();
     let bit = r.series_f64("/contact/bit").unwrap();
-    assert_eq!(
-        (wob.len(), disp.len(), bit.len()),
-        (SAMPLES, SAMPLES, SAMPLES)
-    );
+    assert_eq!((wob.len(), disp.len(), bit.len()), (SAMPLES, SAMPLES, SAMPLES));
     for i in 0..SAMPLES {
         let expected = row(i);
         assert_eq!(wob[i].to_bits(), expected[0].to_bits(), "wob[{i}]");
@@ -114,10 +93,7 @@ fn run_round_trips_exactly() {
     assert_eq!(r.attribute_f64(d, "depth").unwrap(), 254.0);
     assert_eq!(r.attribute(d, "node").unwrap(), AttrValue::U64(12));
     assert_eq!(r.attribute(d, "offset").unwrap(), AttrValue::I64(-3));
-    assert_eq!(
-        r.attribute(d, "label").unwrap(),
-        AttrValue::Str("top µ".into())
-    );
+    assert_eq!(r.attribute(d, "label").unwrap(), AttrValue::Str("top µ".into()));
     assert_eq!(r.attribute(d, "surface").unwrap(), AttrValue::Bool(true));
     assert_eq!(r.attribute_f64(d, "node").unwrap(), 12.0);
     assert_eq!(r.attribute_f64(d, "surface").unwrap(), 1.0);
@@ -125,27 +101,10 @@ fn run_round_trips_exactly() {
     assert_eq!(r.series_f64("/mesh/x").unwrap(), vec![0.0, 9.5, 19.0]);
     assert_eq!(r.units("/mesh/x").unwrap(), "m");
     assert_eq!(r.attribute_f64("/summary", "max_wob").unwrap(), 12.5);
-    assert_eq!(
-        r.attribute("/summary", "steps").unwrap(),
-        AttrValue::U64(SAMPLES as u64)
-    );
-    assert_eq!(
-        r.group_attribute_names("/summary").unwrap(),
-        vec!["max_wob", "steps"]
-    );
-    assert_eq!(
-        r.group_attribute_names("/").unwrap(),
-        vec!["config", "software", "status", "version"]
-    );
-    assert_eq!(
-        r.dataset_paths().unwrap(),
-        vec![
-            "/contact/bit",
-            "/forces/wob",
-            "/mesh/x",
-            "/probes/top/displacement"
-        ]
-    );
+    assert_eq!(r.attribute("/summary", "steps").unwrap(), AttrValue::U64(SAMPLES as u64));
+    assert_eq!(r.group_attribute_names("/summary").unwrap(), vec!["max_wob", "steps"]);
+    assert_eq!(r.group_attribute_names("/").unwrap(), vec!["config", "software", "status", "version"]);
+    assert_eq!(r.dataset_paths().unwrap(), vec!["/contact/bit", "/forces/wob", "/mesh/x", "/probes/top/displacement"]);
 }
 
 #[test]
@@ -159,11 +118,7 @@ fn datasets_are_chunked_compressed_and_typed() {
         assert!(ds.is_resizable(), "{name}");
         assert_eq!(ds.shape(), vec![2500], "{name}");
         if hdf5::filters::deflate_available() {
-            assert!(
-                ds.filters().contains(&hdf5::filters::Filter::deflate(4)),
-                "{name}: {:?}",
-                ds.filters()
-            );
+            assert!(ds.filters().contains(&hdf5::filters::Filter::deflate(4)), "{name}: {:?}", ds.filters());
         }
     }
     let bit = file.dataset("/contact/bit").unwrap();
@@ -220,21 +175,13 @@ fn empty_run_and_zero_chunk_len() {
     }
     let path = w.finish(RunStatus::Complete).unwrap();
     let r = RunReader::open(&path).unwrap();
-    assert_eq!(
-        r.series_f64("/forces/wob").unwrap(),
-        vec![0.0, 0.5, 1.0, 1.5, 2.0]
-    );
+    assert_eq!(r.series_f64("/forces/wob").unwrap(), vec![0.0, 0.5, 1.0, 1.5, 2.0]);
 }
 
 #[test]
 fn u8_values_are_rounded_and_saturated() {
     let dir = tempfile::tempdir().unwrap();
-    let spec = SeriesSpec {
-        path: "/flag".into(),
-        units: "1".into(),
-        dtype: SeriesType::U8,
-        attributes: vec![],
-    };
+    let spec = SeriesSpec { path: "/flag".into(), units: "1".into(), dtype: SeriesType::U8, attributes: vec![] };
     let mut w = RunWriter::create(&dir.path().join("u8.h5"), &root(), &[spec], 4).unwrap();
     for v in [0.0, 1.0, 0.4, 0.6, 300.0, -1.0, f64::NAN] {
         w.push(&[v]).unwrap();
@@ -251,23 +198,12 @@ fn table_file_round_trips() {
     let freq: Vec<f64> = (0..50).map(|i| f64::from(i) * 0.1).collect();
     let amp: Vec<f64> = freq.iter().map(|f| 1.0 / (1.0 + f * f)).collect();
     let columns = [
-        Column {
-            path: "/sweep/frequency".into(),
-            units: "Hz".into(),
-            values: freq.clone(),
-        },
-        Column {
-            path: "/sweep/amplitude".into(),
-            units: "m".into(),
-            values: amp.clone(),
-        },
+        Column { path: "/sweep/frequency".into(), units: "Hz".into(), values: freq.clone() },
+        Column { path: "/sweep/amplitude".into(), units: "m".into(), values: amp.clone() },
     ];
     let groups = [(
         "/sweep".to_string(),
-        vec![
-            ("peak_hz".to_string(), AttrValue::F64(0.0)),
-            ("modes".into(), AttrValue::U64(3)),
-        ],
+        vec![("peak_hz".to_string(), AttrValue::F64(0.0)), ("modes".into(), AttrValue::U64(3))],
     )];
     let out = write_table_file(&final_path, &root(), &columns, &groups).unwrap();
     assert_eq!(out, final_path);
@@ -281,21 +217,11 @@ fn table_file_round_trips() {
     assert_eq!(r.units("/sweep/frequency").unwrap(), "Hz");
     assert_eq!(r.units("/sweep/amplitude").unwrap(), "m");
     assert_eq!(r.attribute_f64("/sweep", "modes").unwrap(), 3.0);
-    assert_eq!(
-        r.group_attribute_names("/sweep").unwrap(),
-        vec!["modes", "peak_hz"]
-    );
-    assert_eq!(
-        r.dataset_paths().unwrap(),
-        vec!["/sweep/amplitude", "/sweep/frequency"]
-    );
+    assert_eq!(r.group_attribute_names("/sweep").unwrap(), vec!["modes", "peak_hz"]);
+    assert_eq!(r.dataset_paths().unwrap(), vec!["/sweep/amplitude", "/sweep/frequency"]);
 
     // A failing table leaves nothing behind.
-    let bad = [Column {
-        path: "nope".into(),
-        units: "1".into(),
-        values: vec![],
-    }];
+    let bad = [Column { path: "nope".into(), units: "1".into(), values: vec![] }];
     let bad_path = dir.path().join("bad.h5");
     assert!(write_table_file(&bad_path, &root(), &bad, &[]).is_err());
     assert!(!bad_path.exists() && !partial_path(&bad_path).exists());
@@ -303,10 +229,7 @@ fn table_file_round_trips() {
 
 #[test]
 fn partial_path_appends_suffix() {
-    assert_eq!(
-        partial_path(Path::new("/a/run.h5")),
-        PathBuf::from("/a/run.h5.partial")
-    );
+    assert_eq!(partial_path(Path::new("/a/run.h5")), PathBuf::from("/a/run.h5.partial"));
     assert_eq!(partial_path(Path::new("run")), PathBuf::from("run.partial"));
 }
 
@@ -363,10 +286,7 @@ fn push_does_not_allocate_between_flushes() {
     let rows: Vec<[f64; 3]> = (0..CHUNK - 1).map(row).collect();
     let before = alloc_count::count();
     let probe = vec![0u8; 16];
-    assert!(
-        alloc_count::count() > before,
-        "allocation counter is not counting"
-    );
+    assert!(alloc_count::count() > before, "allocation counter is not counting");
     drop(probe);
     let before = alloc_count::count();
     for r in &rows {
