@@ -8,4 +8,5 @@ pub mod failure;
 pub mod prepare;
 pub mod progress;
 pub mod recorder;
+pub mod simulation;
 pub mod summary;

@@ -30,6 +30,33 @@ enum Command {
         #[arg(short, long)]
         quiet: bool,
     },
+    /// Frequency-domain steady state over a range of RPM.
+    Analytic {
+        config: PathBuf,
+        /// RPM range A:B:STEP (both ends included), or one value.
+        #[arg(long)]
+        rpm: String,
+        /// Write the table to HDF5 (/frequency_response/…).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        overrides: Vec<String>,
+        /// Machine-readable output.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Natural frequencies and critical RPMs (bit held, undamped).
+    Modes {
+        config: PathBuf,
+        /// Number of modes.
+        #[arg(short = 'n', long = "count", default_value_t = 5)]
+        count: usize,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        overrides: Vec<String>,
+        /// Machine-readable output.
+        #[arg(long)]
+        json: bool,
+    },
     /// Validates a config and prints derived quantities and warnings.
     Check {
         config: PathBuf,
@@ -42,10 +69,20 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // Die quietly on a closed pipe (`bitbounce analytic … | head`) like other
+    // Unix tools, instead of panicking in println!.
+    // SAFETY: called first, before any thread exists; restores the default action.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run { config, output, overrides, quiet } => commands::run::run(&config, output, &overrides, quiet),
         Command::Check { config, overrides, json } => commands::check::check(&config, &overrides, json),
+        Command::Analytic { config, rpm, output, overrides, json } => {
+            commands::analytic::analytic(&config, &overrides, &rpm, output, json)
+        }
+        Command::Modes { config, count, overrides, json } => commands::modes::modes(&config, &overrides, count, json),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -55,7 +55,8 @@ pub const STEADY_SERIES: [&str; 8] = [
 const SERIES: usize = 1 + 3 * 3 + 4 + 1;
 
 pub struct Recorder {
-    writer: RunWriter,
+    /// `None`: statistics and steady state only, nothing stored.
+    writer: Option<RunWriter>,
     statics: StaticState,
     output_stride: u64,
     next_sample: u64,
@@ -66,7 +67,7 @@ pub struct Recorder {
 }
 
 impl Recorder {
-    pub fn new(writer: RunWriter, statics: StaticState, output_stride: u64, steady: SteadyStateTracker) -> Self {
+    pub fn new(writer: Option<RunWriter>, statics: StaticState, output_stride: u64, steady: SteadyStateTracker) -> Self {
         Recorder {
             writer,
             statics,
@@ -78,7 +79,7 @@ impl Recorder {
         }
     }
 
-    pub fn into_writer(self) -> RunWriter {
+    pub fn into_writer(self) -> Option<RunWriter> {
         self.writer
     }
 }
@@ -122,7 +123,9 @@ impl Observer for Recorder {
                 forces.hook_load_scenario2,
                 contact,
             ];
-            self.writer.push(&row)?;
+            if let Some(writer) = &mut self.writer {
+                writer.push(&row)?;
+            }
             self.steady.push(
                 view.time,
                 &[

@@ -2,6 +2,7 @@
 //! implies (wave speeds, buoyancy, static hook load, time step) and warnings.
 
 use crate::failure::{Classify, Failure};
+use crate::commands::modes::{modes_of, print_modes};
 use crate::prepare::{prepare, Prepared};
 use bitbounce_mesh::memory_estimate;
 use serde_json::json;
@@ -10,6 +11,9 @@ use std::path::Path;
 /// How the explicit scheme keeps the boundary springs from lowering the step.
 const BOUNDARY_TREATMENT: &str = "boundary springs (rig k, shock sub K) and dashpots are implicit at their node, \
 so dt = courant · min(dx/a) is stable with any k, K, M";
+
+/// Modes `check` lists.
+const CHECK_MODES: usize = 3;
 
 pub fn check(config: &Path, overrides: &[String], json: bool) -> Result<(), Failure> {
     let prepared = prepare(config, overrides)?;
@@ -55,6 +59,7 @@ fn report_json(p: &Prepared) -> serde_json::Value {
             "boundary_treatment": BOUNDARY_TREATMENT,
         },
         "memory_bytes": memory_estimate(model.simulation.elements) as u64,
+        "natural_modes": modes_of(model, CHECK_MODES).ok().map(|(continuum, _)| continuum),
         "warnings": p.warnings(),
     })
 }
@@ -69,12 +74,12 @@ fn print_report(p: &Prepared) {
         p.mesh.elements()
     );
     println!(
-        "  {:<16} {:>9} {:>10} {:>9} {:>9} {:>10} {:>12} {:>8} {:>6} {:>8}",
+        "  {:<22} {:>9} {:>10} {:>9} {:>9} {:>10} {:>12} {:>8} {:>6} {:>8}",
         "section", "length m", "area cm²", "E GPa", "ρ kg/m³", "a m/s", "Z N·s/m", "β", "elems", "dx m"
     );
     for ((s, beta), elements) in model.sections.iter().zip(&p.statics.buoyancy_factors).zip(&p.mesh.section_elements) {
         println!(
-            "  {:<16} {:>9.2} {:>10.2} {:>9.1} {:>9.1} {:>10.1} {:>12.4e} {:>8.5} {:>6} {:>8.4}",
+            "  {:<22} {:>9.2} {:>10.2} {:>9.1} {:>9.1} {:>10.1} {:>12.4e} {:>8.5} {:>6} {:>8.4}",
             s.name,
             s.length,
             s.area * 1e4,
@@ -125,6 +130,13 @@ fn print_report(p: &Prepared) {
         p.plan.output_interval(),
         memory_estimate(model.simulation.elements) as f64 / f64::from(1u32 << 20)
     );
+    match modes_of(model, CHECK_MODES) {
+        Ok((continuum, discrete)) => {
+            println!("natural modes (bit held, undamped):");
+            print_modes(&continuum, &discrete, model.simulation.elements);
+        }
+        Err(failure) => println!("warning: natural modes: {}", failure.message()),
+    }
     for warning in p.warnings() {
         println!("warning: {warning}");
     }

@@ -1,4 +1,6 @@
 //! One module per subcommand.
 
+pub mod analytic;
 pub mod check;
+pub mod modes;
 pub mod run;

@@ -3,12 +3,12 @@
 
 use crate::failure::{Classify, Failure};
 use crate::prepare::{prepare, Prepared};
-use crate::progress::Progress;
-use crate::recorder::{run_series, Recorder, STEADY_SERIES};
+use crate::recorder::run_series;
+use crate::simulation::{simulate, Simulated};
 use crate::summary::{print_steady_state, print_summary, steady_attributes, summary_attributes};
 use anyhow::anyhow;
-use bitbounce_coupling::{RunStatistics, SteadyState, SteadyStateTracker};
-use bitbounce_integrator::{run as run_steps, Bottom, ExplicitStepper, RockSurface, RunOutcome, Scheduled, Top};
+use bitbounce_coupling::{RunStatistics, SteadyState};
+use bitbounce_integrator::RunOutcome;
 use bitbounce_store::{AttrValue, RootAttributes, RunStatus, RunWriter};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -66,7 +66,7 @@ pub fn run(config: &Path, output: Option<PathBuf>, overrides: &[String], quiet: 
 /// Runs a prepared model into an HDF5 file at `output` (written as
 /// `.partial`, renamed when closed). Stops cleanly when `stop` is raised.
 pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBool) -> Result<RunReport, Failure> {
-    let (model, mesh, plan) = (prepared.model(), &prepared.mesh, prepared.plan);
+    let (mesh, plan) = (&prepared.mesh, prepared.plan);
     let root = RootAttributes {
         software: "bitbounce".into(),
         version: env!("CARGO_PKG_VERSION").into(),
@@ -76,35 +76,11 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
         .bad_input_with(format!("cannot write the output file {}", output.display()))?;
     writer.write_array("/mesh/x", "m", &mesh.x).runtime()?;
 
-    let mut stepper = ExplicitStepper::new(
-        mesh,
-        Top::from_model(model),
-        Bottom::from_model(model),
-        RockSurface::from_model(model),
-        plan.dt,
-    );
-    let steady = SteadyStateTracker::new(
-        STEADY_SERIES.len(),
-        model.bit.excitation_angular_frequency(),
-        model.simulation.steady_periods,
-        model.simulation.steady_tolerance,
-    );
-    let mut recorder = Recorder::new(writer, prepared.statics.clone(), plan.output_stride, steady);
-    let mut progress = Progress::new(plan.steps, mesh.nodes(), quiet);
-    let outcome = run_steps(
-        &mut stepper,
-        plan.steps,
-        &mut [
-            Scheduled { every: 1, observer: &mut recorder },
-            Scheduled { every: Progress::every(plan.steps), observer: &mut progress },
-        ],
-        Some(stop),
-    );
-    progress.finish();
-    let statistics = recorder.statistics.clone();
-    let steady = recorder.steady.result();
-    let simulated = recorder.last_time;
-    let mut writer = recorder.into_writer();
+    let Simulated { outcome, statistics, steady, simulated, writer } =
+        simulate(prepared, Some(writer), quiet, Some(stop));
+    let Some(mut writer) = writer else {
+        return Err(anyhow!("the run lost its output file")).runtime();
+    };
     let mut summary = summary_attributes(&statistics, &prepared.statics, &plan);
     summary.push(("simulated_time".into(), AttrValue::F64(simulated)));
     summary.extend(steady_attributes(&steady));

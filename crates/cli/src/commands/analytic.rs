@@ -1,0 +1,116 @@
+//! `bitbounce analytic CONFIG --rpm A:B:STEP [-o OUT.h5] [--json]`: the
+//! frequency-domain steady state of the same model over a range of RPM.
+
+use crate::failure::{Classify, Failure};
+use anyhow::anyhow;
+use bitbounce_analytic::{frequency_response, ResponsePoint};
+use bitbounce_model::load_file;
+use bitbounce_store::{write_table_file, Column, RootAttributes};
+use std::path::{Path, PathBuf};
+
+/// Most RPM values one command takes.
+pub const MAX_POINTS: usize = 10_000_000;
+
+/// Parses `A:B:STEP` (or a single value `A`) into RPM values A, A+STEP, … ≤ B.
+pub fn parse_rpm_range(text: &str) -> Result<Vec<f64>, Failure> {
+    let form = "expected --rpm A:B:STEP with 0 ≤ A ≤ B and STEP > 0 (e.g. 60:200:1), or one value";
+    let bad = |why: &str| Err(anyhow!("--rpm {text:?}: {why}; {form}")).bad_input();
+    let parts: Result<Vec<f64>, _> = text.split(':').map(|p| p.trim().parse::<f64>()).collect();
+    let Ok(parts) = parts else { return bad("not numbers") };
+    if parts.iter().any(|v| !v.is_finite()) {
+        return bad("values must be finite");
+    }
+    match parts.as_slice() {
+        [single] if *single >= 0.0 => Ok(vec![*single]),
+        [_] => bad("RPM must not be negative"),
+        [start, end, step] => {
+            if *step <= 0.0 {
+                return bad("STEP must be positive");
+            }
+            if start > end {
+                return bad("A is larger than B");
+            }
+            if *start < 0.0 {
+                return bad("RPM must not be negative");
+            }
+            let count = ((end - start) / step * (1.0 + 1e-12)).floor() + 1.0;
+            if count > MAX_POINTS as f64 {
+                return bad(&format!("{count:.0} points is more than the {MAX_POINTS} allowed"));
+            }
+            Ok((0..count as usize).map(|i| start + i as f64 * step).collect())
+        }
+        _ => bad("wrong number of parts"),
+    }
+}
+
+pub fn analytic(config: &Path, overrides: &[String], rpm: &str, output: Option<PathBuf>, json: bool) -> Result<(), Failure> {
+    let rpms = parse_rpm_range(rpm)?;
+    let loaded = load_file(config, overrides).bad_input()?;
+    let points = frequency_response(&loaded.model, &rpms).bad_input()?;
+    if let Some(output) = output {
+        let columns: Vec<Column> = ResponsePoint::COLUMNS
+            .iter()
+            .enumerate()
+            .map(|(i, (name, units))| Column {
+                path: format!("/frequency_response/{name}"),
+                units: units.to_string(),
+                values: points.iter().map(|p| p.values()[i]).collect(),
+            })
+            .collect();
+        let root = RootAttributes {
+            software: "bitbounce".into(),
+            version: env!("CARGO_PKG_VERSION").into(),
+            config: loaded.resolved.clone(),
+        };
+        write_table_file(&output, &root, &columns, &[])
+            .bad_input_with(format!("cannot write the output file {}", output.display()))?;
+    }
+    if json {
+        println!("{}", serde_json::to_string_pretty(&points).runtime()?);
+    } else {
+        print_table(&points);
+    }
+    Ok(())
+}
+
+fn print_table(points: &[ResponsePoint]) {
+    println!(
+        "{:>9} {:>9} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12}",
+        "RPM", "f Hz", "top mm", "collar mm", "WOB kN", "hook kN", "hook s1 kN", "hook s2 kN", "acc top m/s²"
+    );
+    for p in points {
+        println!(
+            "{:>9.3} {:>9.4} {:>12.5} {:>12.5} {:>12.4} {:>12.4} {:>12.4} {:>12.4} {:>12.4}",
+            p.rpm,
+            p.frequency,
+            p.amplitude_top * 1e3,
+            p.amplitude_collar_bottom * 1e3,
+            p.wob_amplitude / 1e3,
+            p.hook_load_amplitude / 1e3,
+            p.hook_load_scenario1_amplitude / 1e3,
+            p.hook_load_scenario2_amplitude / 1e3,
+            p.acceleration_top
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_include_both_ends() {
+        assert_eq!(parse_rpm_range("60:62:1").unwrap(), vec![60.0, 61.0, 62.0]);
+        assert_eq!(parse_rpm_range("0:0.3:0.1").unwrap().len(), 4);
+        assert_eq!(parse_rpm_range("126").unwrap(), vec![126.0]);
+    }
+
+    #[test]
+    fn malformed_ranges_are_bad_input() {
+        for text in ["60:50:1", "60:70:0", "60:70:-1", "a:b:c", "1:2", "-5", "nan:1:1", "0:1e9:1e-3"] {
+            let err = parse_rpm_range(text).unwrap_err();
+            assert_eq!(err.exit_code(), 2, "{text}");
+            assert!(err.message().contains("A:B:STEP"), "{text}: {}", err.message());
+        }
+    }
+}
