@@ -17,6 +17,7 @@ test: deps
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets --release -- -D warnings
 	$(CARGO) test --workspace --release
+	$(CARGO) run --release -q -p bitbounce -- validate --quick
 
 ## System packages: HDF5 (for the hdf5 crate) and h5py (tests read our files
 ## the way users do). Installed only when missing.
@@ -29,6 +30,10 @@ deps:
 		echo "installing h5py and numpy"; \
 		python3 -m pip install --quiet h5py numpy || (echo "pip install h5py numpy failed" && exit 1); \
 	fi
+
+## make validate: the full validation set (4000-element runs too); writes validation/REPORT.md.
+validate: deps
+	$(CARGO) run --release -q -p bitbounce -- validate --report validation/REPORT.md
 
 lint:
 	$(CARGO) fmt --all -- --check

@@ -10,3 +10,4 @@ pub mod progress;
 pub mod recorder;
 pub mod simulation;
 pub mod summary;
+pub mod validation;

@@ -57,6 +57,15 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Time domain vs analytic on cases with known answers; exit 1 on any failure.
+    Validate {
+        /// The quick subset (1000 elements; what `make test` runs).
+        #[arg(long)]
+        quick: bool,
+        /// Write the tables as Markdown to this file.
+        #[arg(long)]
+        report: Option<PathBuf>,
+    },
     /// Validates a config and prints derived quantities and warnings.
     Check {
         config: PathBuf,
@@ -82,6 +91,7 @@ fn main() -> ExitCode {
         Command::Analytic { config, rpm, output, overrides, json } => {
             commands::analytic::analytic(&config, &overrides, &rpm, output, json)
         }
+        Command::Validate { quick, report } => commands::validate::validate(quick, report.as_deref()),
         Command::Modes { config, count, overrides, json } => commands::modes::modes(&config, &overrides, count, json),
     };
     match result {

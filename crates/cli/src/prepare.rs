@@ -35,7 +35,11 @@ impl Prepared {
 
 /// Loads, meshes and plans a config.
 pub fn prepare(config_path: &Path, overrides: &[String]) -> Result<Prepared, Failure> {
-    let config = load_file(config_path, overrides).bad_input()?;
+    prepare_loaded(load_file(config_path, overrides).bad_input()?)
+}
+
+/// Meshes and plans a config already loaded (and possibly adjusted in code).
+pub fn prepare_loaded(config: LoadedConfig) -> Result<Prepared, Failure> {
     let model = &config.model;
     check_memory(model.simulation.elements)?;
     let mesh = Mesh::new(&model.sections, model.simulation.elements).bad_input()?;

@@ -67,7 +67,12 @@ pub struct Recorder {
 }
 
 impl Recorder {
-    pub fn new(writer: Option<RunWriter>, statics: StaticState, output_stride: u64, steady: SteadyStateTracker) -> Self {
+    pub fn new(
+        writer: Option<RunWriter>,
+        statics: StaticState,
+        output_stride: u64,
+        steady: SteadyStateTracker,
+    ) -> Self {
         Recorder {
             writer,
             statics,

@@ -43,7 +43,13 @@ pub fn parse_rpm_range(text: &str) -> Result<Vec<f64>, Failure> {
     }
 }
 
-pub fn analytic(config: &Path, overrides: &[String], rpm: &str, output: Option<PathBuf>, json: bool) -> Result<(), Failure> {
+pub fn analytic(
+    config: &Path,
+    overrides: &[String],
+    rpm: &str,
+    output: Option<PathBuf>,
+    json: bool,
+) -> Result<(), Failure> {
     let rpms = parse_rpm_range(rpm)?;
     let loaded = load_file(config, overrides).bad_input()?;
     let points = frequency_response(&loaded.model, &rpms).bad_input()?;

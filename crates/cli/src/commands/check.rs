@@ -1,8 +1,8 @@
 //! `bitbounce check CONFIG [--json]`: validates a config and prints what it
 //! implies (wave speeds, buoyancy, static hook load, time step) and warnings.
 
-use crate::failure::{Classify, Failure};
 use crate::commands::modes::{modes_of, print_modes};
+use crate::failure::{Classify, Failure};
 use crate::prepare::{prepare, Prepared};
 use bitbounce_mesh::memory_estimate;
 use serde_json::json;

@@ -1,5 +1,6 @@
 //! Integration tests of the `bitbounce` binary, one module per topic.
 
+mod analytic;
 mod bad_input;
 mod check;
 mod interrupt;
