@@ -6,6 +6,7 @@ use bitbounce_coupling::{CoupledForces, ForceInputs, RunStatistics, StaticState,
 use bitbounce_integrator::{Observer, ObserverError, StateView};
 use bitbounce_mesh::Mesh;
 use bitbounce_store::{AttrValue, RunWriter, SeriesSpec, SeriesType};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The probes of a run: (name, what it is).
 pub const PROBES: [&str; 3] = ["top", "collar_bottom", "bit"];
@@ -54,7 +55,7 @@ pub const STEADY_SERIES: [&str; 8] = [
 /// Number of series in [`run_series`].
 const SERIES: usize = 1 + 3 * 3 + 4 + 1;
 
-pub struct Recorder {
+pub struct Recorder<'a> {
     /// `None`: statistics and steady state only, nothing stored.
     writer: Option<RunWriter>,
     statics: StaticState,
@@ -64,9 +65,13 @@ pub struct Recorder {
     pub steady: SteadyStateTracker,
     /// Time of the last stored sample, s.
     pub last_time: f64,
+    /// Raised once the steady state has settled, if asked.
+    settled_flag: Option<&'a AtomicBool>,
+    /// Whole periods seen at the last settledness check.
+    periods_checked: usize,
 }
 
-impl Recorder {
+impl<'a> Recorder<'a> {
     pub fn new(
         writer: Option<RunWriter>,
         statics: StaticState,
@@ -81,7 +86,15 @@ impl Recorder {
             statistics: RunStatistics::default(),
             steady,
             last_time: 0.0,
+            settled_flag: None,
+            periods_checked: 0,
         }
+    }
+
+    /// Raise `flag` (the run loop's stop flag) as soon as the steady state
+    /// has settled; checked once per excitation period.
+    pub fn stop_when_settled(&mut self, flag: Option<&'a AtomicBool>) {
+        self.settled_flag = flag;
     }
 
     pub fn into_writer(self) -> Option<RunWriter> {
@@ -89,7 +102,7 @@ impl Recorder {
     }
 }
 
-impl Observer for Recorder {
+impl Observer for Recorder<'_> {
     fn observe(&mut self, view: &StateView<'_>) -> Result<(), ObserverError> {
         let last = view.collar_bottom();
         let ends = view.end_forces();
@@ -144,6 +157,15 @@ impl Observer for Recorder {
                     forces.hook_load_scenario2,
                 ],
             );
+            if let Some(flag) = self.settled_flag {
+                let periods = self.steady.whole_periods();
+                if periods != self.periods_checked {
+                    self.periods_checked = periods;
+                    if self.steady.result().settled {
+                        flag.store(true, Ordering::Relaxed);
+                    }
+                }
+            }
             self.last_time = view.time;
         }
         Ok(())

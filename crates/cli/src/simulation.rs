@@ -33,8 +33,18 @@ impl Simulated {
     }
 }
 
+/// How a simulation ends besides running its full duration.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Until<'a> {
+    /// Stop when this flag is raised (Ctrl-C).
+    pub stop: Option<&'a AtomicBool>,
+    /// Stop as soon as the steady state has settled (raising `stop`, which
+    /// must then be given).
+    pub settled: bool,
+}
+
 /// Runs `prepared` from rest, storing samples in `writer` when given.
-pub fn simulate(prepared: &Prepared, writer: Option<RunWriter>, quiet: bool, stop: Option<&AtomicBool>) -> Simulated {
+pub fn simulate(prepared: &Prepared, writer: Option<RunWriter>, quiet: bool, until: Until<'_>) -> Simulated {
     let (model, mesh, plan) = (prepared.model(), &prepared.mesh, prepared.plan);
     let mut stepper = ExplicitStepper::new(
         mesh,
@@ -50,6 +60,9 @@ pub fn simulate(prepared: &Prepared, writer: Option<RunWriter>, quiet: bool, sto
         model.simulation.steady_tolerance,
     );
     let mut recorder = Recorder::new(writer, prepared.statics.clone(), plan.output_stride, steady);
+    if until.settled {
+        recorder.stop_when_settled(until.stop);
+    }
     let mut progress = Progress::new(plan.steps, mesh.nodes(), quiet);
     let outcome = run(
         &mut stepper,
@@ -58,7 +71,7 @@ pub fn simulate(prepared: &Prepared, writer: Option<RunWriter>, quiet: bool, sto
             Scheduled { every: 1, observer: &mut recorder },
             Scheduled { every: Progress::every(plan.steps), observer: &mut progress },
         ],
-        stop,
+        until.stop,
     );
     progress.finish();
     Simulated {

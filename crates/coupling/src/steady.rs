@@ -112,6 +112,8 @@ pub struct SteadyState {
     /// Largest relative change of a harmonic amplitude between the last two
     /// whole periods (relative to the largest amplitude of that series).
     pub period_change: f64,
+    /// The same change for each series (∞ with fewer than two periods).
+    pub period_changes: Vec<f64>,
     /// Whole periods in the window.
     pub periods: usize,
     /// `period_change` ≤ the tolerance, over at least two whole periods.
@@ -130,6 +132,8 @@ pub struct SteadyStateTracker {
     current: Vec<HarmonicSums>,
     /// The last `window` whole periods, oldest first.
     finished: VecDeque<Vec<HarmonicSums>>,
+    /// Whole periods completed since the start.
+    completed: usize,
 }
 
 impl SteadyStateTracker {
@@ -146,6 +150,7 @@ impl SteadyStateTracker {
             current_period: 0,
             current: vec![HarmonicSums::empty(); series],
             finished: VecDeque::with_capacity(window.max(2) + 1),
+            completed: 0,
         }
     }
 
@@ -160,6 +165,7 @@ impl SteadyStateTracker {
             // Only a period that was sampled from its start counts as whole.
             if period_index == self.current_period + 1 && done.first().is_some_and(|s| s.n > 0.0) {
                 self.finished.push_back(done);
+                self.completed += 1;
                 if self.finished.len() > self.window {
                     self.finished.pop_front();
                 }
@@ -172,11 +178,16 @@ impl SteadyStateTracker {
         }
     }
 
+    /// Whole periods completed so far (counting past the window).
+    pub fn whole_periods(&self) -> usize {
+        self.completed
+    }
+
     /// The steady state over the whole periods seen so far (at most `window`).
     pub fn result(&self) -> SteadyState {
         let series = self.current.len();
         let mut harmonics = Vec::with_capacity(series);
-        let mut period_change: f64 = if self.finished.len() >= 2 { 0.0 } else { f64::INFINITY };
+        let mut period_changes = vec![f64::INFINITY; series];
         for k in 0..series {
             let mut total = HarmonicSums::empty();
             for period in &self.finished {
@@ -188,17 +199,15 @@ impl SteadyStateTracker {
                 let before = self.finished[self.finished.len() - 2][k].solve();
                 if let (Some(a), Some(b)) = (last, before) {
                     let scale = a.amplitude.max(b.amplitude);
-                    if scale > 0.0 {
-                        period_change = period_change.max((a.amplitude - b.amplitude).abs() / scale);
-                    }
-                } else {
-                    period_change = f64::INFINITY;
+                    period_changes[k] = if scale > 0.0 { (a.amplitude - b.amplitude).abs() / scale } else { 0.0 };
                 }
             }
         }
+        let period_change = period_changes.iter().copied().fold(f64::NEG_INFINITY, f64::max).max(0.0);
         SteadyState {
             harmonics,
             period_change,
+            period_changes,
             periods: self.finished.len(),
             settled: self.finished.len() >= 2 && period_change <= self.tolerance,
         }

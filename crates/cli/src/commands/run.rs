@@ -4,7 +4,7 @@
 use crate::failure::{Classify, Failure};
 use crate::prepare::{prepare, Prepared};
 use crate::recorder::run_series;
-use crate::simulation::{simulate, Simulated};
+use crate::simulation::{simulate, Simulated, Until};
 use crate::summary::{print_steady_state, print_summary, steady_attributes, summary_attributes};
 use anyhow::anyhow;
 use bitbounce_coupling::{RunStatistics, SteadyState};
@@ -77,7 +77,7 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
     writer.write_array("/mesh/x", "m", &mesh.x).runtime()?;
 
     let Simulated { outcome, statistics, steady, simulated, writer } =
-        simulate(prepared, Some(writer), quiet, Some(stop));
+        simulate(prepared, Some(writer), quiet, Until { stop: Some(stop), settled: false });
     let Some(mut writer) = writer else {
         return Err(anyhow!("the run lost its output file")).runtime();
     };

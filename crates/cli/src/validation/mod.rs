@@ -10,7 +10,8 @@ pub mod report;
 
 use crate::failure::{Classify, Failure};
 use crate::prepare::prepare_loaded;
-use crate::simulation::simulate;
+use crate::recorder::STEADY_SERIES;
+use crate::simulation::{simulate, Until};
 use anyhow::anyhow;
 use bitbounce_analytic::{
     discrete_natural_frequencies, natural_frequencies, resonance_peak, steady_state, EigenSolver,
@@ -106,7 +107,7 @@ pub fn run_case(case: &Case, rpm: f64, elements: usize, tolerance: f64) -> Resul
     let dt = model.simulation.courant * mesh.wave_time_step();
     loaded.model.simulation.output_interval = (TAU / omega / 40.0).max(dt);
     let prepared = prepare_loaded(loaded)?;
-    let simulated = simulate(&prepared, None, true, None);
+    let simulated = simulate(&prepared, None, true, Until::default());
     match &simulated.outcome {
         Ok(RunOutcome::Complete { .. }) => {}
         Ok(RunOutcome::Interrupted { .. }) => return Err(anyhow!("{}: interrupted", case.name)).runtime(),
@@ -123,6 +124,7 @@ pub fn run_case(case: &Case, rpm: f64, elements: usize, tolerance: f64) -> Resul
     if model.shock_sub.is_some() {
         pairs.insert(1, ("collar bottom amplitude", "displacement_collar_bottom", exact.amplitude_collar_bottom()));
     }
+    let compared_series: Vec<&str> = pairs.iter().map(|(_, series, _)| *series).collect();
     let comparisons = pairs
         .into_iter()
         .map(|(quantity, series, analytic)| Comparison {
@@ -135,7 +137,13 @@ pub fn run_case(case: &Case, rpm: f64, elements: usize, tolerance: f64) -> Resul
             tolerance,
         })
         .collect();
-    Ok(CaseRun { comparisons, periods: simulated.steady.periods, period_change: simulated.steady.period_change })
+    // Settled: the compared series no longer change from period to period.
+    let period_change = compared_series
+        .iter()
+        .filter_map(|name| STEADY_SERIES.iter().position(|s| s == name))
+        .map(|i| simulated.steady.period_changes[i])
+        .fold(0.0, f64::max);
+    Ok(CaseRun { comparisons, periods: simulated.steady.periods, period_change })
 }
 
 /// Observed order `log2(e_N / e_2N)` between successive mesh sizes.
