@@ -10,4 +10,5 @@ pub mod progress;
 pub mod recorder;
 pub mod simulation;
 pub mod summary;
+pub mod sweep;
 pub mod validation;

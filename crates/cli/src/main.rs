@@ -66,6 +66,32 @@ enum Command {
         #[arg(long)]
         report: Option<PathBuf>,
     },
+    /// Parallel time-domain sweep over config values, each case to steady state.
+    Sweep {
+        config: PathBuf,
+        /// KEY=A:B:STEP [UNIT] or KEY=v1,v2,… (repeat for a cartesian product).
+        #[arg(long, value_name = "KEY=SPEC", required = true)]
+        vary: Vec<String>,
+        /// Output file (one HDF5 table, a row per case).
+        #[arg(short, long)]
+        output: PathBuf,
+        /// The analytic values beside the time-domain ones.
+        #[arg(long)]
+        analytic: bool,
+        /// Worker threads (default: one per core).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Longest a case runs (default: simulation.duration), e.g. "120 s".
+        #[arg(long)]
+        max_duration: Option<String>,
+        /// Period-to-period change at which a case has settled (default: simulation.steady_tolerance).
+        #[arg(long)]
+        tolerance: Option<f64>,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        overrides: Vec<String>,
+        #[arg(short, long)]
+        quiet: bool,
+    },
     /// Validates a config and prints derived quantities and warnings.
     Check {
         config: PathBuf,
@@ -90,6 +116,19 @@ fn main() -> ExitCode {
         Command::Check { config, overrides, json } => commands::check::check(&config, &overrides, json),
         Command::Analytic { config, rpm, output, overrides, json } => {
             commands::analytic::analytic(&config, &overrides, &rpm, output, json)
+        }
+        Command::Sweep { config, vary, output, analytic, threads, max_duration, tolerance, overrides, quiet } => {
+            commands::sweep::sweep(commands::sweep::SweepRequest {
+                config: &config,
+                overrides: &overrides,
+                vary: &vary,
+                output,
+                analytic,
+                threads,
+                max_duration,
+                tolerance,
+                quiet,
+            })
         }
         Command::Validate { quick, report } => commands::validate::validate(quick, report.as_deref()),
         Command::Modes { config, count, overrides, json } => commands::modes::modes(&config, &overrides, count, json),

@@ -53,6 +53,10 @@ impl Dimension {
     pub const DAMPING_PER_LENGTH: Self = Self::new(-1, 1, -1);
     /// Velocity, m/s.
     pub const VELOCITY: Self = Self::new(1, 0, -1);
+    /// Torque, N·m.
+    pub const TORQUE: Self = Self::new(2, 1, -2);
+    /// Pressure gradient (pressure loss per length of hole), Pa/m.
+    pub const PRESSURE_GRADIENT: Self = Self::new(-2, 1, -2);
 
     fn pow(self, p: i8) -> Self {
         Self::new(self.length * p, self.mass * p, self.time * p)
@@ -63,7 +67,7 @@ impl Dimension {
 
     /// A word for the dimension where there is one, for error messages.
     pub fn name(self) -> Option<&'static str> {
-        const NAMES: [(Dimension, &str); 13] = [
+        const NAMES: [(Dimension, &str); 15] = [
             (Dimension::DIMENSIONLESS, "dimensionless"),
             (Dimension::LENGTH, "length"),
             (Dimension::AREA, "area"),
@@ -77,8 +81,33 @@ impl Dimension {
             (Dimension::DAMPING, "damping (force·time/length)"),
             (Dimension::DAMPING_PER_LENGTH, "damping per length (force·time/length²)"),
             (Dimension::VELOCITY, "velocity"),
+            (Dimension::TORQUE, "torque"),
+            (Dimension::PRESSURE_GRADIENT, "pressure gradient (pressure/length)"),
         ];
         NAMES.iter().find(|(d, _)| *d == self).map(|(_, n)| *n)
+    }
+
+    /// The SI unit of this dimension, as the `units` attribute writes it.
+    pub fn si_unit(self) -> String {
+        const UNITS: [(Dimension, &str); 13] = [
+            (Dimension::DIMENSIONLESS, "1"),
+            (Dimension::LENGTH, "m"),
+            (Dimension::AREA, "m^2"),
+            (Dimension::MASS, "kg"),
+            (Dimension::TIME, "s"),
+            (Dimension::FREQUENCY, "Hz"),
+            (Dimension::FORCE, "N"),
+            (Dimension::PRESSURE, "Pa"),
+            (Dimension::DENSITY, "kg/m^3"),
+            (Dimension::STIFFNESS, "N/m"),
+            (Dimension::DAMPING, "N*s/m"),
+            (Dimension::DAMPING_PER_LENGTH, "N*s/m^2"),
+            (Dimension::VELOCITY, "m/s"),
+        ];
+        match UNITS.iter().find(|(d, _)| *d == self) {
+            Some((_, unit)) => unit.to_string(),
+            None => format!("m^{}*kg^{}*s^{}", self.length, self.mass, self.time),
+        }
     }
 
     /// Example units of this dimension, for error messages.
@@ -96,6 +125,8 @@ impl Dimension {
             d if d == Self::DAMPING => "N*s/m, lbf*s/in",
             d if d == Self::DAMPING_PER_LENGTH => "N*s/m^2, lbf*s/in^2",
             d if d == Self::VELOCITY => "m/s, ft/h",
+            d if d == Self::TORQUE => "N*m, kN*m, lbf*ft, klbf*ft",
+            d if d == Self::PRESSURE_GRADIENT => "Pa/m, kPa/m, bar/m, psi/ft",
             _ => "SI base units",
         }
     }
@@ -331,6 +362,18 @@ mod tests {
             ("120 rpm", 2.0, D::FREQUENCY),
             ("9400in", 238.76, D::LENGTH),
             ("1.5sg", 1500.0, D::DENSITY),
+            // Torque: 1 lbf·ft = 4.4482216152605 N × 0.3048 m.
+            ("10 N*m", 10.0, D::TORQUE),
+            ("3 kN*m", 3e3, D::TORQUE),
+            ("1 lbf*ft", 4.448_221_615_260_5 * 0.3048, D::TORQUE),
+            ("2 ft*lbf", 2.0 * 4.448_221_615_260_5 * 0.3048, D::TORQUE),
+            ("15 klbf*ft", 15e3 * 4.448_221_615_260_5 * 0.3048, D::TORQUE),
+            // Pressure gradient: 1 psi/ft = 6894.757293168 Pa / 0.3048 m = 22620.594793859 Pa/m.
+            ("1 Pa/m", 1.0, D::PRESSURE_GRADIENT),
+            ("0.1 bar/m", 1e4, D::PRESSURE_GRADIENT),
+            ("1 psi/ft", 4.448_221_615_260_5 / 6.4516e-4 / 0.3048, D::PRESSURE_GRADIENT),
+            ("0.052 psi/ft", 0.052 * 22_620.594_793_859_45, D::PRESSURE_GRADIENT),
+            ("2 kPa/m", 2e3, D::PRESSURE_GRADIENT),
         ];
         for (text, expected, dimension) in cases {
             assert_relative_eq!(si(text, *dimension), *expected, max_relative = 1e-14);

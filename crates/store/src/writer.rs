@@ -217,10 +217,20 @@ impl RunWriter {
     }
 
     /// Sets the given attributes on group `path` (e.g. `/summary`), creating the group
-    /// and its parents if missing. Attributes of the same name are replaced; other
-    /// attributes and the group's members are kept.
+    /// and its parents if missing — or on the dataset `path` if one exists there.
+    /// Attributes of the same name are replaced; other attributes and the
+    /// group's members are kept.
     pub fn write_group_attributes(&mut self, path: &str, attrs: &[(String, AttrValue)]) -> Result<(), StoreError> {
         let file = self.partial_path.as_path();
+        // An existing dataset takes the attributes itself; otherwise a group (created if missing).
+        if path != "/" {
+            if let Ok(dataset) = self.file.dataset(path) {
+                for (name, value) in attrs {
+                    write_attr(file, path, &dataset, name, value)?;
+                }
+                return Ok(());
+            }
+        }
         let parts = components(file, path)?;
         let group = ensure_group(file, &self.file, &parts)?;
         for (name, value) in attrs {

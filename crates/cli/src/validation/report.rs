@@ -78,6 +78,6 @@ mod tests {
         let text = table.to_text();
         assert!(text.contains("a long case  1.5") || text.contains("a long case    1.5"), "{text}");
         let md = table.to_markdown();
-        assert!(md.contains("| case | value |") && md.contains("| a long case | 1.5 |"), "{md}");
+        assert!(md.contains("| case | value |\n|---|---|\n| a long case | 1.5 |"), "{md}");
     }
 }

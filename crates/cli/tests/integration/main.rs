@@ -5,6 +5,7 @@ mod bad_input;
 mod check;
 mod interrupt;
 mod run;
+mod sweep;
 
 use std::path::PathBuf;
 

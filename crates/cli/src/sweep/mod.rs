@@ -1,0 +1,157 @@
+//! Parallel time-domain sweeps: every case of a cartesian product of config
+//! values, each run from rest until its steady state has settled (or a
+//! maximum duration), reduced to one row of figures, with the analytic
+//! values beside them on request. Cases run in parallel (rayon); each is
+//! deterministic, so results are bit-identical whatever the thread count.
+//! Nothing touches HDF5 here: the command writes the table from one place.
+
+pub mod spec;
+
+use crate::failure::{Classify, Failure};
+use crate::prepare::{prepare_loaded, Prepared};
+use crate::simulation::{simulate, Until};
+use bitbounce_analytic::steady_state;
+use bitbounce_integrator::{RunError, RunOutcome};
+use bitbounce_model::{load_file, LoadedConfig};
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+
+/// The time-domain figures of a case, with their units, in column order.
+pub const QUANTITIES: [(&str, &str); 13] = [
+    ("amplitude_top", "m"),
+    ("amplitude_collar_bottom", "m"),
+    ("amplitude_bit", "m"),
+    ("wob_fluctuation", "N"),
+    ("wob_fluctuation_percent", "%"),
+    ("hook_load_fluctuation", "N"),
+    ("hook_load_scenario1_fluctuation", "N"),
+    ("hook_load_scenario2_fluctuation", "N"),
+    ("acceleration_top", "m/s^2"),
+    ("acceleration_collar_bottom", "m/s^2"),
+    ("lift_off_fraction", "1"),
+    ("settled", "1"),
+    ("simulated_time", "s"),
+];
+
+/// The analytic figures, with their units, in column order.
+pub const ANALYTIC_QUANTITIES: [(&str, &str); 7] = [
+    ("amplitude_top", "m"),
+    ("amplitude_collar_bottom", "m"),
+    ("wob_fluctuation", "N"),
+    ("hook_load_fluctuation", "N"),
+    ("hook_load_scenario1_fluctuation", "N"),
+    ("hook_load_scenario2_fluctuation", "N"),
+    ("acceleration_top", "m/s^2"),
+];
+
+/// How each case runs.
+#[derive(Debug, Clone, Copy)]
+pub struct SweepSettings {
+    /// Longest a case may run, s.
+    pub max_duration: f64,
+    /// Period-to-period change at which a case has settled.
+    pub tolerance: f64,
+    pub analytic: bool,
+}
+
+/// One case's row.
+#[derive(Debug, Clone)]
+pub struct CaseResult {
+    pub time_domain: [f64; QUANTITIES.len()],
+    pub analytic: Option<[f64; ANALYTIC_QUANTITIES.len()]>,
+    /// Why the case failed, if it did (its figures are then NaN).
+    pub failure: Option<String>,
+}
+
+/// Loads every case up front, so bad input fails before anything runs.
+pub fn load_cases(
+    config: &Path,
+    base: &[String],
+    overrides: &[Vec<String>],
+    settings: &SweepSettings,
+) -> Result<Vec<LoadedConfig>, Failure> {
+    overrides
+        .iter()
+        .map(|case| {
+            let all: Vec<String> = base.iter().chain(case).cloned().collect();
+            let mut loaded = load_file(config, &all).bad_input_with(format!("sweep case {}", case.join(" ")))?;
+            loaded.model.simulation.duration = settings.max_duration;
+            loaded.model.simulation.steady_tolerance = settings.tolerance;
+            Ok(loaded)
+        })
+        .collect()
+}
+
+/// Mesh and plan of every case (bad input again fails before any run).
+pub fn prepare_cases(cases: Vec<LoadedConfig>) -> Result<Vec<Prepared>, Failure> {
+    cases.into_iter().map(prepare_loaded).collect()
+}
+
+/// Runs one case to its steady state.
+pub fn run_case(prepared: &Prepared, settings: &SweepSettings) -> CaseResult {
+    let stop = AtomicBool::new(false);
+    let simulated = simulate(prepared, None, true, Until { stop: Some(&stop), settled: true });
+    let model = prepared.model();
+    let failure = match &simulated.outcome {
+        Ok(RunOutcome::Complete { .. } | RunOutcome::Interrupted { .. }) => None,
+        Err(e @ RunError::Unstable { .. }) | Err(e @ RunError::Observer { .. }) => Some(e.to_string()),
+    };
+    let amplitude = |series: &str| if failure.is_some() { f64::NAN } else { simulated.steady_amplitude(series) };
+    let wob = amplitude("wob");
+    let wob_mean = model.bit.wob;
+    let time_domain = [
+        amplitude("displacement_top"),
+        amplitude("displacement_collar_bottom"),
+        model.bit.amplitude,
+        wob,
+        100.0 * wob / wob_mean,
+        amplitude("hook_load"),
+        amplitude("hook_load_scenario1"),
+        amplitude("hook_load_scenario2"),
+        amplitude("acceleration_top"),
+        amplitude("acceleration_collar_bottom"),
+        lift_off_fraction(wob_mean, wob),
+        if simulated.steady.settled { 1.0 } else { 0.0 },
+        simulated.simulated,
+    ];
+    let analytic = settings.analytic.then(|| {
+        let omega = model.bit.excitation_angular_frequency();
+        match steady_state(model, omega) {
+            Ok(exact) => [
+                exact.amplitude_top(),
+                exact.amplitude_collar_bottom(),
+                exact.wob().amplitude(),
+                exact.hook_load().amplitude(),
+                exact.hook_load_scenario1().amplitude(),
+                exact.hook_load_scenario2().amplitude(),
+                exact.acceleration_top().amplitude(),
+            ],
+            Err(_) => [f64::NAN; ANALYTIC_QUANTITIES.len()],
+        }
+    });
+    CaseResult { time_domain, analytic, failure }
+}
+
+/// Fraction of a period a bonded WOB `mean + A sin(ωt + φ)` is tensile —
+/// the linear model's would-be lift-off: `acos(mean/A)/π` when `A > mean`.
+pub fn lift_off_fraction(mean: f64, amplitude: f64) -> f64 {
+    if amplitude.is_nan() || amplitude <= mean {
+        0.0
+    } else {
+        (mean / amplitude).acos() / std::f64::consts::PI
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lift_off_fraction_of_a_sine() {
+        assert_eq!(lift_off_fraction(100.0, 50.0), 0.0);
+        // Zero mean: tensile half the time.
+        assert!((lift_off_fraction(0.0, 1.0) - 0.5).abs() < 1e-15);
+        // mean = A/2: tensile while sin < −1/2, a third of the period.
+        assert!((lift_off_fraction(1.0, 2.0) - 1.0 / 3.0).abs() < 1e-15);
+    }
+}
