@@ -51,6 +51,9 @@ enum Command {
         /// Number of modes.
         #[arg(short = 'n', long = "count", default_value_t = 5)]
         count: usize,
+        /// Write the modes to HDF5 (/modes/…), e.g. for a critical-speed chart.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
         #[arg(long = "set", value_name = "KEY=VALUE")]
         overrides: Vec<String>,
         /// Machine-readable output.
@@ -131,7 +134,9 @@ fn main() -> ExitCode {
             })
         }
         Command::Validate { quick, report } => commands::validate::validate(quick, report.as_deref()),
-        Command::Modes { config, count, overrides, json } => commands::modes::modes(&config, &overrides, count, json),
+        Command::Modes { config, count, output, overrides, json } => {
+            commands::modes::modes(&config, &overrides, count, output, json)
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

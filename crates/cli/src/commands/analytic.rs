@@ -5,7 +5,7 @@ use crate::failure::{Classify, Failure};
 use anyhow::anyhow;
 use bitbounce_analytic::{frequency_response, ResponsePoint};
 use bitbounce_model::load_file;
-use bitbounce_store::{write_table_file, Column, RootAttributes};
+use bitbounce_store::{write_table_file, AttrValue, Column, RootAttributes};
 use std::path::{Path, PathBuf};
 
 /// Most RPM values one command takes.
@@ -68,7 +68,8 @@ pub fn analytic(
             version: env!("CARGO_PKG_VERSION").into(),
             config: loaded.resolved.clone(),
         };
-        write_table_file(&output, &root, &columns, &[])
+        let kind = [("/".to_string(), vec![("kind".to_string(), AttrValue::Str("frequency_response".into()))])];
+        write_table_file(&output, &root, &columns, &kind)
             .bad_input_with(format!("cannot write the output file {}", output.display()))?;
     }
     if json {

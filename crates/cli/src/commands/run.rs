@@ -75,6 +75,7 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
     let mut writer = RunWriter::create(output, &root, &run_series(mesh), CHUNK_SAMPLES)
         .bad_input_with(format!("cannot write the output file {}", output.display()))?;
     writer.write_array("/mesh/x", "m", &mesh.x).runtime()?;
+    writer.write_group_attributes("/", &[("kind".into(), AttrValue::Str("run".into()))]).runtime()?;
 
     let Simulated { outcome, statistics, steady, simulated, writer } =
         simulate(prepared, Some(writer), quiet, Until { stop: Some(stop), settled: false });
