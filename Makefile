@@ -3,7 +3,7 @@ CARGO ?= cargo
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 BIN := target/release/bitbounce
 
-.PHONY: run test deps lint bench validate check-configs clean
+.PHONY: run test deps lint bench validate figures clean
 
 ## make run: build, run the shipped seed Table 1 config, print the summary.
 run: deps
@@ -34,6 +34,12 @@ deps:
 ## make validate: the full validation set (4000-element runs too); writes validation/REPORT.md.
 validate: deps
 	$(CARGO) run --release -q -p bitbounce -- validate --report validation/REPORT.md
+
+## make figures: the seed paper's figures 3a-5b for both readings of Table 1,
+## and validation/paper/README.md with its claims beside ours.
+figures: deps
+	$(CARGO) build --release -p bitbounce
+	BIN=$(BIN) bash validation/paper/make_figures.sh
 
 lint:
 	$(CARGO) fmt --all -- --check
