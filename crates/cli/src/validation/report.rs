@@ -50,7 +50,7 @@ impl Table {
 
     pub fn to_markdown(&self) -> String {
         let mut out = format!(
-            "### {}\n\n| {} |\n|{}|\n",
+            "### {}\n\n| {} |\n|{}\n",
             self.title,
             self.headers.join(" | "),
             "---|".repeat(self.headers.len())
