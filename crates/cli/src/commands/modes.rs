@@ -5,8 +5,8 @@
 use crate::failure::{Classify, Failure};
 use bitbounce_analytic::{discrete_natural_frequencies, natural_frequencies, EigenSolver, NaturalMode};
 use bitbounce_model::{load_file, Model};
-use serde_json::json;
 use bitbounce_store::{write_table_file, AttrValue, Column, RootAttributes};
+use serde_json::json;
 use std::path::{Path, PathBuf};
 
 /// Continuum modes and the mesh's modes (same count, same order).
@@ -17,7 +17,13 @@ pub fn modes_of(model: &Model, count: usize) -> Result<(Vec<NaturalMode>, Vec<Na
     Ok((continuum, discrete))
 }
 
-pub fn modes(config: &Path, overrides: &[String], count: usize, output: Option<PathBuf>, json: bool) -> Result<(), Failure> {
+pub fn modes(
+    config: &Path,
+    overrides: &[String],
+    count: usize,
+    output: Option<PathBuf>,
+    json: bool,
+) -> Result<(), Failure> {
     let loaded = load_file(config, overrides).bad_input()?;
     let model = &loaded.model;
     let (continuum, discrete) = modes_of(model, count)?;
@@ -53,7 +59,11 @@ fn write_modes(
     continuum: &[NaturalMode],
     discrete: &[NaturalMode],
 ) -> Result<(), Failure> {
-    let column = |name: &str, units: &str, values: Vec<f64>| Column { path: format!("/modes/{name}"), units: units.into(), values };
+    let column = |name: &str, units: &str, values: Vec<f64>| Column {
+        path: format!("/modes/{name}"),
+        units: units.into(),
+        values,
+    };
     let columns = [
         column("frequency", "Hz", continuum.iter().map(|m| m.frequency).collect()),
         column("critical_rpm", "rpm", continuum.iter().map(|m| m.critical_rpm).collect()),
@@ -63,7 +73,11 @@ fn write_modes(
         ("/modes".to_string(), vec![("lobes".to_string(), AttrValue::U64(u64::from(lobes)))]),
         ("/".to_string(), vec![("kind".to_string(), AttrValue::Str("modes".into()))]),
     ];
-    let root = RootAttributes { software: "bitbounce".into(), version: env!("CARGO_PKG_VERSION").into(), config: config.into() };
+    let root = RootAttributes {
+        software: "bitbounce".into(),
+        version: env!("CARGO_PKG_VERSION").into(),
+        config: config.into(),
+    };
     write_table_file(output, &root, &columns, &group_attrs)
         .bad_input_with(format!("cannot write the output file {}", output.display()))?;
     Ok(())

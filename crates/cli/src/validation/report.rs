@@ -49,12 +49,8 @@ impl Table {
     }
 
     pub fn to_markdown(&self) -> String {
-        let mut out = format!(
-            "### {}\n\n| {} |\n|{}\n",
-            self.title,
-            self.headers.join(" | "),
-            "---|".repeat(self.headers.len())
-        );
+        let mut out =
+            format!("### {}\n\n| {} |\n|{}\n", self.title, self.headers.join(" | "), "---|".repeat(self.headers.len()));
         for row in &self.rows {
             out.push_str(&format!("| {} |\n", row.join(" | ")));
         }
