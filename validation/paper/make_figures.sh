@@ -19,9 +19,9 @@ for reading in inches feet; do
   # Figure 3b: amplitude against RPM. Each with and without the shock sub (K = 40000 lbf/in).
   for sub in "40000 lbf/in" rigid; do
     tag=$( [ "$sub" = rigid ] && echo rigid || echo k40000 )
-    "$BIN" sweep "$config" --quiet --analytic --set "shock_sub.stiffness=$sub" --set simulation.elements=400 \
+    "$BIN" sweep "$config" --quiet --analytic --set "shock_sub.stiffness=$sub" --set simulation.elements=400 --set "simulation.output_interval=5 ms" \
       --vary "string.sections.0.length=$depth" --max-duration "120 s" --tolerance 1e-5 -o "$WORK/$reading-depth-$tag.h5"
-    "$BIN" sweep "$config" --quiet --analytic --set "shock_sub.stiffness=$sub" --set simulation.elements=400 \
+    "$BIN" sweep "$config" --quiet --analytic --set "shock_sub.stiffness=$sub" --set simulation.elements=400 --set "simulation.output_interval=5 ms" \
       --vary "bit.rpm=60:200:2" --max-duration "120 s" --tolerance 1e-5 -o "$WORK/$reading-rpm-$tag.h5"
   done
   "$BIN" plot "$WORK/$reading-depth-k40000.h5" "$WORK/$reading-depth-rigid.h5" --what amplitude_top \

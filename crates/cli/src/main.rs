@@ -29,6 +29,9 @@ enum Command {
         /// No progress bar and no summary.
         #[arg(short, long)]
         quiet: bool,
+        /// Accept an implicit time step above a quarter of the excitation period.
+        #[arg(long)]
+        force: bool,
     },
     /// Frequency-domain steady state over a range of RPM.
     Analytic {
@@ -95,6 +98,20 @@ enum Command {
         #[arg(short, long)]
         quiet: bool,
     },
+    /// Static torque & drag (soft-string, seed eq. 1): hook load per mode, torque, neutral point.
+    TorqueDrag {
+        config: PathBuf,
+        /// Write the profiles along the string to HDF5 (/torque_drag/…).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        overrides: Vec<String>,
+        /// Machine-readable output.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Figures of run, frequency-response, sweep and modes files (PNG or SVG).
+    Plot(commands::plot::PlotArgs),
     /// Validates a config and prints derived quantities and warnings.
     Check {
         config: PathBuf,
@@ -103,6 +120,9 @@ enum Command {
         /// Machine-readable output.
         #[arg(long)]
         json: bool,
+        /// Accept an implicit time step above a quarter of the excitation period.
+        #[arg(long)]
+        force: bool,
     },
 }
 
@@ -115,8 +135,10 @@ fn main() -> ExitCode {
     }
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run { config, output, overrides, quiet } => commands::run::run(&config, output, &overrides, quiet),
-        Command::Check { config, overrides, json } => commands::check::check(&config, &overrides, json),
+        Command::Run { config, output, overrides, quiet, force } => {
+            commands::run::run(&config, output, &overrides, quiet, force)
+        }
+        Command::Check { config, overrides, json, force } => commands::check::check(&config, &overrides, json, force),
         Command::Analytic { config, rpm, output, overrides, json } => {
             commands::analytic::analytic(&config, &overrides, &rpm, output, json)
         }
@@ -136,6 +158,10 @@ fn main() -> ExitCode {
         Command::Validate { quick, report } => commands::validate::validate(quick, report.as_deref()),
         Command::Modes { config, count, output, overrides, json } => {
             commands::modes::modes(&config, &overrides, count, output, json)
+        }
+        Command::Plot(args) => commands::plot::plot(args),
+        Command::TorqueDrag { config, output, overrides, json } => {
+            commands::torque_drag::torque_drag(&config, &overrides, output, json)
         }
     };
     match result {

@@ -1,13 +1,15 @@
 //! Everything a command needs before it runs, checked up front so that bad
 //! input fails with exit 2 before anything is written: the model, its mesh,
-//! the time grid and the static state.
+//! the time grid (for the implicit scheme also a factorisable system
+//! matrix) and the static state.
 
 use crate::failure::{Classify, Failure};
+use crate::simulation::implicit_stepper;
 use anyhow::anyhow;
 use bitbounce_coupling::StaticState;
 use bitbounce_integrator::StepPlan;
 use bitbounce_mesh::{memory_estimate, Mesh};
-use bitbounce_model::{load_file, LoadedConfig, Model};
+use bitbounce_model::{load_file, LoadedConfig, Model, Scheme};
 use std::path::Path;
 
 pub struct Prepared {
@@ -29,28 +31,94 @@ impl Prepared {
         if model.bit.rpm == 0.0 || model.bit.amplitude == 0.0 {
             warnings.push("the excitation is zero (bit.rpm or bit.amplitude is 0): the string stays at rest".into());
         }
+        match (model.simulation.scheme, model.simulation.time_step) {
+            (Scheme::Explicit, Some(dt)) => warnings.push(format!(
+                "`simulation.time_step` = {dt:.4e} s is ignored by the explicit scheme, whose step is courant · min(dx/a) = {:.4e} s; set simulation.scheme = \"implicit\" to use it",
+                self.plan.dt
+            )),
+            (Scheme::Implicit, _) => {
+                if let Some(steps) = self.steps_per_excitation_period().filter(|&n| n < COARSE_STEPS_PER_PERIOD) {
+                    warnings.push(format!(
+                        "the time step resolves the excitation period with only {steps:.1} steps: its phase is off by about (2π/{steps:.0})²/12 = {:.1e} a radian; 100 steps a period give 1e-3 accuracy",
+                        (std::f64::consts::TAU / steps).powi(2) / 12.0
+                    ));
+                }
+            }
+            (Scheme::Explicit, None) => {}
+        }
         warnings
     }
+
+    /// Time steps per excitation period `2π/(ω dt)`, if there is an excitation.
+    pub fn steps_per_excitation_period(&self) -> Option<f64> {
+        let omega = self.model().bit.excitation_angular_frequency();
+        (omega > 0.0).then(|| std::f64::consts::TAU / (omega * self.plan.dt))
+    }
+}
+
+/// Below this many steps per excitation period an implicit run is warned
+/// about: the phase error (2π/N)²/12 passes 1 % a radian.
+pub const COARSE_STEPS_PER_PERIOD: f64 = 20.0;
+
+/// What a command lets through that would otherwise be refused.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PrepareOptions {
+    /// `--force`: an implicit `simulation.time_step` above a quarter of the
+    /// excitation period.
+    pub force: bool,
 }
 
 /// Loads, meshes and plans a config.
 pub fn prepare(config_path: &Path, overrides: &[String]) -> Result<Prepared, Failure> {
-    prepare_loaded(load_file(config_path, overrides).bad_input()?)
+    prepare_with(config_path, overrides, PrepareOptions::default())
+}
+
+/// [`prepare`] with options (`--force`).
+pub fn prepare_with(config_path: &Path, overrides: &[String], options: PrepareOptions) -> Result<Prepared, Failure> {
+    prepare_loaded_with(load_file(config_path, overrides).bad_input()?, options)
 }
 
 /// Meshes and plans a config already loaded (and possibly adjusted in code).
 pub fn prepare_loaded(config: LoadedConfig) -> Result<Prepared, Failure> {
+    prepare_loaded_with(config, PrepareOptions::default())
+}
+
+/// [`prepare_loaded`] with options (`--force`).
+pub fn prepare_loaded_with(config: LoadedConfig, options: PrepareOptions) -> Result<Prepared, Failure> {
     let model = &config.model;
-    check_memory(model.simulation.elements)?;
+    check_memory(model)?;
     let mesh = Mesh::new(&model.sections, model.simulation.elements).bad_input()?;
-    let plan = StepPlan::explicit(model, &mesh).bad_input()?;
-    let statics = StaticState::vertical(model);
-    Ok(Prepared { config, mesh, plan, statics })
+    let plan = StepPlan::of(model, &mesh, options.force).bad_input()?;
+    let statics = StaticState::from_model(model);
+    let prepared = Prepared { config, mesh, plan, statics };
+    if prepared.model().simulation.scheme == Scheme::Implicit {
+        // Factorise once now, so a singular system is bad input before any file exists.
+        implicit_stepper(&prepared).bad_input_with(format!(
+            "`simulation.scheme` = \"implicit\" with `simulation.time_step` = {:.4e} s",
+            prepared.plan.dt
+        ))?;
+    }
+    Ok(prepared)
+}
+
+/// The implicit stepper holds about twice the explicit one's arrays per node
+/// (its state, the sparse matrix, the factor and faer's workspace: measured
+/// ~150 bytes a node at 10⁶ nodes against the explicit ~80).
+pub const IMPLICIT_MEMORY_FACTOR: u128 = 2;
+
+/// Memory the model's stepper needs, bytes.
+pub fn stepper_memory(model: &Model) -> u128 {
+    let explicit = memory_estimate(model.simulation.elements);
+    match model.simulation.scheme {
+        Scheme::Explicit => explicit,
+        Scheme::Implicit => IMPLICIT_MEMORY_FACTOR * explicit,
+    }
 }
 
 /// Refuses meshes whose stepper arrays would not fit in memory.
-fn check_memory(elements: usize) -> Result<(), Failure> {
-    let needed = memory_estimate(elements);
+fn check_memory(model: &Model) -> Result<(), Failure> {
+    let elements = model.simulation.elements;
+    let needed = stepper_memory(model);
     let available = available_memory().unwrap_or(8 << 30);
     if needed > u128::from(available) {
         return Err(anyhow!(

@@ -1,12 +1,17 @@
-//! One time-domain simulation of a prepared model: stepper, recorder
-//! (coupling, statistics, steady state, optional HDF5 samples) and progress
-//! bar, run to the end or until stopped. Commands decide what to do with it.
+//! One time-domain simulation of a prepared model: stepper (explicit or
+//! implicit, as the config says), recorder (coupling, statistics, steady
+//! state, optional HDF5 samples) and progress bar, run to the end or until
+//! stopped. Commands decide what to do with it.
 
 use crate::prepare::Prepared;
 use crate::progress::Progress;
 use crate::recorder::{Recorder, STEADY_SERIES};
 use bitbounce_coupling::{RunStatistics, SteadyState, SteadyStateTracker};
-use bitbounce_integrator::{run, Bottom, ExplicitStepper, RockSurface, RunError, RunOutcome, Scheduled, Top};
+use bitbounce_integrator::{
+    run, Bottom, ExplicitStepper, ImplicitError, ImplicitStepper, RockSurface, RunError, RunOutcome, Scheduled,
+    Stepper, Top,
+};
+use bitbounce_model::Scheme;
 use bitbounce_store::RunWriter;
 use std::sync::atomic::AtomicBool;
 
@@ -45,14 +50,70 @@ pub struct Until<'a> {
 
 /// Runs `prepared` from rest, storing samples in `writer` when given.
 pub fn simulate(prepared: &Prepared, writer: Option<RunWriter>, quiet: bool, until: Until<'_>) -> Simulated {
-    let (model, mesh, plan) = (prepared.model(), &prepared.mesh, prepared.plan);
-    let mut stepper = ExplicitStepper::new(
-        mesh,
+    simulate_observed(prepared, writer, quiet, until, &mut [])
+}
+
+/// The implicit stepper of a prepared model (`simulation.time_step`,
+/// `simulation.rho_infinity`); [`crate::prepare`] builds one to refuse
+/// systems that cannot be factorised before anything is written.
+pub fn implicit_stepper(prepared: &Prepared) -> Result<ImplicitStepper, ImplicitError> {
+    let model = prepared.model();
+    ImplicitStepper::new(
+        &prepared.mesh,
         Top::from_model(model),
         Bottom::from_model(model),
         RockSurface::from_model(model),
-        plan.dt,
-    );
+        prepared.plan.dt,
+        model.simulation.rho_infinity,
+    )
+}
+
+/// [`simulate`] with more observers beside the recorder and progress bar
+/// (validation collects series this way).
+pub fn simulate_observed(
+    prepared: &Prepared,
+    writer: Option<RunWriter>,
+    quiet: bool,
+    until: Until<'_>,
+    extra: &mut [Scheduled<'_>],
+) -> Simulated {
+    let (model, mesh, plan) = (prepared.model(), &prepared.mesh, prepared.plan);
+    match model.simulation.scheme {
+        Scheme::Explicit => {
+            let mut stepper = ExplicitStepper::new(
+                mesh,
+                Top::from_model(model),
+                Bottom::from_model(model),
+                RockSurface::from_model(model),
+                plan.dt,
+            );
+            simulate_with(&mut stepper, prepared, writer, quiet, until, extra)
+        }
+        Scheme::Implicit => match implicit_stepper(prepared) {
+            Ok(mut stepper) => simulate_with(&mut stepper, prepared, writer, quiet, until, extra),
+            // Unreachable through `prepare`, which refuses such systems as bad
+            // input; a hand-built `Prepared` gets the reason at step 0.
+            Err(error) => Simulated {
+                outcome: Err(RunError::Observer { step: 0, time: 0.0, source: Box::new(error) }),
+                statistics: RunStatistics::default(),
+                steady: SteadyStateTracker::new(STEADY_SERIES.len(), 1.0, 2, 1.0).result(),
+                simulated: 0.0,
+                writer,
+            },
+        },
+    }
+}
+
+/// The run of one stepper with the recorder, the progress bar and `extra`.
+fn simulate_with<S: Stepper>(
+    stepper: &mut S,
+    prepared: &Prepared,
+    writer: Option<RunWriter>,
+    quiet: bool,
+    until: Until<'_>,
+    extra: &mut [Scheduled<'_>],
+) -> Simulated {
+    let (model, mesh, plan) = (prepared.model(), &prepared.mesh, prepared.plan);
     let steady = SteadyStateTracker::new(
         STEADY_SERIES.len(),
         model.bit.excitation_angular_frequency(),
@@ -64,15 +125,13 @@ pub fn simulate(prepared: &Prepared, writer: Option<RunWriter>, quiet: bool, unt
         recorder.stop_when_settled(until.stop);
     }
     let mut progress = Progress::new(plan.steps, mesh.nodes(), quiet);
-    let outcome = run(
-        &mut stepper,
-        plan.steps,
-        &mut [
-            Scheduled { every: 1, observer: &mut recorder },
-            Scheduled { every: Progress::every(plan.steps), observer: &mut progress },
-        ],
-        until.stop,
-    );
+    let mut observers = vec![
+        Scheduled { every: 1, observer: &mut recorder },
+        Scheduled { every: Progress::every(plan.steps), observer: &mut progress },
+    ];
+    observers.extend(extra.iter_mut().map(|o| Scheduled { every: o.every, observer: &mut *o.observer }));
+    let outcome = run(stepper, plan.steps, &mut observers, until.stop);
+    drop(observers);
     progress.finish();
     Simulated {
         outcome,

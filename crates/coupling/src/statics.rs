@@ -1,5 +1,9 @@
-//! The static, vibration-uncoupled state of a vertical well (seed eq. 3–5).
+//! The static, vibration-uncoupled state every run starts from: in a
+//! vertical well the sums of seed eq. 3–5 with the fluid-flow force of
+//! eq. 2; in a well with a survey the soft-string hook load of eq. 1
+//! (rotating on bottom with WOB0, [`crate::torque_drag`]).
 
+use crate::torque_drag::{Mode, TorqueDrag};
 use bitbounce_model::{Model, Section, STANDARD_GRAVITY};
 
 /// Seed eq. 5: buoyancy factor `β = 1 − ρ_fluid/ρ_string` (dimensionless).
@@ -11,6 +15,26 @@ pub fn buoyancy_factor(fluid_density: f64, section_density: f64) -> f64 {
 /// section `β ρ g A L`, N.
 pub fn section_buoyed_weight(section: &Section, fluid_density: f64) -> f64 {
     buoyancy_factor(fluid_density, section.density) * section.mass() * STANDARD_GRAVITY
+}
+
+/// Seed eq. 2, one term of the sum: the fluid-flow (viscous drag) force on
+/// a length `length` (m) of string of outer diameter `outer_diameter` (m)
+/// under the pressure-loss gradient `pressure_gradient` (Pa/m),
+/// `π/4 · (ΔP/ds) · Δs · d²`, N (Maidla & Wojtanowicz 1987, as the seed
+/// writes it: it adds to the hook load).
+pub fn fluid_flow_term(pressure_gradient: f64, length: f64, outer_diameter: f64) -> f64 {
+    std::f64::consts::FRAC_PI_4 * pressure_gradient * length * outer_diameter * outer_diameter
+}
+
+/// Seed eq. 2 over the sections of a model, N.
+pub fn fluid_flow_force(model: &Model) -> f64 {
+    model
+        .sections
+        .iter()
+        .zip(&model.fluid.pressure_gradients)
+        .zip(&model.diameters)
+        .map(|((s, gradient), d)| fluid_flow_term(*gradient, s.length, d.outer.unwrap_or(0.0)))
+        .sum()
 }
 
 /// Seed eq. 4: static hook load `HL0 = Σ β w_s Δs − WOB0 + F_fl`, N, with
@@ -25,6 +49,9 @@ pub enum StaticWarning {
     /// WOB0 exceeds the buoyed weight: the static hook load is negative and
     /// the string would have to be pushed down from the surface.
     NegativeHookLoad { wob: f64, buoyed_weight: f64, hook_load: f64 },
+    /// The soft-string hook load (rotating on bottom) is negative: drag and
+    /// the inclination leave too little weight to hang WOB0 from the hook.
+    NegativeSoftStringHookLoad { wob: f64, hook_load: f64 },
 }
 
 impl std::fmt::Display for StaticWarning {
@@ -39,8 +66,24 @@ impl std::fmt::Display for StaticWarning {
                 buoyed_weight / 1e3,
                 hook_load / 1e3
             ),
+            StaticWarning::NegativeSoftStringHookLoad { wob, hook_load } => write!(
+                f,
+                "the soft-string static hook load (rotating on bottom with WOB {:.1} kN) would be {:.1} kN \
+                 (negative: the string cannot hang from the hook; WOB0 needs more weight along the hole)",
+                wob / 1e3,
+                hook_load / 1e3
+            ),
         }
     }
+}
+
+/// Which model gave the static hook load.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HookLoadModel {
+    /// Seed eq. 3–5 (and eq. 2): a vertical well.
+    Vertical,
+    /// Seed eq. 1, rotating on bottom, along the survey.
+    SoftString,
 }
 
 /// The static state every run starts from.
@@ -54,10 +97,12 @@ pub struct StaticState {
     pub buoyed_weight: f64,
     /// WOB0, N (compression positive).
     pub wob: f64,
-    /// Fluid-flow force F_fl, N (0: not modelled in a vertical well yet).
+    /// Fluid-flow force F_fl of seed eq. 2, N.
     pub fluid_flow_force: f64,
     /// HL0, N.
     pub hook_load: f64,
+    /// Where HL0 came from.
+    pub hook_load_model: HookLoadModel,
 }
 
 impl StaticState {
@@ -67,7 +112,7 @@ impl StaticState {
         let buoyancy_factors = model.sections.iter().map(|s| buoyancy_factor(fluid, s.density)).collect();
         let air_weight = model.string_mass() * STANDARD_GRAVITY;
         let buoyed_weight = model.sections.iter().map(|s| section_buoyed_weight(s, fluid)).sum();
-        let fluid_flow_force = 0.0;
+        let fluid_flow_force = fluid_flow_force(model);
         let wob = model.bit.wob;
         StaticState {
             buoyancy_factors,
@@ -76,16 +121,34 @@ impl StaticState {
             wob,
             fluid_flow_force,
             hook_load: static_hook_load(buoyed_weight, wob, fluid_flow_force),
+            hook_load_model: HookLoadModel::Vertical,
         }
+    }
+
+    /// The static state of the model's well: [`Self::vertical`] without a
+    /// survey; with one, HL0 is the soft-string hook load rotating on bottom
+    /// with WOB0 (seed eq. 1, which reduces to eq. 4 in a vertical hole).
+    pub fn from_model(model: &Model) -> Self {
+        let mut state = Self::vertical(model);
+        if model.well.survey.is_some() {
+            state.hook_load = TorqueDrag::new(model).hook_load(Mode::RotatingOnBottom);
+            state.hook_load_model = HookLoadModel::SoftString;
+        }
+        state
     }
 
     pub fn warnings(&self) -> Vec<StaticWarning> {
         let mut warnings = Vec::new();
         if self.hook_load < 0.0 {
-            warnings.push(StaticWarning::NegativeHookLoad {
-                wob: self.wob,
-                buoyed_weight: self.buoyed_weight,
-                hook_load: self.hook_load,
+            warnings.push(match self.hook_load_model {
+                HookLoadModel::Vertical => StaticWarning::NegativeHookLoad {
+                    wob: self.wob,
+                    buoyed_weight: self.buoyed_weight,
+                    hook_load: self.hook_load,
+                },
+                HookLoadModel::SoftString => {
+                    StaticWarning::NegativeSoftStringHookLoad { wob: self.wob, hook_load: self.hook_load }
+                }
             });
         }
         warnings

@@ -104,6 +104,46 @@ impl Bottom {
             Some(sub) => Bottom::ShockSub { stiffness: sub.stiffness, damping: sub.damping },
         }
     }
+
+    /// The spring to the rock at the collar bottom, N/m: K, or 0 for a rigid
+    /// bottom (whose node is held instead).
+    pub fn spring(&self) -> f64 {
+        match *self {
+            Bottom::Rigid => 0.0,
+            Bottom::ShockSub { stiffness, .. } => stiffness,
+        }
+    }
+
+    /// The force the moving rock drives the collar bottom with through the
+    /// shock sub, `K s + c_s ṡ`, N (0 for a rigid bottom).
+    pub fn rock_force(&self, rock: RockMotion) -> f64 {
+        match *self {
+            Bottom::Rigid => 0.0,
+            Bottom::ShockSub { stiffness, damping } => stiffness * rock.displacement + damping * rock.velocity,
+        }
+    }
+}
+
+/// The springs' force on node i, `(K x)ᵢ`, N: the elements to its
+/// neighbours (`element_stiffness`, N/m, one per element), the rig spring
+/// `top_spring` at node 0 and `bottom_spring` at the last node, for nodal
+/// values `x` (m).
+pub fn spring_force(element_stiffness: &[f64], top_spring: f64, bottom_spring: f64, x: &[f64], i: usize) -> f64 {
+    let last = x.len() - 1;
+    let mut force = 0.0;
+    if i > 0 {
+        force += element_stiffness[i - 1] * (x[i] - x[i - 1]);
+    }
+    if i < last {
+        force += element_stiffness[i] * (x[i] - x[i + 1]);
+    }
+    if i == 0 {
+        force += top_spring * x[0];
+    }
+    if i == last {
+        force += bottom_spring * x[last];
+    }
+    force
 }
 
 impl RockSurface {

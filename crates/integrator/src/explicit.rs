@@ -14,7 +14,8 @@
 //! [`ExplicitStepper::discrete_energy`] exactly when undamped and unforced.
 
 use crate::boundary::{Bottom, RockMotion, RockSurface, Top};
-use crate::state::StateView;
+use crate::run::Stepper;
+use crate::state::{Rates, StateView};
 use bitbounce_mesh::Mesh;
 
 /// The explicit stepper: per-node update coefficients and three time levels.
@@ -162,9 +163,8 @@ impl ExplicitStepper {
             step: self.step,
             time: self.time(),
             dt: self.dt,
-            u_prev: &self.u_prev,
             u: &self.u,
-            u_next: &self.u_next,
+            rates: Rates::CentralDifferences { u_prev: &self.u_prev, u_next: &self.u_next },
             top: self.top,
             bottom: self.bottom,
             rock: self.rock_now,
@@ -235,6 +235,33 @@ impl ExplicitStepper {
     /// Whether every node's displacement is finite.
     pub fn is_finite(&self) -> bool {
         self.u.iter().all(|v| v.is_finite())
+    }
+}
+
+impl Stepper for ExplicitStepper {
+    fn step_index(&self) -> u64 {
+        self.step
+    }
+
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Computes `uⁿ⁺¹`, which the central differences of level n need.
+    fn prepare(&mut self) {
+        self.compute_next();
+    }
+
+    fn view(&self) -> StateView<'_> {
+        ExplicitStepper::view(self)
+    }
+
+    fn newest(&self) -> (u64, &[f64]) {
+        (self.step + 1, &self.u_next)
+    }
+
+    fn complete(&mut self) {
+        self.rotate();
     }
 }
 

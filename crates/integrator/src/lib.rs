@@ -1,18 +1,27 @@
 //! Time integration of the discretised string: the boundary conditions of
 //! design.md §1 (drawworks mass–spring–dashpot on top; rigid or shock-sub
 //! bottom riding the moving rock surface), the explicit central-difference
-//! stepper, and the run loop that advances it and calls observers (output,
-//! progress, checks) on a schedule. The stepper does no I/O and allocates
-//! nothing per step.
+//! stepper, the implicit generalized-α stepper (faer sparse Cholesky), and
+//! the run loop that advances either and calls observers (output, progress,
+//! checks) on a schedule. The steppers do no I/O and allocate nothing per
+//! step.
 
+pub mod alpha;
 pub mod boundary;
+pub mod cholesky;
 pub mod explicit;
+pub mod implicit;
 pub mod plan;
 pub mod run;
 pub mod state;
+pub mod thomas;
 
+pub use alpha::{AlphaError, GeneralizedAlpha};
 pub use boundary::{Bottom, RockMotion, RockSurface, Top};
+pub use cholesky::{FactorizationError, SparseCholesky};
 pub use explicit::ExplicitStepper;
+pub use implicit::{ImplicitError, ImplicitStepper};
 pub use plan::{PlanError, StepPlan};
-pub use run::{run, Observer, ObserverError, RunError, RunOutcome, Scheduled};
-pub use state::{EndForces, StateView};
+pub use run::{run, Observer, ObserverError, RunError, RunOutcome, Scheduled, Stepper};
+pub use state::{EndForces, Rates, StateView};
+pub use thomas::Thomas;

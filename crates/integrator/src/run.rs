@@ -1,10 +1,30 @@
-//! The run loop: advances the stepper and calls each observer every so many
-//! steps (output, progress, summaries), stops cleanly when asked, and stops
-//! with the step and time when the solution blows up.
+//! The run loop: advances a [`Stepper`] (explicit or implicit) and calls
+//! each observer every so many steps (output, progress, summaries), stops
+//! cleanly when asked, and stops with the step and time when the solution
+//! blows up.
 
-use crate::explicit::ExplicitStepper;
 use crate::state::StateView;
 use std::sync::atomic::{AtomicBool, Ordering};
+
+/// A time stepper the run loop can drive. Each step goes
+/// [`prepare`](Stepper::prepare) → [`view`](Stepper::view) (level n, for the
+/// observers) → [`complete`](Stepper::complete) (level n+1 becomes current).
+pub trait Stepper {
+    /// Index n of the current level.
+    fn step_index(&self) -> u64;
+    /// s
+    fn dt(&self) -> f64;
+    /// Makes level n observable and starts the step to n+1 (explicit: computes
+    /// `uⁿ⁺¹` for the central differences; implicit: the step's right-hand
+    /// side).
+    fn prepare(&mut self);
+    /// Level n (valid after [`Stepper::prepare`]).
+    fn view(&self) -> StateView<'_>;
+    /// The newest level computed and its index, for the blow-up check.
+    fn newest(&self) -> (u64, &[f64]);
+    /// Finishes the step: level n+1 becomes current.
+    fn complete(&mut self);
+}
 
 /// What an observer may fail with (I/O, typically); passed through.
 pub type ObserverError = Box<dyn std::error::Error + Send + Sync>;
@@ -50,30 +70,31 @@ const FULL_CHECK_EVERY: u64 = 4096;
 /// Advances `stepper` from its current level through `steps` more steps,
 /// observing levels `0 ..= steps` on their schedules. `stop` is polled at
 /// every observed step.
-pub fn run(
-    stepper: &mut ExplicitStepper,
+pub fn run<S: Stepper>(
+    stepper: &mut S,
     steps: u64,
     observers: &mut [Scheduled<'_>],
     stop: Option<&AtomicBool>,
 ) -> Result<RunOutcome, RunError> {
     let poll_every = observers.iter().map(|o| o.every.max(1)).min().unwrap_or(1024);
-    let first = stepper.step_index();
     // Next step at which each observer is due; counting avoids a division per step.
     let mut due = vec![0u64; observers.len()];
     let mut next_poll = 0;
     let mut next_full_check = 0;
+    let dt = stepper.dt();
     for n in 0..=steps {
-        stepper.compute_next();
-        let view = stepper.view();
-        let ends = [view.u_next[0], view.u_next[view.collar_bottom()]];
+        stepper.prepare();
+        let (level, newest) = stepper.newest();
         let full_check = n == next_full_check;
         if full_check {
             next_full_check += FULL_CHECK_EVERY;
         }
-        if !ends.iter().all(|v| is_sane(*v)) || (full_check && !view.u_next.iter().all(|v| is_sane(*v))) {
-            let value = view.u_next.iter().copied().find(|v| !is_sane(*v)).unwrap_or(f64::NAN);
-            return Err(RunError::Unstable { step: first + n + 1, time: (first + n + 1) as f64 * view.dt, value });
+        let ends_sane = newest.first().is_none_or(|v| is_sane(*v)) && newest.last().is_none_or(|v| is_sane(*v));
+        if !ends_sane || (full_check && !newest.iter().all(|v| is_sane(*v))) {
+            let value = newest.iter().copied().find(|v| !is_sane(*v)).unwrap_or(f64::NAN);
+            return Err(RunError::Unstable { step: level, time: level as f64 * dt, value });
         }
+        let view = stepper.view();
         for (scheduled, due) in observers.iter_mut().zip(due.iter_mut()) {
             if n == *due {
                 *due += scheduled.every.max(1);
@@ -90,7 +111,7 @@ pub fn run(
                 return Ok(RunOutcome::Interrupted { step: view.step, time: view.time });
             }
         }
-        stepper.rotate();
+        stepper.complete();
     }
     Ok(RunOutcome::Complete { steps })
 }

@@ -1,8 +1,10 @@
 //! A read-only view of the stepper at one time level, for observers: nodal
-//! displacement, velocity and acceleration by central differences, the rock
+//! displacement, velocity and acceleration (central differences of the
+//! explicit scheme's levels, or the implicit scheme's own velocities with
+//! the acceleration the equation of motion gives at that level), the rock
 //! surface, and the axial forces at the two ends of the string.
 
-use crate::boundary::{Bottom, RockMotion, Top};
+use crate::boundary::{spring_force, Bottom, RockMotion, Top};
 
 /// Axial force `N = EA ∂u/∂x` (tension positive) at the ends of the string, N.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -15,16 +17,26 @@ pub struct EndForces {
     pub rig: f64,
 }
 
-/// The state at level n with levels n−1 and n+1 beside it.
+/// Where a view's nodal velocities and accelerations come from.
+#[derive(Debug, Clone, Copy)]
+pub enum Rates<'a> {
+    /// Central differences of the levels n−1 and n+1 beside uⁿ (explicit).
+    CentralDifferences { u_prev: &'a [f64], u_next: &'a [f64] },
+    /// The stepper's own velocities at level n, m/s, and accelerations from
+    /// the equation of motion at tⁿ (implicit; see [`StateView::acceleration`]).
+    Equilibrium { velocity: &'a [f64] },
+}
+
+/// The state at level n, with what its rates are computed from.
 #[derive(Debug, Clone, Copy)]
 pub struct StateView<'a> {
     pub step: u64,
     /// tⁿ, s
     pub time: f64,
     pub dt: f64,
-    pub u_prev: &'a [f64],
+    /// uⁿ, m
     pub u: &'a [f64],
-    pub u_next: &'a [f64],
+    pub rates: Rates<'a>,
     pub top: Top,
     pub bottom: Bottom,
     /// The rock surface at tⁿ.
@@ -44,14 +56,50 @@ impl StateView<'_> {
         self.u[node]
     }
 
-    /// `(uⁿ⁺¹ − uⁿ⁻¹)/(2dt)`, m/s.
+    /// u̇ⁿᵢ, m/s: `(uⁿ⁺¹ − uⁿ⁻¹)/(2dt)` (explicit) or the stepper's own.
     pub fn velocity(&self, node: usize) -> f64 {
-        (self.u_next[node] - self.u_prev[node]) / (2.0 * self.dt)
+        match self.rates {
+            Rates::CentralDifferences { u_prev, u_next } => (u_next[node] - u_prev[node]) / (2.0 * self.dt),
+            Rates::Equilibrium { velocity } => velocity[node],
+        }
     }
 
-    /// `(uⁿ⁺¹ − 2uⁿ + uⁿ⁻¹)/dt²`, m/s².
+    /// üⁿᵢ, m/s²: `(uⁿ⁺¹ − 2uⁿ + uⁿ⁻¹)/dt²` (explicit), or from the equation
+    /// of motion (implicit, [`Self::equilibrium_acceleration`]).
     pub fn acceleration(&self, node: usize) -> f64 {
-        (self.u_next[node] - 2.0 * self.u[node] + self.u_prev[node]) / (self.dt * self.dt)
+        match self.rates {
+            Rates::CentralDifferences { u_prev, u_next } => {
+                (u_next[node] - 2.0 * self.u[node] + u_prev[node]) / (self.dt * self.dt)
+            }
+            Rates::Equilibrium { .. } => self.equilibrium_acceleration(node),
+        }
+    }
+
+    /// The lumped equation of motion at tⁿ solved for node i's acceleration,
+    /// `üᵢ = (Fᵢ − Cᵢ u̇ᵢ − (K u)ᵢ) / Mᵢ`, m/s²: M the node mass (plus the rig
+    /// mass at node 0), C its damping (plus c_r at node 0, c_s at a shock-sub
+    /// collar bottom), K the element springs (plus k at node 0, K at a
+    /// shock-sub collar bottom), F the shock sub's `K s + c_s ṡ`. A rigid
+    /// bottom's collar-bottom node moves with the rock: s̈.
+    pub fn equilibrium_acceleration(&self, node: usize) -> f64 {
+        let last = self.collar_bottom();
+        if node == last && self.bottom == Bottom::Rigid {
+            return self.rock.acceleration;
+        }
+        let mut mass = self.node_mass[node];
+        let mut damping = self.node_damping[node];
+        let mut force = -spring_force(self.element_stiffness, self.top.stiffness, self.bottom.spring(), self.u, node);
+        if node == 0 {
+            mass += self.top.mass;
+            damping += self.top.damping;
+        }
+        if node == last {
+            if let Bottom::ShockSub { damping: c_s, .. } = self.bottom {
+                damping += c_s;
+            }
+            force += self.bottom.rock_force(self.rock);
+        }
+        (force - damping * self.velocity(node)) / mass
     }
 
     /// Rock surface displacement, velocity, acceleration at tⁿ.
@@ -94,6 +142,10 @@ impl StateView<'_> {
 
     /// Whether the probed ends are finite (a cheap per-sample blow-up check).
     pub fn ends_finite(&self) -> bool {
-        self.u[0].is_finite() && self.u[self.collar_bottom()].is_finite() && self.u_next[0].is_finite()
+        let rates_finite = match self.rates {
+            Rates::CentralDifferences { u_next, .. } => u_next[0].is_finite(),
+            Rates::Equilibrium { velocity } => velocity[0].is_finite(),
+        };
+        self.u[0].is_finite() && self.u[self.collar_bottom()].is_finite() && rates_finite
     }
 }

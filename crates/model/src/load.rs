@@ -4,6 +4,7 @@ use crate::overrides::{apply_override, parse_override};
 use crate::problem::*;
 use crate::reader::TableReader;
 use crate::units::Dimension as D;
+use crate::well::{SectionDiameters, Well};
 use crate::ConfigError;
 use toml::Value;
 
@@ -19,11 +20,24 @@ pub struct LoadedConfig {
 pub fn load_file(path: &std::path::Path, overrides: &[String]) -> Result<LoadedConfig, ConfigError> {
     let text = std::fs::read_to_string(path)
         .map_err(|source| ConfigError::Read { path: path.display().to_string(), source })?;
-    load_str(&text, &path.display().to_string(), overrides)
+    let base = path.parent().unwrap_or(std::path::Path::new(""));
+    load_str_in(&text, &path.display().to_string(), base, overrides)
 }
 
-/// Parses config text; `origin` names it in errors.
+/// Parses config text; `origin` names it in errors. Files it names (a well
+/// survey) are relative to the current directory.
 pub fn load_str(text: &str, origin: &str, overrides: &[String]) -> Result<LoadedConfig, ConfigError> {
+    load_str_in(text, origin, std::path::Path::new(""), overrides)
+}
+
+/// Parses config text whose relative file names (a well survey) are relative
+/// to `base`.
+pub fn load_str_in(
+    text: &str,
+    origin: &str,
+    base: &std::path::Path,
+    overrides: &[String],
+) -> Result<LoadedConfig, ConfigError> {
     let mut root: toml::Table = text.parse().map_err(|e: toml::de::Error| ConfigError::Toml {
         path: origin.to_string(),
         message: e.to_string().trim().to_string(),
@@ -32,17 +46,20 @@ pub fn load_str(text: &str, origin: &str, overrides: &[String]) -> Result<Loaded
         let (key, value) = parse_override(text)?;
         apply_override(&mut root, &key, value)?;
     }
-    let model = read_model(&root)?;
+    let model = read_model(&root, base)?;
+    if let Some(survey) = &model.well.survey {
+        crate::well::embed_survey(&mut root, survey);
+    }
     let resolved =
         toml::to_string(&root).map_err(|e| ConfigError::Toml { path: origin.to_string(), message: e.to_string() })?;
     Ok(LoadedConfig { model, resolved })
 }
 
-fn read_model(root: &toml::Table) -> Result<Model, ConfigError> {
+fn read_model(root: &toml::Table, base: &std::path::Path) -> Result<Model, ConfigError> {
     let mut top = TableReader::new("", root);
     let title = top.optional_string("title")?.unwrap_or("untitled").to_string();
     let mut string = top.required_table("string", "a [string] table with [[string.sections]]")?;
-    let sections = read_sections(&mut string)?;
+    let (sections, diameters) = read_sections(&mut string)?;
     string.finish()?;
 
     let mut rig_table = top.required_table("rig", "a [rig] table with mass and stiffness")?;
@@ -67,13 +84,26 @@ fn read_model(root: &toml::Table) -> Result<Model, ConfigError> {
     bit_table.finish()?;
 
     let fluid = match top.optional_table("fluid")? {
-        None => Fluid { density: 0.0 },
+        None => Fluid { density: 0.0, pressure_gradients: vec![0.0; sections.len()] },
         Some(mut t) => {
-            let fluid = Fluid { density: t.non_negative_quantity("density", D::DENSITY, 0.0)? };
+            let density = t.non_negative_quantity("density", D::DENSITY, 0.0)?;
+            let pressure_gradients = crate::well::read_pressure_gradients(&mut t, sections.len())?;
+            let fluid = Fluid { density, pressure_gradients };
             t.finish()?;
             fluid
         }
     };
+
+    let length: f64 = sections.iter().map(|s| s.length).sum();
+    let well = match top.optional_table("well")? {
+        None => Well::vertical(),
+        Some(mut t) => {
+            let well = crate::well::read_well(&mut t, base, length)?;
+            t.finish()?;
+            well
+        }
+    };
+    crate::well::require_diameters(&diameters, &well, &fluid)?;
 
     let mut sim_table = top.required_table("simulation", "a [simulation] table with at least duration")?;
     let simulation = read_simulation(&mut sim_table)?;
@@ -97,10 +127,10 @@ fn read_model(root: &toml::Table) -> Result<Model, ConfigError> {
             reason: format!("needs at least one element per section ({} sections)", sections.len()),
         });
     }
-    Ok(Model { title, sections, rig, shock_sub, bit, fluid, simulation })
+    Ok(Model { title, sections, diameters, rig, shock_sub, bit, fluid, well, simulation })
 }
 
-fn read_sections(string: &mut TableReader) -> Result<Vec<Section>, ConfigError> {
+fn read_sections(string: &mut TableReader) -> Result<(Vec<Section>, Vec<SectionDiameters>), ConfigError> {
     let default_modulus = string.optional_quantity("youngs_modulus", D::PRESSURE)?;
     let default_density = string.optional_quantity("density", D::DENSITY)?;
     let default_damping = string.optional_quantity("damping", D::DAMPING_PER_LENGTH)?;
@@ -116,6 +146,7 @@ fn read_sections(string: &mut TableReader) -> Result<Vec<Section>, ConfigError> 
         });
     }
     let mut sections = Vec::with_capacity(tables.len());
+    let mut diameters = Vec::with_capacity(tables.len());
     for (i, mut t) in tables.into_iter().enumerate() {
         let name = t.optional_string("name")?.map(str::to_string).unwrap_or_else(|| format!("section {i}"));
         let length = t.positive_quantity("length", D::LENGTH)?;
@@ -124,10 +155,11 @@ fn read_sections(string: &mut TableReader) -> Result<Vec<Section>, ConfigError> 
         let density = inherited(&mut t, "density", D::DENSITY, default_density)?;
         let damping = t.optional_quantity("damping", D::DAMPING_PER_LENGTH)?.or(default_damping).unwrap_or(0.0);
         t.require("damping", damping >= 0.0, "must not be negative")?;
+        diameters.push(crate::well::read_diameters(&mut t, area)?);
         t.finish()?;
         sections.push(Section { name, length, area, youngs_modulus, density, damping });
     }
-    Ok(sections)
+    Ok((sections, diameters))
 }
 
 /// A per-section value that falls back to the `[string]` default.
@@ -175,13 +207,9 @@ fn read_simulation(t: &mut TableReader) -> Result<Simulation, ConfigError> {
     let duration = t.positive_quantity("duration", D::TIME)?;
     let scheme = match t.optional_choice("scheme", &["explicit", "implicit"])? {
         None | Some("explicit") => Scheme::Explicit,
-        Some(_) => {
-            return Err(ConfigError::Invalid {
-                key: "simulation.scheme".into(),
-                reason: "\"implicit\" is not available yet; use \"explicit\"".into(),
-            })
-        }
+        Some(_) => Scheme::Implicit,
     };
+    let (time_step, rho_infinity) = read_implicit_settings(t, scheme)?;
     let elements = t.optional_count("elements", 1)?.unwrap_or(1000);
     let elements = usize::try_from(elements)
         .map_err(|_| ConfigError::Invalid { key: "simulation.elements".into(), reason: "too large".into() })?;
@@ -198,5 +226,77 @@ fn read_simulation(t: &mut TableReader) -> Result<Simulation, ConfigError> {
         .map_err(|_| ConfigError::Invalid { key: "simulation.steady_periods".into(), reason: "too large".into() })?;
     let steady_tolerance = t.optional_number("steady_tolerance")?.unwrap_or(1e-3);
     t.require("steady_tolerance", steady_tolerance > 0.0, "must be positive")?;
-    Ok(Simulation { duration, scheme, elements, courant, output_interval, steady_periods, steady_tolerance })
+    Ok(Simulation {
+        duration,
+        scheme,
+        elements,
+        courant,
+        time_step,
+        rho_infinity,
+        output_interval,
+        steady_periods,
+        steady_tolerance,
+    })
+}
+
+/// `simulation.time_step` (s; required by the implicit scheme) and
+/// `simulation.rho_infinity` (in [0, 1], default 0.9).
+fn read_implicit_settings(t: &mut TableReader, scheme: Scheme) -> Result<(Option<f64>, f64), ConfigError> {
+    let time_step = t.optional_quantity("time_step", D::TIME)?;
+    if let Some(dt) = time_step {
+        t.require("time_step", dt > 0.0, &format!("must be positive (found {dt} s)"))?;
+    } else if scheme == Scheme::Implicit {
+        return Err(ConfigError::Missing {
+            key: "simulation.time_step".into(),
+            hint: "a time step for the implicit scheme, e.g. time_step = \"1 ms\" (any size is stable; ≥ 100 steps per excitation period for 1e-3 accuracy)".into(),
+        });
+    }
+    let rho_infinity = t.optional_number("rho_infinity")?.unwrap_or(Simulation::DEFAULT_RHO_INFINITY);
+    t.require(
+        "rho_infinity",
+        (0.0..=1.0).contains(&rho_infinity),
+        &format!("must be in [0, 1] (found {rho_infinity}): 1 is the trapezoidal rule, 0 damps the highest modes in one step"),
+    )?;
+    Ok((time_step, rho_infinity))
+}
+
+#[cfg(test)]
+mod scheme_tests {
+    use crate::{load_str, ConfigError, Scheme, Simulation};
+
+    fn load(simulation: &str) -> Result<Simulation, ConfigError> {
+        let text = format!(
+            "[string]\nyoungs_modulus = \"200 GPa\"\ndensity = \"7800 kg/m^3\"\n[[string.sections]]\nlength = \"1000 m\"\narea = \"40 cm^2\"\n\
+             [rig]\nmass = \"5000 kg\"\nstiffness = \"1e7 N/m\"\n[bit]\nrpm = 100\namplitude = \"1 in\"\nwob = \"100 kN\"\n\
+             [simulation]\nduration = \"1 s\"\n{simulation}"
+        );
+        load_str(&text, "test.toml", &[]).map(|loaded| loaded.model.simulation)
+    }
+
+    #[test]
+    fn explicit_by_default_implicit_with_a_time_step() {
+        let explicit = load("").unwrap();
+        assert_eq!((explicit.scheme, explicit.time_step), (Scheme::Explicit, None));
+        assert_eq!(explicit.rho_infinity, Simulation::DEFAULT_RHO_INFINITY);
+        let implicit = load("scheme = \"implicit\"\ntime_step = \"2 ms\"\n").unwrap();
+        assert_eq!((implicit.scheme, implicit.time_step, implicit.rho_infinity), (Scheme::Implicit, Some(2e-3), 0.9));
+        let trapezoidal = load("scheme = \"implicit\"\ntime_step = \"1 ms\"\nrho_infinity = 1\n").unwrap();
+        assert_eq!(trapezoidal.rho_infinity, 1.0);
+        // Kept, not refused, under the explicit scheme (a warning says it is ignored).
+        assert_eq!(load("time_step = \"1 ms\"\n").unwrap().time_step, Some(1e-3));
+    }
+
+    #[test]
+    fn bad_implicit_settings_name_the_key() {
+        let message = |text: &str| load(text).unwrap_err().to_string();
+        assert!(message("scheme = \"implicit\"\n").contains("missing key `simulation.time_step`"));
+        for bad in ["0 s", "-1 ms"] {
+            let text = message(&format!("scheme = \"implicit\"\ntime_step = \"{bad}\"\n"));
+            assert!(text.contains("`simulation.time_step`") && text.contains("positive"), "{text}");
+        }
+        for bad in ["1.5", "-0.1"] {
+            let text = message(&format!("scheme = \"implicit\"\ntime_step = \"1 ms\"\nrho_infinity = {bad}\n"));
+            assert!(text.contains("`simulation.rho_infinity`") && text.contains("[0, 1]"), "{text}");
+        }
+    }
 }

@@ -1,5 +1,7 @@
 //! The resolved problem, every value in SI units (m, kg, s, N, Pa).
 
+use crate::well::{SectionDiameters, Well};
+
 /// One uniform section of the string (drill pipe, HWDP, collars, …), listed
 /// top to bottom. Seed eq. 7a/7b: `ρA u_tt + c u_t = (E A u_x)_x`.
 #[derive(Debug, Clone, PartialEq)]
@@ -110,6 +112,9 @@ impl Bit {
 pub struct Fluid {
     /// kg/m³
     pub density: f64,
+    /// Pressure-loss gradient ΔP/ds along each section for the fluid-flow
+    /// force of seed eq. 2, Pa/m (one per section, 0 when not given).
+    pub pressure_gradients: Vec<f64>,
 }
 
 /// Time-stepping scheme.
@@ -117,12 +122,16 @@ pub struct Fluid {
 pub enum Scheme {
     /// Central differences, lumped mass, wave-limited step.
     Explicit,
+    /// Generalized-α (Chung & Hulbert 1993), unconditionally stable, any
+    /// step: [`Simulation::time_step`] and [`Simulation::rho_infinity`].
+    Implicit,
 }
 
 impl Scheme {
     pub fn as_str(self) -> &'static str {
         match self {
             Scheme::Explicit => "explicit",
+            Scheme::Implicit => "implicit",
         }
     }
 }
@@ -137,6 +146,12 @@ pub struct Simulation {
     pub elements: usize,
     /// Explicit: `dt = courant · dx / a`, 0 < courant ≤ 1.
     pub courant: f64,
+    /// Implicit: the time step, s (required there; ignored by the explicit
+    /// scheme, whose step is wave-limited).
+    pub time_step: Option<f64>,
+    /// Implicit: spectral radius ρ∞ ∈ [0, 1] of the generalized-α scheme
+    /// for modes far above 1/dt (1: trapezoidal rule, no numerical damping).
+    pub rho_infinity: f64,
     /// Time between stored samples, s.
     pub output_interval: f64,
     /// Whole excitation periods at the end of a run over which its steady
@@ -147,6 +162,12 @@ pub struct Simulation {
     pub steady_tolerance: f64,
 }
 
+impl Simulation {
+    /// Default high-frequency spectral radius ρ∞ of the implicit scheme: a
+    /// little damping of the unresolved modes, next to none of the resolved ones.
+    pub const DEFAULT_RHO_INFINITY: f64 = 0.9;
+}
+
 impl Default for Simulation {
     /// The config defaults, with a 1 s duration.
     fn default() -> Self {
@@ -155,6 +176,8 @@ impl Default for Simulation {
             scheme: Scheme::Explicit,
             elements: 1000,
             courant: 1.0,
+            time_step: None,
+            rho_infinity: Simulation::DEFAULT_RHO_INFINITY,
             output_interval: 1e-3,
             steady_periods: 5,
             steady_tolerance: 1e-3,
@@ -168,11 +191,15 @@ pub struct Model {
     pub title: String,
     /// Top to bottom; never empty.
     pub sections: Vec<Section>,
+    /// Outer and tool-joint diameters, one per section (torque & drag).
+    pub diameters: Vec<SectionDiameters>,
     pub rig: Rig,
     /// `None`: no shock sub, the collar bottom rides the rock.
     pub shock_sub: Option<ShockSub>,
     pub bit: Bit,
     pub fluid: Fluid,
+    /// Survey, friction and torque on bit; vertical when no survey is given.
+    pub well: Well,
     pub simulation: Simulation,
 }
 

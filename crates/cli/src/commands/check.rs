@@ -1,10 +1,13 @@
-//! `bitbounce check CONFIG [--json]`: validates a config and prints what it
-//! implies (wave speeds, buoyancy, static hook load, time step) and warnings.
+//! `bitbounce check CONFIG [--json] [--force]`: validates a config and
+//! prints what it implies (wave speeds, buoyancy, static hook load, the
+//! scheme's time step, the stability limit and the modes the step resolves)
+//! and warnings.
 
 use crate::commands::modes::{modes_of, print_modes};
 use crate::failure::{Classify, Failure};
-use crate::prepare::{prepare, Prepared};
-use bitbounce_mesh::memory_estimate;
+use crate::prepare::{prepare_with, stepper_memory, PrepareOptions, Prepared};
+use bitbounce_analytic::{natural_frequencies_below, AnalyticError, NaturalMode};
+use bitbounce_model::Scheme;
 use serde_json::json;
 use std::path::Path;
 
@@ -12,22 +15,83 @@ use std::path::Path;
 const BOUNDARY_TREATMENT: &str = "boundary springs (rig k, shock sub K) and dashpots are implicit at their node, \
 so dt = courant · min(dx/a) is stable with any k, K, M";
 
+/// How the implicit scheme treats them: everything is in the factorised matrix.
+const IMPLICIT_TREATMENT: &str = "generalized-α (Chung & Hulbert 1993): every spring, dashpot and mass is in the \
+factorised system, so any dt is stable";
+
 /// Modes `check` lists.
 const CHECK_MODES: usize = 3;
 
-pub fn check(config: &Path, overrides: &[String], json: bool) -> Result<(), Failure> {
-    let prepared = prepare(config, overrides)?;
+/// A mode of frequency f is resolved in time when dt·f ≤ this (20 steps a period).
+pub const RESOLVED_STEPS_FRACTION: f64 = 1.0 / 20.0;
+
+pub fn check(config: &Path, overrides: &[String], json: bool, force: bool) -> Result<(), Failure> {
+    let prepared = prepare_with(config, overrides, PrepareOptions { force })?;
+    let resolution = TimeResolution::of(&prepared);
     if json {
-        let text = serde_json::to_string_pretty(&report_json(&prepared)).runtime()?;
+        let text = serde_json::to_string_pretty(&report_json(&prepared, &resolution)).runtime()?;
         println!("{text}");
     } else {
-        print_report(&prepared);
+        print_report(&prepared, &resolution);
     }
     Ok(())
 }
 
-fn report_json(p: &Prepared) -> serde_json::Value {
+/// Which natural modes (continuum, bit held, undamped) the time step
+/// resolves: those with `dt·f ≤ 1/20`.
+pub struct TimeResolution {
+    /// `1/(20 dt)`, Hz.
+    pub highest_frequency: f64,
+    /// The resolved modes, ascending; `Err` when they cannot be counted.
+    pub modes: Result<Vec<NaturalMode>, String>,
+}
+
+impl TimeResolution {
+    pub fn of(p: &Prepared) -> Self {
+        let highest_frequency = RESOLVED_STEPS_FRACTION / p.plan.dt;
+        let modes = match natural_frequencies_below(p.model(), highest_frequency) {
+            Ok(modes) => Ok(modes),
+            Err(AnalyticError::NoModesInBand { .. }) => Ok(Vec::new()),
+            Err(error) => Err(error.to_string()),
+        };
+        TimeResolution { highest_frequency, modes }
+    }
+
+    /// One line: the band and the modes in it.
+    pub fn describe(&self) -> String {
+        let band = format!("modes resolved in time (dt·f ≤ 1/20): f ≤ {:.4} Hz", self.highest_frequency);
+        match &self.modes {
+            Ok(modes) => match modes.last() {
+                Some(top) => format!(
+                    "{band}, the first {} natural modes (highest: mode {} at {:.4} Hz, {:.1} RPM critical)",
+                    modes.len(),
+                    modes.len(),
+                    top.frequency,
+                    top.critical_rpm
+                ),
+                None => format!("{band}: none, not even the first natural mode"),
+            },
+            Err(reason) => format!("{band} (not counted: {reason})"),
+        }
+    }
+
+    /// A warning when not even the first mode is resolved.
+    pub fn warning(&self) -> Option<String> {
+        matches!(&self.modes, Ok(modes) if modes.is_empty()).then(|| {
+            format!(
+                "the time step resolves no natural mode (dt·f ≤ 1/20 needs f ≤ {:.4} Hz): the string's own vibration is damped or distorted by the scheme",
+                self.highest_frequency
+            )
+        })
+    }
+}
+
+fn report_json(p: &Prepared, resolution: &TimeResolution) -> serde_json::Value {
     let model = p.model();
+    let implicit = model.simulation.scheme == Scheme::Implicit;
+    let resolved = resolution.modes.as_ref().ok();
+    let mut warnings = p.warnings();
+    warnings.extend(resolution.warning());
     let sections: Vec<_> = model
         .sections
         .iter()
@@ -54,17 +118,25 @@ fn report_json(p: &Prepared) -> serde_json::Value {
         },
         "time_step": {
             "scheme": model.simulation.scheme.as_str(), "dt_s": p.plan.dt, "stability_limit_s": p.plan.wave_time_step,
+            "unconditionally_stable": implicit,
+            "rho_infinity": implicit.then_some(model.simulation.rho_infinity),
             "courant": p.plan.courant, "steps": p.plan.steps, "output_stride": p.plan.output_stride,
             "output_interval_s": p.plan.output_interval(), "samples": p.plan.samples(),
-            "boundary_treatment": BOUNDARY_TREATMENT,
+            "steps_per_excitation_period": p.steps_per_excitation_period(),
+            "highest_resolved_frequency_hz": resolution.highest_frequency,
+            "resolved_modes": resolved.map(Vec::len),
+            "highest_resolved_mode": resolved.and_then(|m| m.last().map(|top| json!({
+                "mode": m.len(), "frequency_hz": top.frequency, "critical_rpm": top.critical_rpm,
+            }))),
+            "boundary_treatment": if implicit { IMPLICIT_TREATMENT } else { BOUNDARY_TREATMENT },
         },
-        "memory_bytes": memory_estimate(model.simulation.elements) as u64,
+        "memory_bytes": stepper_memory(model) as u64,
         "natural_modes": modes_of(model, CHECK_MODES).ok().map(|(continuum, _)| continuum),
-        "warnings": p.warnings(),
+        "warnings": warnings,
     })
 }
 
-fn print_report(p: &Prepared) {
+fn print_report(p: &Prepared, resolution: &TimeResolution) {
     let model = p.model();
     println!("{}", model.title);
     println!(
@@ -115,20 +187,28 @@ fn print_report(p: &Prepared) {
         p.statics.wob / 1e3,
         p.statics.hook_load / 1e3
     );
-    println!(
-        "time step ({}): dt = {:.4e} s, stability limit min dx/a = {:.4e} s, Courant {:.3}; {BOUNDARY_TREATMENT}",
-        model.simulation.scheme.as_str(),
-        p.plan.dt,
-        p.plan.wave_time_step,
-        p.plan.courant
-    );
+    match model.simulation.scheme {
+        Scheme::Explicit => println!(
+            "time step (explicit): dt = {:.4e} s, stability limit min dx/a = {:.4e} s, Courant {:.3}; {BOUNDARY_TREATMENT}",
+            p.plan.dt, p.plan.wave_time_step, p.plan.courant
+        ),
+        Scheme::Implicit => println!(
+            "time step (implicit, ρ∞ = {}): dt = {:.4e} s, {:.3} × the explicit limit min dx/a = {:.4e} s; {IMPLICIT_TREATMENT}",
+            model.simulation.rho_infinity, p.plan.dt, p.plan.courant, p.plan.wave_time_step
+        ),
+    }
+    if let Some(steps) = p.steps_per_excitation_period() {
+        println!("  {steps:.1} steps per excitation period; {}", resolution.describe());
+    } else {
+        println!("  {}", resolution.describe());
+    }
     println!(
         "run: {:.3} s in {} steps, {} samples every {:.4e} s, stepper memory ≈ {:.1} MiB",
         model.simulation.duration,
         p.plan.steps,
         p.plan.samples(),
         p.plan.output_interval(),
-        memory_estimate(model.simulation.elements) as f64 / f64::from(1u32 << 20)
+        stepper_memory(model) as f64 / f64::from(1u32 << 20)
     );
     match modes_of(model, CHECK_MODES) {
         Ok((continuum, discrete)) => {
@@ -137,7 +217,7 @@ fn print_report(p: &Prepared) {
         }
         Err(failure) => println!("warning: natural modes: {}", failure.message()),
     }
-    for warning in p.warnings() {
+    for warning in p.warnings().into_iter().chain(resolution.warning()) {
         println!("warning: {warning}");
     }
 }

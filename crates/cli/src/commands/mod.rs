@@ -3,6 +3,8 @@
 pub mod analytic;
 pub mod check;
 pub mod modes;
+pub mod plot;
 pub mod run;
 pub mod sweep;
+pub mod torque_drag;
 pub mod validate;

@@ -2,7 +2,7 @@
 //! run, written to HDF5 as it goes, with a summary at the end.
 
 use crate::failure::{Classify, Failure};
-use crate::prepare::{prepare, Prepared};
+use crate::prepare::{prepare_with, PrepareOptions, Prepared};
 use crate::recorder::run_series;
 use crate::simulation::{simulate, Simulated, Until};
 use crate::summary::{print_steady_state, print_summary, steady_attributes, summary_attributes};
@@ -33,8 +33,15 @@ pub struct RunReport {
     pub simulated: f64,
 }
 
-pub fn run(config: &Path, output: Option<PathBuf>, overrides: &[String], quiet: bool) -> Result<(), Failure> {
-    let prepared = prepare(config, overrides)?;
+/// `force`: accept an implicit time step above a quarter of the excitation period.
+pub fn run(
+    config: &Path,
+    output: Option<PathBuf>,
+    overrides: &[String],
+    quiet: bool,
+    force: bool,
+) -> Result<(), Failure> {
+    let prepared = prepare_with(config, overrides, PrepareOptions { force })?;
     let output = output.unwrap_or_else(|| default_output(config));
     for warning in prepared.warnings() {
         eprintln!("warning: {warning}");
@@ -48,8 +55,9 @@ pub fn run(config: &Path, output: Option<PathBuf>, overrides: &[String], quiet: 
         let (mesh, plan) = (&prepared.mesh, prepared.plan);
         println!("bitbounce run: {}", prepared.model().title);
         println!(
-            "{} elements, dt = {:.4e} s (Courant {:.3}), {} steps, {} samples every {:.4e} s → {}",
+            "{} elements, {} scheme, dt = {:.4e} s (Courant {:.3}), {} steps, {} samples every {:.4e} s → {}",
             mesh.elements(),
+            prepared.model().simulation.scheme.as_str(),
             plan.dt,
             plan.courant,
             plan.steps,

@@ -175,8 +175,13 @@ pub fn validate(quick: bool, report: Option<&Path>) -> Result<(), Failure> {
     ]);
     seed_table.push(vec!["peak of the damped top amplitude".into(), format!("{:.3}", peak.rpm), String::new()]);
 
-    let tables = [&steady_table, &refinement_table, &modes_table, &seed_table];
-    for table in tables {
+    // The implicit scheme: steady state, dt refinement, transient vs explicit, stability.
+    let implicit = crate::validation::implicit::validate_implicit(quick)?;
+    passed += implicit.passed;
+    failed += implicit.failed;
+    let mut tables = vec![&steady_table, &refinement_table, &modes_table, &seed_table];
+    tables.extend(&implicit.tables);
+    for &table in &tables {
         println!("{}", table.to_text());
     }
     if let Some(path) = report {

@@ -140,3 +140,9 @@ pub fn mode_configs() -> Vec<(&'static str, &'static str, &'static str)> {
 pub fn seed_inches_rigid() -> (&'static str, &'static str) {
     (SEED_INCHES_RIGID, "configs/seed-table1-no-shock-sub.toml")
 }
+
+/// Seed Table 1 read in feet, with shock sub, as shipped (for the implicit
+/// scheme's transient and stability checks).
+pub fn seed_feet() -> (&'static str, &'static str) {
+    (SEED_FEET, "configs/seed-table1-feet.toml")
+}

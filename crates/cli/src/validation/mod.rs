@@ -6,6 +6,7 @@
 //! continuum's. Every comparison carries its tolerance and verdict.
 
 pub mod cases;
+pub mod implicit;
 pub mod report;
 
 use crate::failure::{Classify, Failure};
@@ -18,7 +19,7 @@ use bitbounce_analytic::{
 };
 use bitbounce_integrator::RunOutcome;
 use bitbounce_mesh::Mesh;
-use bitbounce_model::{load_str, LoadedConfig};
+use bitbounce_model::{load_str, LoadedConfig, Scheme};
 use cases::{Case, Speed};
 use std::f64::consts::TAU;
 
@@ -71,7 +72,7 @@ impl CaseRun {
     }
 }
 
-fn load_case(case: &Case, elements: usize) -> Result<LoadedConfig, Failure> {
+pub(crate) fn load_case(case: &Case, elements: usize) -> Result<LoadedConfig, Failure> {
     let mut overrides: Vec<String> = case.overrides.iter().map(|s| s.to_string()).collect();
     overrides.push(cases::RAMP.to_string());
     let mut loaded = load_str(case.config, case.origin, &overrides).bad_input()?;
@@ -98,13 +99,29 @@ pub fn case_rpm(case: &Case) -> Result<f64, Failure> {
 
 /// Runs `case` at `rpm` on `elements` elements and compares its steady state.
 pub fn run_case(case: &Case, rpm: f64, elements: usize, tolerance: f64) -> Result<CaseRun, Failure> {
+    run_case_with(case, rpm, elements, tolerance, None)
+}
+
+/// [`run_case`] with the explicit scheme (`time_step` None) or the implicit
+/// one at this time step (s; ρ∞ = 0.9).
+pub fn run_case_with(
+    case: &Case,
+    rpm: f64,
+    elements: usize,
+    tolerance: f64,
+    time_step: Option<f64>,
+) -> Result<CaseRun, Failure> {
     let mut loaded = load_case(case, elements)?;
     loaded.model.bit.rpm = rpm;
+    if let Some(dt) = time_step {
+        loaded.model.simulation.scheme = Scheme::Implicit;
+        loaded.model.simulation.time_step = Some(dt);
+    }
     let model = &loaded.model;
     let omega = model.bit.excitation_angular_frequency();
     // About 40 samples a period (the fit is exact however they fall), never below dt.
     let mesh = Mesh::new(&model.sections, elements).bad_input()?;
-    let dt = model.simulation.courant * mesh.wave_time_step();
+    let dt = time_step.unwrap_or(model.simulation.courant * mesh.wave_time_step());
     loaded.model.simulation.output_interval = (TAU / omega / 40.0).max(dt);
     let prepared = prepare_loaded(loaded)?;
     let simulated = simulate(&prepared, None, true, Until::default());

@@ -11,6 +11,8 @@ enum Spoil {
     Args(&'static [&'static str]),
     /// Use this text as the whole config.
     Whole(&'static str),
+    /// Replace as [`Spoil::Replace`] and pass extra arguments too.
+    ReplaceWithArgs(&'static str, &'static str, &'static [&'static str]),
 }
 
 struct Case {
@@ -47,6 +49,16 @@ const CASES: &[Case] = &[
     Case { name: "--set unknown key", spoil: Spoil::Args(&["--set", "bit.lobs=3"]), expect: &["unknown key `bit.lobs`", "did you mean `bit.lobes`"] },
     Case { name: "--set out of range", spoil: Spoil::Args(&["--set", "string.sections.5.length=1 m"]), expect: &["string.sections.5", "out of range"] },
     Case { name: "scheme not available", spoil: Spoil::Replace("scheme = \"explicit\"", "scheme = \"semi\""), expect: &["simulation.scheme", "not one of"] },
+    Case { name: "implicit without time_step", spoil: Spoil::Replace("scheme = \"explicit\"", "scheme = \"implicit\""), expect: &["missing key `simulation.time_step`", "implicit scheme"] },
+    Case { name: "time_step = 0", spoil: Spoil::Replace("scheme = \"explicit\"", "scheme = \"implicit\"\ntime_step = \"0 s\""), expect: &["simulation.time_step", "must be positive"] },
+    Case { name: "negative time_step", spoil: Spoil::Replace("scheme = \"explicit\"", "scheme = \"implicit\"\ntime_step = \"-1 ms\""), expect: &["simulation.time_step", "must be positive"] },
+    Case { name: "time_step in the wrong dimension", spoil: Spoil::Replace("scheme = \"explicit\"", "scheme = \"implicit\"\ntime_step = \"1 m\""), expect: &["simulation.time_step", "expected a time"] },
+    Case { name: "time_step above a quarter period", spoil: Spoil::Replace("scheme = \"explicit\"", "scheme = \"implicit\"\ntime_step = \"50 ms\""), expect: &["`simulation.time_step` = 5.0000e-2 s", "quarter of the excitation period T = 1.5873e-1 s", "T/4 = 3.9683e-2 s", "--force"] },
+    Case { name: "rho_infinity above 1", spoil: Spoil::Replace("scheme = \"explicit\"", "scheme = \"implicit\"\ntime_step = \"1 ms\"\nrho_infinity = 1.5"), expect: &["simulation.rho_infinity", "[0, 1]", "1.5"] },
+    Case { name: "rho_infinity below 0", spoil: Spoil::Replace("scheme = \"explicit\"", "scheme = \"implicit\"\ntime_step = \"1 ms\"\nrho_infinity = -0.1"), expect: &["simulation.rho_infinity", "[0, 1]"] },
+    Case { name: "implicit output interval below dt", spoil: Spoil::Replace("scheme = \"explicit\"", "scheme = \"implicit\"\ntime_step = \"5 ms\""), expect: &["simulation.output_interval", "time step dt = 5.000e-3 s"] },
+    Case { name: "string with no support", spoil: Spoil::Replace("stiffness = \"40000 lbf/in\"", "stiffness = \"0 lbf/in\""), expect: &["shock_sub.stiffness", "positive"] },
+    Case { name: "implicit system cannot be factorised", spoil: Spoil::ReplaceWithArgs("scheme = \"explicit\"", "scheme = \"implicit\"\ntime_step = \"1e200 s\"", &["--force", "--set", "simulation.output_interval=1e200 s"]), expect: &["`simulation.time_step` = 1.0000e200 s", "cannot be factorised", "not a finite number"] },
 ];
 
 #[test]
@@ -67,6 +79,11 @@ fn every_bad_input_exits_2_naming_the_problem_and_writes_nothing() {
             Spoil::Args(args) => {
                 extra = args;
                 base.clone()
+            }
+            Spoil::ReplaceWithArgs(from, to, args) => {
+                assert!(base.contains(from), "{}: the base config has no {from:?}", case.name);
+                extra = args;
+                base.replacen(from, to, 1)
             }
         };
         std::fs::write(&cfg, text).unwrap();

@@ -3,9 +3,12 @@
 mod analytic;
 mod bad_input;
 mod check;
+mod implicit;
 mod interrupt;
+mod plot;
 mod run;
 mod sweep;
+mod torque_drag;
 
 use std::path::PathBuf;
 

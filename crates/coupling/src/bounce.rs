@@ -1,0 +1,170 @@
+//! Bit bounce: lift-off and landing events of a bit that may leave the rock,
+//! and the statistics of the bouncing over the steady part of a run —
+//! fraction of time off bottom, bounces per second, flight durations, gaps,
+//! landing velocities, impact forces, and the WOB it leaves.
+
+use crate::statistics::SeriesStatistics;
+
+/// One flight of the bit: from lift-off to landing, and the impact after it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounce {
+    /// s
+    pub lift_off_time: f64,
+    /// s (NaN while still in flight at the end of the run)
+    pub landing_time: f64,
+    /// Largest gap between bit and rock during the flight, m.
+    pub max_gap: f64,
+    /// Closing speed of bit and rock at landing, m/s (positive: bit moving into the rock).
+    pub landing_velocity: f64,
+    /// Largest contact force between this landing and the next lift-off, N.
+    pub peak_impact_force: f64,
+}
+
+impl Bounce {
+    /// s
+    pub fn flight_duration(&self) -> f64 {
+        self.landing_time - self.lift_off_time
+    }
+}
+
+/// The state of the bit–rock contact at one step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactSample {
+    /// s
+    pub time: f64,
+    /// Contact force, N (compression positive, 0 in flight).
+    pub force: f64,
+    /// Gap between bit and rock, m (0 in contact).
+    pub gap: f64,
+    /// Bit velocity minus rock velocity, m/s (positive: closing in).
+    pub closing_velocity: f64,
+    pub in_contact: bool,
+}
+
+/// Follows the contact step by step, recording every bounce and the
+/// statistics of the steady part (`time ≥ steady_from`).
+#[derive(Debug, Clone)]
+pub struct BounceTracker {
+    steady_from: f64,
+    pub bounces: Vec<Bounce>,
+    in_contact: bool,
+    /// Steps and time in the steady part, and in flight there.
+    steady_steps: u64,
+    steady_flight_steps: u64,
+    first_steady_time: Option<f64>,
+    last_time: f64,
+    /// Contact force (the WOB of a bit that can lift off) over the steady part.
+    pub steady_wob: SeriesStatistics,
+}
+
+impl BounceTracker {
+    pub fn new(steady_from: f64) -> Self {
+        BounceTracker {
+            steady_from,
+            bounces: Vec::new(),
+            in_contact: true,
+            steady_steps: 0,
+            steady_flight_steps: 0,
+            first_steady_time: None,
+            last_time: 0.0,
+            steady_wob: SeriesStatistics::default(),
+        }
+    }
+
+    pub fn push(&mut self, sample: ContactSample) {
+        if self.in_contact && !sample.in_contact {
+            self.bounces.push(Bounce {
+                lift_off_time: sample.time,
+                landing_time: f64::NAN,
+                max_gap: sample.gap,
+                landing_velocity: f64::NAN,
+                peak_impact_force: f64::NAN,
+            });
+        }
+        if let Some(flight) = self.bounces.last_mut() {
+            if !sample.in_contact {
+                flight.max_gap = flight.max_gap.max(sample.gap);
+            } else if !self.in_contact {
+                flight.landing_time = sample.time;
+                flight.landing_velocity = sample.closing_velocity;
+                flight.peak_impact_force = sample.force;
+            } else if flight.landing_time.is_finite() {
+                flight.peak_impact_force = flight.peak_impact_force.max(sample.force);
+            }
+        }
+        self.in_contact = sample.in_contact;
+        self.last_time = sample.time;
+        if sample.time >= self.steady_from {
+            self.first_steady_time.get_or_insert(sample.time);
+            self.steady_steps += 1;
+            if !sample.in_contact {
+                self.steady_flight_steps += 1;
+            }
+            self.steady_wob.push(sample.force);
+        }
+    }
+
+    /// Fraction of the steady part's steps spent off bottom.
+    pub fn lift_off_fraction(&self) -> f64 {
+        if self.steady_steps == 0 {
+            return f64::NAN;
+        }
+        self.steady_flight_steps as f64 / self.steady_steps as f64
+    }
+
+    /// Lift-offs per second in the steady part.
+    pub fn bounces_per_second(&self) -> f64 {
+        let Some(start) = self.first_steady_time else { return f64::NAN };
+        let span = self.last_time - start;
+        if span <= 0.0 {
+            return f64::NAN;
+        }
+        self.steady_bounces().count() as f64 / span
+    }
+
+    /// Bounces that lifted off in the steady part.
+    pub fn steady_bounces(&self) -> impl Iterator<Item = &Bounce> {
+        let from = self.first_steady_time.unwrap_or(f64::INFINITY);
+        self.bounces.iter().filter(move |b| b.lift_off_time >= from)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(time: f64, in_contact: bool, force: f64, gap: f64, closing_velocity: f64) -> ContactSample {
+        ContactSample { time, force, gap, closing_velocity, in_contact }
+    }
+
+    /// A made-up contact history: contact, a flight with a peak gap, landing
+    /// at 0.3 m/s with an impact peak, then a second flight into the steady part.
+    #[test]
+    fn bounces_are_recorded_with_their_extremes() {
+        let mut tracker = BounceTracker::new(0.5);
+        let history = [
+            sample(0.0, true, 100.0, 0.0, 0.0),
+            sample(0.1, false, 0.0, 0.001, -0.1),
+            sample(0.2, false, 0.0, 0.004, 0.0),
+            sample(0.3, false, 0.0, 0.002, 0.2),
+            sample(0.4, true, 300.0, 0.0, 0.3),
+            sample(0.5, true, 500.0, 0.0, 0.1),
+            sample(0.6, true, 200.0, 0.0, 0.0),
+            sample(0.7, false, 0.0, 0.001, -0.1),
+            sample(0.8, false, 0.0, 0.002, -0.1),
+            sample(0.9, true, 50.0, 0.0, 0.1),
+        ];
+        for s in history {
+            tracker.push(s);
+        }
+        assert_eq!(tracker.bounces.len(), 2);
+        let first = tracker.bounces[0];
+        assert_eq!((first.lift_off_time, first.landing_time, first.max_gap), (0.1, 0.4, 0.004));
+        assert_eq!((first.landing_velocity, first.peak_impact_force), (0.3, 500.0));
+        assert!((first.flight_duration() - 0.3).abs() < 1e-15);
+        // Steady part: 0.5 … 0.9, five steps, two of them in flight, one lift-off in 0.4 s.
+        assert!((tracker.lift_off_fraction() - 0.4).abs() < 1e-15);
+        assert!((tracker.bounces_per_second() - 2.5).abs() < 1e-12);
+        assert_eq!(tracker.steady_wob.max, 500.0);
+    }
+}

@@ -1,0 +1,143 @@
+//! Rate of penetration from the instantaneous bit force: a Bingham/Maurer
+//! power law with a threshold WOB, and a Detournay–Defourny depth-of-cut law.
+//! Evaluated each step (0 in flight), integrated to the drilled depth.
+
+/// How the bit drills.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RopLaw {
+    /// Bingham (1964) / Maurer (1962) type:
+    /// `ROP = K · ((W − W_t)/d_b)^a · N^b` for `W > W_t`, else 0.
+    Bingham {
+        /// K, in m/s per (N/m)^a per rpm^b.
+        coefficient: f64,
+        /// a
+        wob_exponent: f64,
+        /// b
+        rpm_exponent: f64,
+        /// W_t, N
+        threshold_wob: f64,
+        /// d_b, m
+        bit_diameter: f64,
+    },
+    /// Detournay & Defourny (1992) drag-bit law with the contact (friction)
+    /// part fully mobilised: depth of cut per revolution
+    /// `δ = (W − W_f)/(ζ ε a)`, `ROP = δ · N/60`, for `W > W_f`, else 0.
+    Detournay {
+        /// ε, intrinsic specific energy of the rock, Pa
+        intrinsic_specific_energy: f64,
+        /// ζ, ratio of vertical to horizontal cutting force
+        cutting_ratio: f64,
+        /// W_f, force carried by the wear flats (contact), N
+        friction_wob: f64,
+        /// d_b, m (a = d_b/2)
+        bit_diameter: f64,
+    },
+}
+
+/// Bingham/Maurer type law: `ROP = K · ((W − W_t)/d_b)^a · N^b`, m/s,
+/// with W the bit force (N), d_b (m) and N in RPM.
+pub fn bingham_rop(
+    coefficient: f64,
+    wob_exponent: f64,
+    rpm_exponent: f64,
+    threshold_wob: f64,
+    bit_diameter: f64,
+    wob: f64,
+    rpm: f64,
+) -> f64 {
+    if wob <= threshold_wob || rpm <= 0.0 {
+        return 0.0;
+    }
+    coefficient * ((wob - threshold_wob) / bit_diameter).powf(wob_exponent) * rpm.powf(rpm_exponent)
+}
+
+/// Detournay–Defourny depth-of-cut law: `δ = (W − W_f)/(ζ ε a)` per
+/// revolution, `ROP = δ · N/60`, m/s, with a = d_b/2.
+pub fn detournay_rop(
+    intrinsic_specific_energy: f64,
+    cutting_ratio: f64,
+    friction_wob: f64,
+    bit_diameter: f64,
+    wob: f64,
+    rpm: f64,
+) -> f64 {
+    if wob <= friction_wob || rpm <= 0.0 {
+        return 0.0;
+    }
+    let depth_of_cut = (wob - friction_wob) / (cutting_ratio * intrinsic_specific_energy * 0.5 * bit_diameter);
+    depth_of_cut * rpm / 60.0
+}
+
+impl RopLaw {
+    /// ROP at bit force `wob` (N, 0 in flight) and rotary speed `rpm`, m/s.
+    pub fn rate(&self, wob: f64, rpm: f64) -> f64 {
+        match *self {
+            RopLaw::Bingham { coefficient, wob_exponent, rpm_exponent, threshold_wob, bit_diameter } => {
+                bingham_rop(coefficient, wob_exponent, rpm_exponent, threshold_wob, bit_diameter, wob, rpm)
+            }
+            RopLaw::Detournay { intrinsic_specific_energy, cutting_ratio, friction_wob, bit_diameter } => {
+                detournay_rop(intrinsic_specific_energy, cutting_ratio, friction_wob, bit_diameter, wob, rpm)
+            }
+        }
+    }
+}
+
+/// Drilled depth and mean ROP, integrated step by step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DrilledDepth {
+    /// m
+    pub depth: f64,
+    /// s
+    pub time: f64,
+}
+
+impl DrilledDepth {
+    /// Advances by one step of `dt` (s) at rate `rop` (m/s).
+    pub fn advance(&mut self, rop: f64, dt: f64) {
+        self.depth += rop * dt;
+        self.time += dt;
+    }
+
+    /// Mean ROP so far, m/s.
+    pub fn mean_rop(&self) -> f64 {
+        if self.time > 0.0 {
+            self.depth / self.time
+        } else {
+            0.0
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Hand values: K = 1e-9, a = 1, b = 0.5, W_t = 10 kN, d_b = 0.2159 m (8½ in),
+    /// W = 150 kN, N = 100 RPM: (140e3/0.2159)·1e-9·10 = 6.4845e-3 m/s.
+    #[test]
+    fn bingham_by_hand() {
+        let rop = bingham_rop(1e-9, 1.0, 0.5, 10e3, 0.2159, 150e3, 100.0);
+        assert!((rop - 140e3 / 0.2159 * 1e-9 * 10.0).abs() < 1e-15);
+        assert_eq!(bingham_rop(1e-9, 1.0, 0.5, 10e3, 0.2159, 5e3, 100.0), 0.0);
+        assert_eq!(bingham_rop(1e-9, 1.0, 0.5, 0.0, 0.2159, 0.0, 100.0), 0.0);
+    }
+
+    /// ε = 100 MPa, ζ = 0.6, W_f = 20 kN, d_b = 0.2 m, W = 80 kN, 120 RPM:
+    /// δ = 60e3/(0.6·100e6·0.1) = 0.01 m per revolution, ROP = 0.02 m/s.
+    #[test]
+    fn detournay_by_hand() {
+        let rop = detournay_rop(100e6, 0.6, 20e3, 0.2, 80e3, 120.0);
+        assert!((rop - 0.02).abs() < 1e-15);
+        assert_eq!(detournay_rop(100e6, 0.6, 20e3, 0.2, 10e3, 120.0), 0.0);
+    }
+
+    #[test]
+    fn drilled_depth_integrates_the_rate() {
+        let mut drilled = DrilledDepth::default();
+        for _ in 0..1000 {
+            drilled.advance(0.01, 1e-3);
+        }
+        assert!((drilled.depth - 0.01).abs() < 1e-15);
+        assert!((drilled.mean_rop() - 0.01).abs() < 1e-14);
+    }
+}

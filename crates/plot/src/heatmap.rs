@@ -1,0 +1,196 @@
+//! A heat map of a quantity over a two-parameter sweep: one cell per case,
+//! the parameters' values as tick labels (so `rigid` and unevenly spaced lists
+//! show as given), viridis colours and a colour bar with the quantity's units.
+//! Cells with no value are grey; cells large enough carry their value.
+
+use plotters::coord::Shift;
+use plotters::element::{Rectangle, Text};
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use crate::figure::{caption_style, drawn, text_style, Sizes};
+use crate::ticks::{finite_extent, formatter, padded};
+
+/// A heat map ready to draw; `values` are in the shown units.
+#[derive(Debug, Clone)]
+pub(crate) struct HeatMap {
+    pub caption: String,
+    pub x_label: String,
+    pub y_label: String,
+    /// One label per column.
+    pub x_ticks: Vec<String>,
+    /// One label per row.
+    pub y_ticks: Vec<String>,
+    /// Row-major: `values[row * columns + column]`, row along y.
+    pub values: Vec<f64>,
+    /// The colour bar's label, with units.
+    pub colour_label: String,
+}
+
+/// Matplotlib's viridis at nine stops.
+const VIRIDIS: [(u8, u8, u8); 9] = [
+    (68, 1, 84),
+    (71, 44, 122),
+    (59, 81, 139),
+    (44, 113, 142),
+    (33, 144, 141),
+    (39, 173, 129),
+    (92, 200, 99),
+    (170, 220, 50),
+    (253, 231, 37),
+];
+
+/// The viridis colour at `t` in [0, 1].
+fn viridis(t: f64) -> RGBColor {
+    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let scaled = t * (VIRIDIS.len() - 1) as f64;
+    let i = (scaled.floor() as usize).min(VIRIDIS.len() - 2);
+    let f = scaled - i as f64;
+    let mix = |a: u8, b: u8| (f64::from(a) + f * (f64::from(b) - f64::from(a))).round() as u8;
+    let (a, b) = (VIRIDIS[i], VIRIDIS[i + 1]);
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// The label of category `value` (a tick position) among `labels`, empty between them.
+fn category_label(labels: &[String], value: f64) -> String {
+    let index = value.round();
+    if (value - index).abs() > 1e-6 || index < 0.0 {
+        return String::new();
+    }
+    labels.get(index as usize).cloned().unwrap_or_default()
+}
+
+impl HeatMap {
+    /// Draws the heat map onto `root`, `px` device pixels to a figure pixel.
+    pub(crate) fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, px: u32) -> Result<(), String> {
+        drawn(root.fill(&WHITE))?;
+        let (width, height) = root.dim_in_pixel();
+        let sizes = Sizes::of(width, height, px);
+        let caption_height = sizes.whole(sizes.caption * 1.8);
+        let (head, body) = root.split_vertically(caption_height);
+        let style = caption_style(&head, &self.caption, &sizes).pos(Pos::new(HPos::Center, VPos::Center));
+        drawn(head.draw_text(&self.caption, &style, (width as i32 / 2, caption_height as i32 / 2)))?;
+
+        let bar_width = sizes.whole(f64::from(width) * 0.16);
+        let (main, bar) = body.split_horizontally(width.saturating_sub(bar_width));
+        let range = padded(finite_extent(self.values.iter().copied()).unwrap_or((0.0, 1.0)), 0.0);
+        self.draw_cells(&main, range, &sizes)?;
+        self.draw_bar(&bar, range, &sizes)
+    }
+
+    fn draw_cells<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        (low, high): (f64, f64),
+        sizes: &Sizes,
+    ) -> Result<(), String> {
+        let (columns, rows) = (self.x_ticks.len().max(1), self.y_ticks.len().max(1));
+        let tick_style = text_style(sizes.tick, RGBColor(0, 0, 0));
+        let widest = self
+            .y_ticks
+            .iter()
+            .map(|t| area.estimate_text_size(t, &tick_style).map(|(w, _)| w).unwrap_or(0))
+            .max()
+            .unwrap_or(0);
+        let mut chart = drawn(
+            ChartBuilder::on(area)
+                .margin(sizes.margin)
+                .x_label_area_size(sizes.whole(sizes.tick * 1.8 + sizes.label * 1.6))
+                .y_label_area_size(sizes.whole(f64::from(widest) + sizes.label * 1.8))
+                .build_cartesian_2d(-0.5..columns as f64 - 0.5, -0.5..rows as f64 - 0.5),
+        )?;
+        let x_label = |v: &f64| category_label(&self.x_ticks, *v);
+        let y_label = |v: &f64| category_label(&self.y_ticks, *v);
+        let tick_mark = sizes.tick_mark(chart.plotting_area().dim_in_pixel());
+        drawn(
+            chart
+                .configure_mesh()
+                .disable_mesh()
+                .set_all_tick_mark_size(tick_mark)
+                .axis_style(RGBColor(0, 0, 0).stroke_width(sizes.px))
+                .x_labels(columns.min(12))
+                .y_labels(rows.min(12))
+                .x_label_formatter(&x_label)
+                .y_label_formatter(&y_label)
+                .x_desc(self.x_label.as_str())
+                .y_desc(self.y_label.as_str())
+                .label_style(tick_style.clone())
+                .axis_desc_style(text_style(sizes.label, RGBColor(0, 0, 0)))
+                .draw(),
+        )?;
+        let span = (high - low).max(f64::MIN_POSITIVE);
+        let cells = self.values.iter().enumerate().map(|(k, &v)| {
+            let (row, column) = ((k / columns) as f64, (k % columns) as f64);
+            let colour = if v.is_finite() { viridis((v - low) / span) } else { RGBColor(200, 200, 200) };
+            Rectangle::new([(column - 0.5, row - 0.5), (column + 0.5, row + 0.5)], colour.filled())
+        });
+        drawn(chart.draw_series(cells))?;
+
+        let (plot_w, plot_h) = chart.plotting_area().dim_in_pixel();
+        let (cell_w, cell_h) = (plot_w as f64 / columns as f64, plot_h as f64 / rows as f64);
+        let format = formatter((low, high), 8);
+        if cell_h < sizes.note * 1.6 {
+            return Ok(());
+        }
+        for (k, &v) in self.values.iter().enumerate() {
+            let text = if v.is_finite() { format(&v) } else { "no value".into() };
+            let ink = if v.is_finite() && (v - low) / span > 0.6 { RGBColor(0, 0, 0) } else { RGBColor(255, 255, 255) };
+            let style = text_style(sizes.note, ink).pos(Pos::new(HPos::Center, VPos::Center));
+            let text_w = chart.plotting_area().estimate_text_size(&text, &style).map(|(w, _)| w).unwrap_or(u32::MAX);
+            if f64::from(text_w) + 6.0 * f64::from(sizes.px) > cell_w {
+                continue;
+            }
+            let at = ((k % columns) as f64, (k / columns) as f64);
+            drawn(chart.plotting_area().draw(&Text::new(text, at, style)))?;
+        }
+        Ok(())
+    }
+
+    fn draw_bar<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        (low, high): (f64, f64),
+        sizes: &Sizes,
+    ) -> Result<(), String> {
+        let format = formatter((low, high), 8);
+        let tick_style = text_style(sizes.tick, RGBColor(0, 0, 0));
+        let widest = crate::figure::tick_labels((low, high), 8)
+            .iter()
+            .map(|t| area.estimate_text_size(t, &tick_style).map(|(w, _)| w).unwrap_or(0))
+            .max()
+            .unwrap_or(0);
+        let (bar_w, _) = area.dim_in_pixel();
+        let label_area = sizes.whole(f64::from(widest) + sizes.label * 2.2).min(sizes.whole(f64::from(bar_w) * 0.75));
+        let mut chart = drawn(
+            ChartBuilder::on(area)
+                .margin_top(sizes.margin)
+                .margin_bottom(sizes.whole(sizes.tick * 1.8 + sizes.label * 1.6) + sizes.margin)
+                .margin_left(sizes.half_margin())
+                .set_label_area_size(LabelAreaPosition::Right, label_area)
+                .build_cartesian_2d(0.0..1.0, low..high),
+        )?;
+        let tick_mark = sizes.tick_mark(chart.plotting_area().dim_in_pixel());
+        drawn(
+            chart
+                .configure_mesh()
+                .disable_mesh()
+                .set_all_tick_mark_size(tick_mark)
+                .axis_style(RGBColor(0, 0, 0).stroke_width(sizes.px))
+                .disable_x_axis()
+                .y_labels(8)
+                .y_label_formatter(&format)
+                .y_desc(self.colour_label.as_str())
+                .label_style(tick_style)
+                .axis_desc_style(text_style(sizes.label, RGBColor(0, 0, 0)))
+                .draw(),
+        )?;
+        let steps = 200;
+        let slice = (high - low) / steps as f64;
+        let slices = (0..steps).map(|i| {
+            let v = low + i as f64 * slice;
+            Rectangle::new([(0.0, v), (1.0, v + slice)], viridis((v + slice / 2.0 - low) / (high - low)).filled())
+        });
+        drawn(chart.draw_series(slices))?;
+        Ok(())
+    }
+}

@@ -1,0 +1,132 @@
+//! Frequency-response files (`bitbounce analytic -o`): a chosen quantity of
+//! `/frequency_response/` against rotary speed, as lines, files overlaid. With
+//! one file the peak is marked and labelled — the critical speed in range.
+
+use plotters::style::text_anchor::{HPos, VPos};
+
+use crate::figure::{Colour, Figure, LegendEntry, Mark, Note, Panel, Series};
+use crate::names;
+use crate::source::{legend_labels, Source};
+use crate::ticks::formatter;
+use crate::units::display_unit;
+use crate::{Picture, Plan, PlotError, PlotOptions};
+
+const GROUP: &str = "/frequency_response/";
+const RPM: &str = "/frequency_response/rpm";
+const DEFAULT: &str = "amplitude_top";
+
+/// The quantities of the file (every dataset of the group but `rpm`), sorted.
+pub(crate) fn available(source: &Source) -> Vec<String> {
+    source
+        .datasets
+        .iter()
+        .filter_map(|d| d.strip_prefix(GROUP))
+        .filter(|name| !name.contains('/') && *name != "rpm")
+        .map(str::to_owned)
+        .collect()
+}
+
+/// The figure of one frequency-response quantity for `sources`.
+pub(crate) fn plan(sources: &[Source], options: &PlotOptions) -> Result<Plan, PlotError> {
+    let first = available(&sources[0]);
+    let what = match options.what.as_deref() {
+        Some(what) => what.to_owned(),
+        None if first.iter().any(|q| q == DEFAULT) => DEFAULT.to_owned(),
+        None => first.first().cloned().unwrap_or_else(|| DEFAULT.to_owned()),
+    };
+    let dataset = format!("{GROUP}{what}");
+    for source in sources {
+        if !source.has(&dataset) {
+            return Err(PlotError::Missing {
+                path: source.path().to_path_buf(),
+                kind: "frequency-response",
+                asked: format!("--what {what}"),
+                available: format!("--what {}", available(source).join(", ")),
+            });
+        }
+    }
+    let (name, scale) = names::quantity(&what);
+    let labels = legend_labels(sources);
+    let mut panel = Panel::default();
+    let mut legend = Vec::new();
+    for (k, source) in sources.iter().enumerate() {
+        let rpm = source.series(RPM)?;
+        let values = source.series(&dataset)?;
+        if values.len() != rpm.len() {
+            return Err(PlotError::Malformed {
+                path: source.path().to_path_buf(),
+                reason: format!("{dataset} has {} values, {RPM} {}", values.len(), rpm.len()),
+            });
+        }
+        let unit = display_unit(&source.units(&dataset)?, scale, options.units);
+        panel.y_label = unit.axis_label(&name);
+        let points: Vec<(f64, f64)> = rpm.iter().zip(&values).map(|(&r, &v)| (r, unit.show(v))).collect();
+        let mark = if points.len() == 1 { Mark::Markers } else { Mark::Line };
+        if sources.len() == 1 {
+            for note in peak_notes(&points, &unit.label) {
+                panel.series.push(Series { points: vec![note.at], colour: Colour::Black, mark: Mark::Markers });
+                panel.notes.push(note);
+            }
+        }
+        panel.series.insert(k, Series { points, colour: Colour::Series(k), mark });
+        legend.push(LegendEntry { label: labels[k].clone(), colour: Colour::Series(k), mark });
+    }
+    if sources.len() == 1 {
+        legend.clear();
+    }
+    let caption = match sources {
+        [_] => format!("{} vs rotary speed (analytic) — {}", capitalised(&name), labels[0]),
+        _ => format!("{} vs rotary speed (analytic)", capitalised(&name)),
+    };
+    let figure = Figure {
+        caption,
+        x_label: "rotary speed (rpm)".into(),
+        x_range: None,
+        x_padding: 0.0,
+        panels: vec![panel],
+        legend,
+    };
+    Ok(Plan { picture: Picture::Lines(figure), what })
+}
+
+/// Most resonance peaks labelled.
+const MAX_PEAKS: usize = 5;
+
+/// Notes at the resonance peaks: interior local maxima of at least 20 % of
+/// the largest value, the highest first.
+fn peak_notes(points: &[(f64, f64)], unit: &str) -> Vec<Note> {
+    let finite: Vec<(f64, f64)> = points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+    let Some(highest) = finite.iter().map(|p| p.1).reduce(f64::max) else { return Vec::new() };
+    let mut peaks: Vec<(f64, f64)> = finite
+        .windows(3)
+        .filter(|w| w[1].1 > w[0].1 && w[1].1 >= w[2].1 && w[1].1 >= 0.2 * highest)
+        .map(|w| w[1])
+        .collect();
+    peaks.sort_by(|a, b| b.1.total_cmp(&a.1));
+    peaks.truncate(MAX_PEAKS);
+    let (first, last) = (finite[0].0, finite[finite.len() - 1].0);
+    let lowest = finite.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+    let value = formatter((lowest, highest), 40);
+    let rpm = formatter((first, last), 200);
+    peaks
+        .into_iter()
+        .map(|peak| {
+            // The label goes on the side of the peak with more room.
+            let right_half = 2.0 * peak.0 > first + last;
+            let (anchor, offset) = if right_half { (HPos::Right, -12) } else { (HPos::Left, 12) };
+            Note {
+                at: peak,
+                text: format!("peak {} {unit} at {} rpm", value(&peak.1), rpm(&peak.0)),
+                colour: Colour::Black,
+                anchor: (anchor, VPos::Center),
+                offset: (offset, 0),
+            }
+        })
+        .collect()
+}
+
+/// `displacement amplitude` → `Displacement amplitude`.
+pub(crate) fn capitalised(text: &str) -> String {
+    let mut chars = text.chars();
+    chars.next().map_or_else(String::new, |c| c.to_uppercase().chain(chars).collect())
+}

@@ -1,0 +1,218 @@
+//! Input files: opening them through the store, telling their kind by content
+//! (which datasets they hold, not a kind attribute), and naming them in a
+//! legend — by the config's `title`, or, when titles repeat, by the config keys
+//! in which the runs differ, or by file name.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use bitbounce_store::{RunReader, StoreError};
+
+use crate::PlotError;
+
+/// The kinds of file bitbounce writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FileKind {
+    /// A time-domain run (`bitbounce run`): `/time`, `/probes/…`, `/forces/…`.
+    Run,
+    /// A frequency response (`bitbounce analytic -o`): `/frequency_response/…`.
+    FrequencyResponse,
+    /// A parameter sweep (`bitbounce sweep`): `/sweep/…` with attribute `varied`.
+    Sweep,
+    /// Natural modes (`bitbounce modes -o`): `/modes/frequency`, `/modes/critical_rpm`.
+    Modes,
+}
+
+impl FileKind {
+    /// The kind in words, as used in messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            FileKind::Run => "run",
+            FileKind::FrequencyResponse => "frequency-response",
+            FileKind::Sweep => "sweep",
+            FileKind::Modes => "modes",
+        }
+    }
+}
+
+/// An opened input file and what it is.
+pub(crate) struct Source {
+    pub reader: RunReader,
+    pub kind: FileKind,
+    pub datasets: Vec<String>,
+}
+
+impl Source {
+    /// Opens `path` and tells its kind; a file of no known kind is an error that
+    /// lists what it has.
+    pub(crate) fn open(path: &Path) -> Result<Self, PlotError> {
+        let reader = RunReader::open(path)
+            .map_err(|cause| PlotError::Open { path: path.to_path_buf(), cause: Box::new(cause) })?;
+        let datasets = reader.dataset_paths().map_err(|source| read_error(path, "the list of datasets", source))?;
+        let Some(kind) = detect(&reader, &datasets) else {
+            return Err(PlotError::UnknownContent { path: path.to_path_buf(), contents: describe(&datasets) });
+        };
+        Ok(Source { reader, kind, datasets })
+    }
+
+    pub(crate) fn path(&self) -> &Path {
+        self.reader.path()
+    }
+
+    pub(crate) fn has(&self, dataset: &str) -> bool {
+        self.datasets.binary_search_by(|d| d.as_str().cmp(dataset)).is_ok()
+    }
+
+    /// The values of `dataset`, which the caller has checked exists.
+    pub(crate) fn series(&self, dataset: &str) -> Result<Vec<f64>, PlotError> {
+        self.reader.series_f64(dataset).map_err(|source| read_error(self.path(), dataset, source))
+    }
+
+    /// The `units` attribute of `dataset`; missing units read as dimensionless.
+    pub(crate) fn units(&self, dataset: &str) -> Result<String, PlotError> {
+        match self.reader.units(dataset) {
+            Ok(units) => Ok(units),
+            Err(StoreError::MissingAttribute { .. }) => Ok(String::new()),
+            Err(source) => Err(read_error(self.path(), &format!("the units of {dataset}"), source)),
+        }
+    }
+
+    /// The resolved config stored in the root attribute `config`, parsed.
+    pub(crate) fn config(&self) -> Option<toml::Table> {
+        self.reader.root_attribute("config").ok()?.parse::<toml::Table>().ok()
+    }
+
+    /// The config's `title`, if any: from the parsed config, or failing that
+    /// from a `title = "…"` line.
+    pub(crate) fn title(&self) -> Option<String> {
+        if let Some(config) = self.config() {
+            return config.get("title")?.as_str().map(str::to_owned);
+        }
+        let text = self.reader.root_attribute("config").ok()?;
+        text.lines().find_map(|line| {
+            let value = line.trim().strip_prefix("title")?.trim_start().strip_prefix('=')?.trim();
+            Some(value.strip_prefix('"')?.strip_suffix('"')?.to_owned())
+        })
+    }
+
+    /// The root attribute `status` (`complete`, `interrupted`, `running`), if any.
+    pub(crate) fn status(&self) -> Option<String> {
+        self.reader.root_attribute("status").ok()
+    }
+
+    /// The file's name without directories.
+    pub(crate) fn file_name(&self) -> String {
+        file_name(self.path())
+    }
+}
+
+pub(crate) fn file_name(path: &Path) -> String {
+    path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned())
+}
+
+pub(crate) fn read_error(path: &Path, object: &str, cause: StoreError) -> PlotError {
+    PlotError::Read { path: path.to_path_buf(), object: object.to_owned(), cause: Box::new(cause) }
+}
+
+fn detect(reader: &RunReader, datasets: &[String]) -> Option<FileKind> {
+    let has = |name: &str| datasets.iter().any(|d| d == name);
+    let under = |prefix: &str| datasets.iter().any(|d| d.starts_with(prefix));
+    if has("/modes/frequency") && has("/modes/critical_rpm") {
+        return Some(FileKind::Modes);
+    }
+    if has("/frequency_response/rpm") {
+        return Some(FileKind::FrequencyResponse);
+    }
+    if under("/sweep/") && reader.group_attribute_names("/sweep").is_ok_and(|names| names.iter().any(|n| n == "varied"))
+    {
+        return Some(FileKind::Sweep);
+    }
+    if has("/time") && (under("/forces/") || under("/probes/")) {
+        return Some(FileKind::Run);
+    }
+    None
+}
+
+/// "datasets /a, /b, … (40 in all)", or "no datasets".
+pub(crate) fn describe(datasets: &[String]) -> String {
+    const SHOWN: usize = 16;
+    match datasets.len() {
+        0 => "no datasets".into(),
+        n if n <= SHOWN => format!("datasets {}", datasets.join(", ")),
+        n => format!("datasets {}, … ({n} in all)", datasets[..SHOWN].join(", ")),
+    }
+}
+
+/// Legend labels for `sources`, one each and distinct where the files allow:
+/// each config's title (or the file name where there is none); where these
+/// repeat, the config keys whose values differ (`shock_sub.stiffness = rigid`),
+/// up to three; otherwise the file names.
+pub(crate) fn legend_labels(sources: &[Source]) -> Vec<String> {
+    let distinct = |labels: &[String]| {
+        let mut sorted = labels.to_vec();
+        sorted.sort();
+        sorted.dedup();
+        sorted.len() == labels.len()
+    };
+    let titles: Vec<String> = sources.iter().map(|s| s.title().unwrap_or_else(|| s.file_name())).collect();
+    if distinct(&titles) {
+        return titles;
+    }
+    let configs: Option<Vec<BTreeMap<String, String>>> =
+        sources.iter().map(|s| s.config().map(|c| flatten(&c))).collect();
+    if let Some(configs) = configs {
+        let differing = differing_keys(&configs);
+        if !differing.is_empty() && differing.len() <= 3 {
+            let labels: Vec<String> = configs
+                .iter()
+                .map(|c| {
+                    let value = |k: &String| format!("{k} = {}", c.get(k).map_or("absent", String::as_str));
+                    differing.iter().map(value).collect::<Vec<_>>().join(", ")
+                })
+                .collect();
+            if distinct(&labels) {
+                return labels;
+            }
+        }
+    }
+    sources.iter().map(Source::file_name).collect()
+}
+
+/// The keys whose values are not the same in every config, in key order.
+fn differing_keys(configs: &[BTreeMap<String, String>]) -> Vec<String> {
+    let mut keys: Vec<&String> = configs.iter().flat_map(|c| c.keys()).collect();
+    keys.sort();
+    keys.dedup();
+    keys.into_iter()
+        .filter(|k| configs.iter().any(|c| c.get(*k) != configs[0].get(*k)))
+        .filter(|k| k.as_str() != "title")
+        .cloned()
+        .collect()
+}
+
+/// A TOML table as dotted keys (`string.sections.0.length`) and printed values.
+pub(crate) fn flatten(table: &toml::Table) -> BTreeMap<String, String> {
+    fn walk(prefix: &str, value: &toml::Value, out: &mut BTreeMap<String, String>) {
+        let join = |key: &str| if prefix.is_empty() { key.to_owned() } else { format!("{prefix}.{key}") };
+        match value {
+            toml::Value::Table(t) => t.iter().for_each(|(k, v)| walk(&join(k), v, out)),
+            toml::Value::Array(a) => a.iter().enumerate().for_each(|(i, v)| walk(&join(&i.to_string()), v, out)),
+            toml::Value::String(s) => {
+                out.insert(prefix.to_owned(), s.clone());
+            }
+            other => {
+                out.insert(prefix.to_owned(), other.to_string());
+            }
+        }
+    }
+    let mut out = BTreeMap::new();
+    for (key, value) in table {
+        walk(key, value, &mut out);
+    }
+    out
+}
+
+/// The default output of `input`: its name with `.png`.
+pub fn default_output(input: &Path) -> PathBuf {
+    input.with_extension("png")
+}

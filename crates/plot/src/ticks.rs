@@ -1,0 +1,162 @@
+//! Axis ranges and tick labels: a little padding around the data, and tick
+//! numbers printed with as many decimals as their spacing needs (`0.5`, `1.0`,
+//! `1.5`, not `1.0000000002`), in exponent form only when very large or small.
+
+/// The smallest and largest finite values, if any.
+pub(crate) fn finite_extent(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
+    values.into_iter().filter(|v| v.is_finite()).fold(None, |acc, v| match acc {
+        None => Some((v, v)),
+        Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+    })
+}
+
+/// `extent` widened by `fraction` of its span on each side; a single value gets
+/// a span of its own size (or ±1 around zero).
+pub(crate) fn padded((lo, hi): (f64, f64), fraction: f64) -> (f64, f64) {
+    let span = hi - lo;
+    if span > f64::EPSILON * lo.abs().max(hi.abs()) {
+        (lo - fraction * span, hi + fraction * span)
+    } else {
+        let half = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+        (lo - half, hi + half)
+    }
+}
+
+/// The tick spacing plotters picks for `range` with at most `max_points` ticks:
+/// the finest of 1, 2, 5 × 10^k whose multiples inside the range are no more than that.
+pub(crate) fn tick_step((lo, hi): (f64, f64), max_points: usize) -> f64 {
+    let span = (hi - lo).abs();
+    if !(span.is_finite() && span > 0.0) || max_points < 2 {
+        return if span.is_finite() && span > 0.0 { span } else { 1.0 };
+    }
+    let top = span.log10().floor() as i32 + 1;
+    let mut best = 10f64.powi(top);
+    for exponent in (top - 15..top).rev() {
+        for mantissa in [5.0, 2.0, 1.0] {
+            let step = mantissa * 10f64.powi(exponent);
+            if ((hi.max(lo) / step).floor() - (lo.min(hi) / step).ceil() + 1.0) as usize > max_points {
+                return best;
+            }
+            best = step;
+        }
+    }
+    best
+}
+
+/// The largest tick count up to `max_points`, raised until the range shows at
+/// least `min_labels` ticks (plotters may otherwise leave a lone `0`).
+pub(crate) fn tick_count(range: (f64, f64), max_points: usize, min_labels: usize) -> usize {
+    let shown = |n: usize| {
+        let step = tick_step(range, n);
+        ((range.1 / step).floor() - (range.0 / step).ceil() + 1.0).max(0.0) as usize
+    };
+    let mut n = max_points.max(1);
+    while shown(n) < min_labels && n < 4 * max_points.max(3) {
+        n += 1;
+    }
+    n
+}
+
+/// A tick-label formatter for an axis over `range` with at most `max_points` ticks.
+pub(crate) fn formatter(range: (f64, f64), max_points: usize) -> impl Fn(&f64) -> String {
+    let step = tick_step(range, max_points);
+    let magnitude = range.0.abs().max(range.1.abs());
+    let exponent_form = magnitude >= 1e6 || (magnitude < 1e-3 && magnitude > 0.0);
+    // A step a little finer than plotters' keeps neighbouring labels distinct.
+    let decimals = (-(step / 2.0).log10().floor()).max(0.0) as usize;
+    move |value: &f64| format_tick(*value, step, decimals, exponent_form)
+}
+
+fn format_tick(value: f64, step: f64, decimals: usize, exponent_form: bool) -> String {
+    if value.abs() < step * 1e-9 {
+        return "0".into();
+    }
+    if exponent_form {
+        let digits = ((value.abs().log10().floor() - step.log10().floor()).max(0.0) as usize).min(6);
+        return format!("{value:.digits$e}");
+    }
+    let text = format!("{value:.decimals$}");
+    trim_zeros(&text)
+}
+
+/// A value for a label or legend: four significant digits, whole numbers from
+/// 1000 up, exponent form from 10^7.
+pub(crate) fn short_number(value: f64) -> String {
+    if !value.is_finite() {
+        return format!("{value}");
+    }
+    let magnitude = value.abs();
+    if magnitude >= 1e7 || (magnitude < 1e-3 && magnitude > 0.0) {
+        let text = format!("{value:.3e}");
+        return match text.split_once('e') {
+            Some((mantissa, exponent)) => format!("{}e{exponent}", trim_zeros(mantissa)),
+            None => text,
+        };
+    }
+    let decimals = if magnitude == 0.0 { 0 } else { (3.0 - magnitude.log10().floor()).max(0.0) as usize };
+    trim_zeros(&format!("{value:.decimals$}"))
+}
+
+/// `2.50` → `2.5`, `3.00` → `3`; integers untouched.
+fn trim_zeros(text: &str) -> String {
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        text.to_owned()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn steps_follow_one_two_five() {
+        assert_eq!(tick_step((0.0, 10.0), 11), 1.0);
+        assert_eq!(tick_step((0.0, 10.0), 6), 2.0);
+        assert_eq!(tick_step((0.0, 10.0), 3), 5.0);
+        assert!((tick_step((0.0, 0.5), 6) - 0.1).abs() < 1e-15);
+        assert_eq!(tick_step((-140.0, 160.0), 10), 50.0);
+    }
+
+    #[test]
+    fn labels_have_the_decimals_their_spacing_needs() {
+        let f = formatter((0.0, 0.5), 6);
+        assert_eq!(f(&0.1), "0.1");
+        assert_eq!(f(&0.30000000000000004), "0.3");
+        assert_eq!(f(&0.0), "0");
+        let g = formatter((-150.0, 150.0), 8);
+        assert_eq!(g(&-100.0), "-100");
+        assert_eq!(g(&-1e-14), "0");
+        let h = formatter((0.0, 3e7), 6);
+        assert_eq!(h(&2e7), "2e7");
+    }
+
+    #[test]
+    fn tick_counts_give_at_least_three_labels() {
+        let range = (-46.6, 46.6);
+        assert_eq!(tick_step(range, 4), 50.0);
+        let n = tick_count(range, 4, 3);
+        assert_eq!(tick_step(range, n), 20.0);
+    }
+
+    #[test]
+    fn short_numbers() {
+        assert_eq!(short_number(7004.95), "7005");
+        assert_eq!(short_number(40_000.0), "40000");
+        assert_eq!(short_number(0.254), "0.254");
+        assert_eq!(short_number(1.23456), "1.235");
+        assert_eq!(short_number(3e7), "3e7");
+        assert_eq!(short_number(1.5e7), "1.5e7");
+        assert_eq!(short_number(0.0), "0");
+    }
+
+    #[test]
+    fn padding_and_extent() {
+        assert_eq!(finite_extent([f64::NAN, 2.0, -1.0, f64::INFINITY]), Some((-1.0, 2.0)));
+        assert_eq!(finite_extent([f64::NAN]), None);
+        assert_eq!(padded((0.0, 10.0), 0.05), (-0.5, 10.5));
+        assert_eq!(padded((5.0, 5.0), 0.05), (4.5, 5.5));
+        assert_eq!(padded((0.0, 0.0), 0.05), (-1.0, 1.0));
+    }
+}
