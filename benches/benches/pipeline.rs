@@ -1,11 +1,12 @@
 //! The full `run` pipeline (stepping + coupling + statistics + HDF5 output at
-//! the default 1 ms interval) against bare stepping of the same steps, on
+//! the default 1 ms interval) against bare stepping of the same steps (the
+//! same run loop with no observer), on
 //! seed Table 1 as printed (1000 elements) for 20 s simulated. Target: output
 //! overhead ≤ 15 % of the bare stepping time.
 
 use bitbounce::commands::run::execute;
 use bitbounce::prepare::prepare;
-use bitbounce_integrator::{Bottom, ExplicitStepper, RockSurface, Top};
+use bitbounce_integrator::{run, Bottom, ExplicitStepper, RockSurface, Top};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -31,10 +32,9 @@ fn pipeline(c: &mut Criterion) {
                 RockSurface::from_model(model),
                 prepared.plan.dt,
             );
-            for _ in 0..=prepared.plan.steps {
-                stepper.advance();
-            }
-            black_box(stepper.displacement()[0])
+            // The same run loop as a real run, with no observer: stepping alone.
+            let outcome = run(&mut stepper, prepared.plan.steps, &mut [], None).expect("stable");
+            black_box((outcome, stepper.displacement()[0]))
         })
     });
     let stop = AtomicBool::new(false);

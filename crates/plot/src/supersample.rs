@@ -41,7 +41,6 @@ pub(crate) fn write_png(picture: &Picture, output: &Path, size: (u32, u32)) -> R
         draw_on(picture, &root, 1).map_err(rendered)?;
         return root.present().map_err(|e| written(e.to_string()));
     }
-    let t0 = std::time::Instant::now();
     let large = (size.0 * k, size.1 * k);
     let mut pixels = vec![0u8; 3 * large.0 as usize * large.1 as usize];
     {
@@ -49,15 +48,11 @@ pub(crate) fn write_png(picture: &Picture, output: &Path, size: (u32, u32)) -> R
         draw_on(picture, &root, k).map_err(rendered)?;
         root.present().map_err(|e| rendered(e.to_string()))?;
     }
-    let t1 = t0.elapsed();
     downsample(&mut pixels, large, k);
-    let t2 = t0.elapsed();
     let mut file = BitMapBackend::new(output, size);
     file.blit_bitmap((0, 0), size, &pixels).map_err(|e| rendered(e.to_string()))?;
     drop(pixels);
-    let r = file.present().map_err(|e| written(e.to_string()));
-    eprintln!("draw {:?} down {:?} total {:?}", t1, t2 - t1, t0.elapsed());
-    r
+    file.present().map_err(|e| written(e.to_string()))
 }
 
 /// Reduces the RGB image `pixels` of `width` × `height` `k` times in each
@@ -83,13 +78,13 @@ pub(crate) fn downsample(pixels: &mut Vec<u8>, (width, height): (u32, u32), k: u
         // or, for `y` = 0, overwrites pixels already summed.
         let small_row = &mut pixels[3 * small_width * y..3 * small_width * (y + 1)];
         for (out, block) in small_row.chunks_exact_mut(3).zip(columns.chunks_exact(3 * k)) {
-            let mut sum = [0usize; 3];
+            let (mut r, mut g, mut b) = (0u16, 0u16, 0u16);
             for pixel in block.chunks_exact(3) {
-                sum[0] += usize::from(pixel[0]);
-                sum[1] += usize::from(pixel[1]);
-                sum[2] += usize::from(pixel[2]);
+                (r, g, b) = (r + pixel[0], g + pixel[1], b + pixel[2]);
             }
-            out.copy_from_slice(&[mean[sum[0]], mean[sum[1]], mean[sum[2]]]);
+            out[0] = mean[usize::from(r)];
+            out[1] = mean[usize::from(g)];
+            out[2] = mean[usize::from(b)];
         }
     }
     pixels.truncate(3 * small_width * small_height);

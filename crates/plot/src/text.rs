@@ -13,7 +13,8 @@
 //! filled rectangles (shaded bands, heat map cells) to whole figure pixels, so
 //! they stay sharp after the downsampling instead of being smeared over two
 //! pixels at part strength. Curves, markers and text are what the
-//! supersampling smooths.
+//! supersampling smooths. Wide opaque polylines (the data curves) are stroked
+//! by [`stroke`], as plotters' own outline of them breaks up at sharp turns.
 
 use std::sync::OnceLock;
 
@@ -30,7 +31,9 @@ fn font() -> Option<&'static FontRef<'static>> {
     FONT.get_or_init(|| FontRef::try_from_slice(DEJAVU_SANS).ok()).as_ref()
 }
 
-/// A bitmap backend whose text is set by [`set_text`].
+/// A bitmap backend whose text is set by [`set_text`] and wide lines by
+/// [`stroke`], with strokes and rectangles on the figure pixel grid when
+/// supersampled.
 pub(crate) struct CrispText<'a> {
     pub inner: BitMapBackend<'a>,
     /// Device pixels to a figure pixel (the supersampling factor).
@@ -300,4 +303,79 @@ fn set_text<'a, TStyle: BackendTextStyle>(
 
 fn rotate(transform: FontTransform, x: i32, y: i32) -> (i32, i32) {
     transform.transform(x, y)
+}
+
+#[cfg(test)]
+mod tests {
+    use plotters::prelude::{BitMapBackend, Color, DrawingBackend, RGBColor};
+
+    use super::CrispText;
+
+    const BLUE: RGBColor = RGBColor(0, 0, 255);
+
+    /// The pixels of a `width` × `height` white image that `draw` painted blue.
+    fn painted(width: u32, height: u32, px: u32, draw: impl FnOnce(&mut CrispText<'_>)) -> Vec<(i32, i32)> {
+        let mut pixels = vec![255u8; 3 * (width * height) as usize];
+        draw(&mut CrispText { inner: BitMapBackend::with_buffer(&mut pixels, (width, height)), px });
+        let blue = |p: &[u8]| p == [0, 0, 255];
+        pixels
+            .chunks_exact(3)
+            .enumerate()
+            .filter(|(_, p)| blue(p))
+            .map(|(i, _)| ((i % width as usize) as i32, (i / width as usize) as i32))
+            .collect()
+    }
+
+    #[test]
+    fn supersampled_horizontal_and_vertical_strokes_fill_whole_figure_pixels() {
+        // A hairline (one figure pixel, 3 device pixels) through device row 10: figure row 3.
+        let line = painted(30, 30, 3, |b| b.draw_path([(4, 10), (20, 10)], &BLUE.stroke_width(3)).unwrap());
+        let expected: Vec<(i32, i32)> = (9..12).flat_map(|y| (3..21).map(move |x| (x, y))).collect();
+        assert_eq!(line, expected);
+        // Two figure pixels wide, vertical, centred nearest the boundary at device column 15.
+        let line = painted(30, 30, 3, |b| b.draw_line((14, 3), (14, 8), &BLUE.stroke_width(6)).unwrap());
+        let expected: Vec<(i32, i32)> = (3..9).flat_map(|y| (12..18).map(move |x| (x, y))).collect();
+        assert_eq!(line, expected);
+        // A filled rectangle's edges go to the nearest figure pixel boundary.
+        let rect = painted(30, 30, 3, |b| b.draw_rect((4, 5), (13, 17), &BLUE.filled(), true).unwrap());
+        let expected: Vec<(i32, i32)> = (6..18).flat_map(|y| (3..12).map(move |x| (x, y))).collect();
+        assert_eq!(rect, expected);
+        // Not supersampled: as plotters draws it.
+        let line = painted(30, 30, 1, |b| b.draw_path([(4, 10), (20, 10)], &BLUE.stroke_width(1)).unwrap());
+        assert_eq!(line, (4..=20).map(|x| (x, 10)).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn a_wide_zig_zag_is_filled_without_holes_or_spikes() {
+        // The min / max envelope of a fast signal: up and down within a pixel or two.
+        let points = [(10, 10), (11, 40), (12, 12), (12, 38), (14, 10), (30, 25)];
+        let drawn = painted(50, 50, 1, |b| b.draw_path(points, &BLUE.stroke_width(6)).unwrap());
+        // Distance to the stroke's centre line: round joins, butt ends.
+        let last = points.len() - 2;
+        let distance = |(x, y): (i32, i32)| {
+            let (x, y) = (f64::from(x), f64::from(y));
+            points
+                .windows(2)
+                .enumerate()
+                .map(|(i, s)| {
+                    let (a, b) = ((f64::from(s[0].0), f64::from(s[0].1)), (f64::from(s[1].0), f64::from(s[1].1)));
+                    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+                    let t = ((x - a.0) * dx + (y - a.1) * dy) / (dx * dx + dy * dy);
+                    if (i == 0 && t < 0.0) || (i == last && t > 1.0) {
+                        return f64::INFINITY;
+                    }
+                    let t = t.clamp(0.0, 1.0);
+                    (x - a.0 - t * dx).hypot(y - a.1 - t * dy)
+                })
+                .fold(f64::INFINITY, f64::min)
+        };
+        for y in 0..50 {
+            for x in 0..50 {
+                let d = distance((x, y));
+                let on = drawn.contains(&(x, y));
+                assert!(on || d >= 2.9, "hole at ({x}, {y}), {d:.2} from the line");
+                assert!(!on || d <= 3.1, "spike at ({x}, {y}), {d:.2} from the line");
+            }
+        }
+    }
 }
