@@ -56,10 +56,12 @@ def main(work):
         rpm = rigid["x"]
         i126 = int(np.argmin(abs(rpm - 126)))
         peak_rigid_td, peak_rigid_an = rpm[np.argmax(rigid["amplitude_top"])], rpm[np.argmax(rigid["analytic_top"])]
-        peak_k40_an = rpm[np.argmax(k40["analytic_top"])]
+        peak_k40_td, peak_k40_an = rpm[np.argmax(k40["amplitude_top"])], rpm[np.argmax(k40["analytic_top"])]
         red_126_td = 1 - k40["amplitude_top"][i126] / rigid["amplitude_top"][i126]
         red_126_an = 1 - k40["analytic_top"][i126] / rigid["analytic_top"][i126]
-        red_mean_an = np.mean(1 - k40["analytic_top"] / rigid["analytic_top"])
+        # Over the band: the mean amplitude with the shock sub against the mean without.
+        red_mean_td = 1 - np.mean(k40["amplitude_top"]) / np.mean(rigid["amplitude_top"])
+        red_mean_an = 1 - np.mean(k40["analytic_top"]) / np.mean(rigid["analytic_top"])
         run = {tag: steady(work, f"{reading}-run-{tag}.h5") for tag in ("rigid", "k40000", "k20000")}
         an = {tag: analytic(reading, s) for tag, s in (("rigid", "rigid"), ("k40000", "40000 lbf/in"), ("k20000", "20000 lbf/in"))}
         wob_td = {t: 100 * run[t]["wob"] / WOB0 for t in run}
@@ -69,10 +71,10 @@ def main(work):
         a0_match = 1.0 * 100 / wob_an["rigid"]
         r = LABEL[reading]
         rows += [
-            (r, "amplitude peak (no shock sub)", "near 126 RPM", f"{peak_rigid_td:.0f} RPM", f"{peak_rigid_an:.0f} RPM (first mode 60·f1/3)"),
-            (r, "amplitude peak (K = 40000 lbf/in)", "near 126 RPM", "—", f"{peak_k40_an:.0f} RPM"),
+            (r, "largest amplitude peak in 60–200 RPM, no shock sub", "near 126 RPM", f"{peak_rigid_td:.0f} RPM", f"{peak_rigid_an:.0f} RPM"),
+            (r, "largest amplitude peak in 60–200 RPM, K = 40000 lbf/in", "near 126 RPM", f"{peak_k40_td:.0f} RPM", f"{peak_k40_an:.0f} RPM"),
             (r, "shock sub reduces the top amplitude, at 126 RPM", "≈ 55 %", pct(100 * red_126_td), pct(100 * red_126_an)),
-            (r, "… averaged over 60–200 RPM", "≈ 70 %", "—", pct(100 * red_mean_an)),
+            (r, "… mean amplitude over 60–200 RPM, with against without", "≈ 70 %", pct(100 * red_mean_td), pct(100 * red_mean_an)),
             (r, "WOB fluctuation, no shock sub", "± 100 %", f"± {wob_td['rigid']:.0f} %", f"± {wob_an['rigid']:.0f} %"),
             (r, "WOB fluctuation, K = 40000 lbf/in", "± 25 %", f"± {wob_td['k40000']:.0f} %", f"± {wob_an['k40000']:.0f} %"),
             (r, "WOB fluctuation, K = 20000 lbf/in", "± 14 %", f"± {wob_td['k20000']:.0f} %", f"± {wob_an['k20000']:.0f} %"),
@@ -103,7 +105,8 @@ TEXT_HEAD = """# The seed paper reproduced
 `make figures` regenerates every file here: the paper's Figures 3a, 3b, 4a,
 4b, 5a and 5b for both readings of Table 1 (`*-inches.png`, `*-feet.png`),
 and this page, from runs of this simulator (time domain, 400 elements for the
-sweeps, 1000 for the time series) and its analytic frequency-domain solution.
+sweeps, 1000 for the time series; RPM in steps of 2) and its analytic
+frequency-domain solution. Negative reductions are increases.
 
 | figure | what | files |
 |---|---|---|

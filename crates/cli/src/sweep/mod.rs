@@ -12,7 +12,8 @@ use crate::prepare::{prepare_loaded, Prepared};
 use crate::simulation::{simulate, Until};
 use bitbounce_analytic::steady_state;
 use bitbounce_integrator::{RunError, RunOutcome};
-use bitbounce_model::{load_file, LoadedConfig};
+use bitbounce_mesh::Mesh;
+use bitbounce_model::{load_file, LoadedConfig, Scheme};
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
@@ -77,6 +78,18 @@ pub fn load_cases(
             let mut loaded = load_file(config, &all).bad_input_with(format!("sweep case {}", case.join(" ")))?;
             loaded.model.simulation.duration = settings.max_duration;
             loaded.model.simulation.steady_tolerance = settings.tolerance;
+            // A sweep stores no series: the output interval only samples the
+            // steady-state fit, so where a case's step (a deeper string, a
+            // coarser mesh) exceeds it, it takes the step instead of failing.
+            let simulation = &loaded.model.simulation;
+            let dt = match simulation.scheme {
+                Scheme::Explicit => {
+                    let mesh = Mesh::new(&loaded.model.sections, simulation.elements).bad_input()?;
+                    simulation.courant * mesh.wave_time_step()
+                }
+                Scheme::Implicit => simulation.time_step.unwrap_or(0.0),
+            };
+            loaded.model.simulation.output_interval = simulation.output_interval.max(dt);
             Ok(loaded)
         })
         .collect()
