@@ -24,7 +24,7 @@ pub enum PlotError {
 
     /// The file is HDF5 but holds none of the layouts bitbounce writes.
     #[error(
-        "{} is not a bitbounce run, frequency-response, sweep or modes file; it has {contents}",
+        "{} is not a bitbounce run, frequency-response, sweep, modes or torque-drag file; it has {contents}",
         path.display()
     )]
     UnknownContent {

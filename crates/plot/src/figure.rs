@@ -96,6 +96,9 @@ pub(crate) struct Panel {
     pub bands: Vec<(f64, f64)>,
     /// A fixed y range; otherwise the data's, padded.
     pub y_range: Option<(f64, f64)>,
+    /// The y values are a depth stored negated, so it increases downward; the
+    /// tick labels show it positive.
+    pub y_down: bool,
 }
 
 /// An entry of the legend strip.
@@ -400,7 +403,8 @@ impl PanelLayout {
         let y_range = panel.y_range.unwrap_or_else(|| padded(panel_y_extent(panel), 0.06));
         let y_ticks = tick_count(y_range, ((f64::from(plot_height) / (sizes.tick * 2.0)) as usize).clamp(3, 10), 3);
         let style = text_style(sizes.tick, RGBColor(0, 0, 0));
-        let widest_tick = tick_labels(y_range, y_ticks)
+        let shown = if panel.y_down { (-y_range.1, -y_range.0) } else { y_range };
+        let widest_tick = tick_labels(shown, y_ticks)
             .iter()
             .map(|t| area.estimate_text_size(t, &style).map(|(w, _)| w).unwrap_or(0))
             .max()
@@ -444,7 +448,8 @@ fn draw_panel<DB: DrawingBackend>(
             .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1),
     )?;
     let format_x = formatter(x_range, x_ticks);
-    let format_y = formatter(y_range, y_ticks);
+    let format_stored = formatter(y_range, y_ticks);
+    let format_y = |v: &f64| if panel.y_down { format_stored(&-v) } else { format_stored(v) };
     let hairline = sizes.px;
     let tick_mark = sizes.tick_mark(chart.plotting_area().dim_in_pixel());
     drawn(

@@ -10,6 +10,7 @@
 //! | frequency response | `/frequency_response/…` | `amplitude_top`, `wob_amplitude`, … | a quantity against RPM |
 //! | sweep | `/sweep/…`, `/sweep/parameters/…` | `amplitude_top`, `wob_fluctuation_percent`, … | a quantity against the varied parameter (time domain as markers, analytic as lines), or a heat map over two |
 //! | modes | `/modes/frequency`, `/modes/critical_rpm` | `campbell` | critical-speed (Campbell) chart |
+//! | torque & drag | `/torque_drag/md`, `/torque_drag/<mode>/…` | `axial_force`, `torque` | each mode's quantity against measured depth, depth downward |
 //!
 //! Values are stored in SI; figures show SI with readable prefixes (kN, mm) or
 //! field units ([`UnitSystem::Field`]). [`plot`] is the whole job; every failure
@@ -29,6 +30,7 @@ mod supersample;
 mod sweep;
 mod text;
 mod ticks;
+mod torque_drag;
 mod units;
 
 #[cfg(test)]
@@ -69,7 +71,7 @@ pub enum SweepStyle {
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlotOptions {
     /// The quantity or group to plot; `None`: the kind's default (`forces`,
-    /// `amplitude_top`, `campbell`).
+    /// `amplitude_top`, `campbell`, `axial_force`).
     pub what: Option<String>,
     /// Start of the time window of a run, s.
     pub from: Option<f64>,
@@ -171,6 +173,7 @@ pub fn plot(inputs: &[PathBuf], output: &Path, options: &PlotOptions) -> Result<
         FileKind::FrequencyResponse => response::plan(&sources, options)?,
         FileKind::Sweep => sweep::plan(&sources, options)?,
         FileKind::Modes => modes::plan(&sources, options)?,
+        FileKind::TorqueDrag => torque_drag::plan(&sources, options)?,
     };
     if let Some(title) = &options.title {
         match &mut plan.picture {
@@ -190,6 +193,7 @@ pub fn available(path: &Path) -> Result<(FileKind, Vec<String>), PlotError> {
         FileKind::FrequencyResponse => response::available(&source),
         FileKind::Sweep => sweep::available(&source),
         FileKind::Modes => modes::available(),
+        FileKind::TorqueDrag => torque_drag::available(&source),
     };
     Ok((source.kind, whats))
 }

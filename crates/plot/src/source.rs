@@ -21,6 +21,9 @@ pub enum FileKind {
     Sweep,
     /// Natural modes (`bitbounce modes -o`): `/modes/frequency`, `/modes/critical_rpm`.
     Modes,
+    /// Torque & drag profiles (`bitbounce torque-drag -o`): `/torque_drag/md`,
+    /// `/torque_drag/<mode>/axial_force`, `/torque_drag/<mode>/torque`.
+    TorqueDrag,
 }
 
 impl FileKind {
@@ -31,6 +34,7 @@ impl FileKind {
             FileKind::FrequencyResponse => "frequency-response",
             FileKind::Sweep => "sweep",
             FileKind::Modes => "modes",
+            FileKind::TorqueDrag => "torque-drag",
         }
     }
 }
@@ -119,6 +123,9 @@ fn detect(reader: &RunReader, datasets: &[String]) -> Option<FileKind> {
     let under = |prefix: &str| datasets.iter().any(|d| d.starts_with(prefix));
     if has("/modes/frequency") && has("/modes/critical_rpm") {
         return Some(FileKind::Modes);
+    }
+    if has("/torque_drag/md") {
+        return Some(FileKind::TorqueDrag);
     }
     if has("/frequency_response/rpm") {
         return Some(FileKind::FrequencyResponse);

@@ -1,6 +1,6 @@
 //! Units at the report boundary: the files hold SI values with a `units`
 //! attribute; a figure shows them in SI units of a readable size (kN, mm) or in
-//! the field units drilling engineers use (klbf, in, lbf/in, ft/s²).
+//! the field units drilling engineers use (klbf, ft·lbf, in, lbf/in, ft/s²).
 //!
 //! Lengths need a hint: a vibration amplitude reads in mm or in, a depth or a
 //! section length in m or ft. Units not in the table are shown as stored,
@@ -14,7 +14,7 @@ pub enum UnitSystem {
     /// SI, with prefixes chosen for readable numbers (kN, mm, kN/m, GPa).
     #[default]
     Si,
-    /// Oilfield units: ft, in, klbf, lbf/in, psi, ppg, ft/s².
+    /// Oilfield units: ft, in, klbf, ft·lbf, lbf/in, psi, ppg, ft/s².
     Field,
 }
 
@@ -88,6 +88,8 @@ pub fn display_unit(stored: &str, scale: LengthScale, system: UnitSystem) -> Dis
         "m/s^2" if field => unit("ft/s²", FOOT),
         "N" if field => unit("klbf", 1e3 * LBF),
         "N" => unit("kN", 1e3),
+        "N*m" if field => unit("ft·lbf", LBF * FOOT),
+        "N*m" => unit("kN·m", 1e3),
         "N/m" if field => unit("lbf/in", LBF / INCH),
         "N/m" => unit("kN/m", 1e3),
         "N*s/m" if field => unit("lbf·s/in", LBF / INCH),
@@ -138,6 +140,8 @@ mod tests {
         close(shown("Pa", Geometry, Field, 3e7 * 6_894.757_293_168_361), "psi", 3e7);
         close(shown("kg/m^3", Geometry, Field, 1_797.396_409_8), "ppg", 15.0);
         close(shown("N", Geometry, Si, 150e3), "kN", 150.0);
+        close(shown("N*m", Geometry, Si, 19e3), "kN·m", 19.0);
+        close(shown("N·m", Geometry, Field, 1_355.817_948_331_400_4), "ft·lbf", 1_000.0);
         close(shown("m", Vibration, Si, 0.0254), "mm", 25.4);
         close(shown("m", Geometry, Si, 254.0), "m", 254.0);
     }

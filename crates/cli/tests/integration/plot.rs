@@ -114,3 +114,22 @@ fn files_that_are_not_bitbounce_files_or_lack_the_quantity_exit_2() {
     assert!(stderr_of(&assert).contains(".png or .svg"));
     bitbounce().arg("plot").arg(&run).args(["--units", "imperial"]).assert().code(2);
 }
+
+#[test]
+fn a_torque_drag_file_plots_against_depth() {
+    let dir = tempfile::tempdir().unwrap();
+    let td = dir.path().join("td.h5");
+    bitbounce().arg("torque-drag").arg(config("j-well.toml")).arg("-o").arg(&td).assert().success();
+    let listed = bitbounce().arg("plot").arg("--list").arg(&td).assert().success();
+    assert!(
+        String::from_utf8_lossy(&listed.get_output().stdout).contains("torque-drag file; --what axial_force, torque")
+    );
+    let png = dir.path().join("td.png");
+    let plotted = bitbounce().arg("plot").arg(&td).arg("-o").arg(&png).assert().success();
+    assert!(String::from_utf8_lossy(&plotted.get_output().stdout).contains("axial_force of 1 torque-drag file(s)"));
+    assert_eq!(png_size(&png), (1200, 800));
+    let svg = dir.path().join("torque.svg");
+    bitbounce().arg("plot").arg(&td).args(["--what", "torque", "--units", "field", "-o"]).arg(&svg).assert().success();
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("torque (ft·lbf)") && text.contains("measured depth (ft)"), "axis labels in field units");
+}

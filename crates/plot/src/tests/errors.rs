@@ -108,3 +108,17 @@ fn kinds_cannot_be_mixed_and_sweeps_name_their_parameters() {
     let (_, message) = self::message(plot(&[sweep], &out, &heat));
     assert!(message.contains("two parameters"), "{message}");
 }
+
+#[test]
+fn a_torque_drag_file_says_what_it_can_plot_and_draws_one_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let td = files::torque_drag(dir.path(), "td.h5");
+    let out = dir.path().join("f.png");
+    let (_, message) = message(plot(std::slice::from_ref(&td), &out, &what("wob")));
+    assert!(message.contains("torque-drag file without --what wob"), "{message}");
+    assert!(message.contains("--what axial_force, torque"), "{message}");
+    let other = files::torque_drag(dir.path(), "other.h5");
+    let (_, message) = self::message(plot(&[td, other], &out, &PlotOptions::default()));
+    assert!(message.contains("one file"), "{message}");
+    assert!(!out.exists(), "nothing written");
+}

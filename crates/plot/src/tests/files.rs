@@ -165,3 +165,28 @@ pub(crate) fn modes(dir: &Path, name: &str) -> PathBuf {
     write_table_file(&dir.join(name), &root(&config("Seed Table 1 as printed", "40000 lbf/in")), &columns, &attrs)
         .expect("modes file")
 }
+
+/// A torque & drag file of a vertical 1000 m string, 250 kN buoyed weight, in
+/// the layout `bitbounce torque-drag -o` writes: 150 kN on bit puts the bottom
+/// 600 m in compression; only the rotating modes carry torque.
+pub(crate) fn torque_drag(dir: &Path, name: &str) -> PathBuf {
+    let md: Vec<f64> = (0..=100).map(|i| 10.0 * f64::from(i)).collect();
+    let column = |name: &str, units: &str, f: &dyn Fn(f64) -> f64| Column {
+        path: format!("/torque_drag/{name}"),
+        units: units.into(),
+        values: md.iter().map(|&d| f(d)).collect(),
+    };
+    let weight = |d: f64| 250.0 * (1000.0 - d);
+    let mut columns = vec![column("md", "m", &|d| d), column("tvd", "m", &|d| d)];
+    for (mode, drag, wob, torque) in [
+        ("trip_out", 1.2, 0.0, 0.0),
+        ("trip_in", 0.8, 0.0, 0.0),
+        ("rotating_off_bottom", 1.0, 0.0, 8e3),
+        ("rotating_on_bottom", 1.0, 150e3, 11e3),
+    ] {
+        columns.push(column(&format!("{mode}/axial_force"), "N", &|d| drag * weight(d) - wob));
+        columns.push(column(&format!("{mode}/torque"), "N*m", &|d| torque * (1.0 - 0.5 * d / 1000.0)));
+    }
+    let attrs = vec![("/torque_drag".to_owned(), vec![("wob".to_owned(), AttrValue::F64(150e3))])];
+    write_table_file(&dir.join(name), &root("title = \"Vertical well\"\n"), &columns, &attrs).expect("torque-drag file")
+}

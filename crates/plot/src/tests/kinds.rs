@@ -199,3 +199,35 @@ fn modes_as_a_campbell_chart() {
     let (svg, _) = render_both(dir.path(), &[path], "modes-rpm-max", &options);
     assert!(svg.contains("212 rpm") && !svg.contains("298 rpm"), "only crossings below --rpm-max");
 }
+
+#[test]
+fn torque_drag_against_depth_downward_with_the_zero_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = files::torque_drag(dir.path(), "td.h5");
+    let (kind, whats) = available(&path).unwrap();
+    assert_eq!((kind, whats), (FileKind::TorqueDrag, vec!["axial_force".to_owned(), "torque".to_owned()]));
+
+    let (svg, report) = render_both(dir.path(), std::slice::from_ref(&path), "td", &PlotOptions::default());
+    assert_eq!((report.kind, report.what.as_str()), (FileKind::TorqueDrag, "axial_force"));
+    for label in [
+        "Torque &amp; drag: axial force — Vertical well",
+        "axial force (kN); tension positive",
+        "measured depth (m)",
+        "trip out",
+        "trip in",
+        "rotating off bottom",
+        "rotating on bottom",
+        "\n1000\n",
+        "\n-100\n",
+    ] {
+        assert!(svg.contains(label), "missing {label:?}");
+    }
+    assert!(!svg.contains("\n-200\n") && !svg.contains("\n-1000\n"), "depth ticks shown positive");
+
+    let options = PlotOptions { units: UnitSystem::Field, size: (800, 1000), ..what("torque") };
+    let (svg, report) = render_both(dir.path(), &[path], "td-torque-field", &options);
+    assert_eq!(report.what, "torque");
+    for label in ["torque (ft·lbf)", "measured depth (ft)", "rotating on bottom", "trip out, trip in: no torque"] {
+        assert!(svg.contains(label), "missing {label:?}");
+    }
+}
