@@ -17,7 +17,7 @@ test: deps
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets --release -- -D warnings
 	$(CARGO) test --workspace --release
-	$(CARGO) run --release -q -p bitbounce -- validate --quick
+	$(BIN) validate --quick
 
 ## System packages: HDF5 (for the hdf5 crate) and h5py (tests read our files
 ## the way users do). Installed only when missing.
