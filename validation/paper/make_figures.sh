@@ -13,7 +13,7 @@ mkdir -p "$WORK" "$OUT"
 for reading in inches feet; do
   case $reading in
     inches) config=configs/seed-table1.toml; depth="4000:14000:500 in" ;;
-    feet)   config=configs/seed-table1-feet.toml; depth="4000:14000:500 ft" ;;
+    feet)   config=configs/seed-table1-feet.toml; depth="4000:14000:100 ft" ;;
   esac
   # Figure 3a: amplitude against depth (drill-pipe length L1; collars fixed) at 126 RPM.
   # Figure 3b: amplitude against RPM. Each with and without the shock sub (K = 40000 lbf/in).
