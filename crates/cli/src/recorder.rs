@@ -2,8 +2,10 @@
 //! hook loads and updates the run statistics; every output stride it stores
 //! one sample of every series of the HDF5 layout (design.md §3).
 
+use bitbounce_coupling::bounce::{BounceTracker, ContactSample};
+use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{CoupledForces, ForceInputs, RunStatistics, StaticState, SteadyStateTracker};
-use bitbounce_integrator::{Observer, ObserverError, StateView};
+use bitbounce_integrator::{BitContact, Observer, ObserverError, StateView};
 use bitbounce_mesh::Mesh;
 use bitbounce_store::{AttrValue, RunWriter, SeriesSpec, SeriesType};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -69,6 +71,11 @@ pub struct Recorder<'a> {
     settled_flag: Option<&'a AtomicBool>,
     /// Whole periods seen at the last settledness check.
     periods_checked: usize,
+    /// Unilateral contact: the bit's law and its bounces.
+    pub bounce: Option<BounceTracker>,
+    contact: Option<BitContact>,
+    /// `[rop]`: ROP from the bit force each step, drilled depth.
+    pub rop: Option<RopTracker>,
 }
 
 impl<'a> Recorder<'a> {
@@ -88,7 +95,17 @@ impl<'a> Recorder<'a> {
             last_time: 0.0,
             settled_flag: None,
             periods_checked: 0,
+            bounce: None,
+            contact: None,
+            rop: None,
         }
+    }
+
+    /// Unilateral contact: follow lift-offs and landings, with the steady
+    /// statistics from `steady_from` (s) on.
+    pub fn track_bounces(&mut self, contact: Option<BitContact>, steady_from: f64) {
+        self.contact = contact;
+        self.bounce = contact.map(|_| BounceTracker::new(steady_from));
     }
 
     /// Raise `flag` (the run loop's stop flag) as soon as the steady state
@@ -106,11 +123,30 @@ impl Observer for Recorder<'_> {
     fn observe(&mut self, view: &StateView<'_>) -> Result<(), ObserverError> {
         let last = view.collar_bottom();
         let ends = view.end_forces();
-        let forces =
+        let mut forces =
             CoupledForces::new(&self.statics, ForceInputs { top: ends.top, bottom: ends.bottom, rig: ends.rig });
-        let (rock, rock_velocity, rock_acceleration) = view.rock_motion();
+        let (mut rock, mut rock_velocity, mut rock_acceleration) = view.rock_motion();
+        // The bonded bit rides the rock surface, so it is always in contact.
+        let mut contact = 1.0;
+        if let (Some(bit), Some(law), Some(tracker)) = (view.bit, self.contact, self.bounce.as_mut()) {
+            // Unilateral: the WOB is the contact force; the bit probe is the bit body.
+            forces.wob = bit.contact_force;
+            contact = if bit.in_contact { 1.0 } else { 0.0 };
+            let gap = if bit.in_contact { 0.0 } else { flight_gap(&law, rock, bit.displacement) };
+            tracker.push(ContactSample {
+                time: view.time,
+                force: bit.contact_force,
+                gap,
+                closing_velocity: bit.velocity - rock_velocity,
+                in_contact: bit.in_contact,
+            });
+            (rock, rock_velocity, rock_acceleration) = (bit.displacement, bit.velocity, bit.acceleration);
+        }
         let (accel_top, accel_bottom) = (view.acceleration(0), view.acceleration(last));
 
+        if let Some(rop) = self.rop.as_mut() {
+            rop.push(view.time, forces.wob, view.dt);
+        }
         let stats = &mut self.statistics;
         stats.push_wob(view.time, forces.wob);
         stats.hook_load.push(forces.hook_load);
@@ -122,8 +158,6 @@ impl Observer for Recorder<'_> {
 
         if view.step == self.next_sample {
             self.next_sample += self.output_stride;
-            // The bonded bit rides the rock surface, so it is always in contact.
-            let contact = 1.0;
             let row: [f64; SERIES] = [
                 view.time,
                 view.displacement(0),
@@ -170,4 +204,12 @@ impl Observer for Recorder<'_> {
         }
         Ok(())
     }
+}
+
+/// Gap between the bit in flight and the rock, m: how far the bit sits
+/// above the position where the rock spring would carry nothing,
+/// `s − u_bit − WOB0/k_r` (≥ 0).
+fn flight_gap(law: &BitContact, rock: f64, bit: f64) -> f64 {
+    let unloaded = if law.rock_stiffness > 0.0 { law.static_wob / law.rock_stiffness } else { 0.0 };
+    (rock - bit - unloaded).max(0.0)
 }

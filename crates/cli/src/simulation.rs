@@ -6,12 +6,14 @@
 use crate::prepare::Prepared;
 use crate::progress::Progress;
 use crate::recorder::{Recorder, STEADY_SERIES};
+use bitbounce_coupling::bounce::BounceTracker;
+use bitbounce_coupling::rop::{RopLaw, RopTracker};
 use bitbounce_coupling::{RunStatistics, SteadyState, SteadyStateTracker};
 use bitbounce_integrator::{
-    run, Bottom, ExplicitStepper, ImplicitError, ImplicitStepper, RockSurface, RunError, RunOutcome, Scheduled,
-    Stepper, Top,
+    run, BitContact, Bottom, ExplicitStepper, ImplicitError, ImplicitStepper, RockSurface, RunError, RunOutcome,
+    Scheduled, Stepper, Top,
 };
-use bitbounce_model::Scheme;
+use bitbounce_model::{Contact, Scheme};
 use bitbounce_store::RunWriter;
 use std::sync::atomic::AtomicBool;
 
@@ -23,6 +25,11 @@ pub struct Simulated {
     pub steady: SteadyState,
     /// Time of the last stored sample, s.
     pub simulated: f64,
+    /// Unilateral contact: every bounce and the steady-part statistics
+    /// (the second half of the run).
+    pub bounce: Option<BounceTracker>,
+    /// `[rop]`: the drilled depth and ROP (steady part: the second half).
+    pub rop: Option<RopTracker>,
     /// The writer it was given, with every sample pushed, not yet finished.
     pub writer: Option<RunWriter>,
 }
@@ -80,12 +87,13 @@ pub fn simulate_observed(
     let (model, mesh, plan) = (prepared.model(), &prepared.mesh, prepared.plan);
     match model.simulation.scheme {
         Scheme::Explicit => {
-            let mut stepper = ExplicitStepper::new(
+            let mut stepper = ExplicitStepper::with_bit(
                 mesh,
                 Top::from_model(model),
                 Bottom::from_model(model),
                 RockSurface::from_model(model),
                 plan.dt,
+                BitContact::from_model(model),
             );
             simulate_with(&mut stepper, prepared, writer, quiet, until, extra)
         }
@@ -98,6 +106,8 @@ pub fn simulate_observed(
                 statistics: RunStatistics::default(),
                 steady: SteadyStateTracker::new(STEADY_SERIES.len(), 1.0, 2, 1.0).result(),
                 simulated: 0.0,
+                bounce: None,
+                rop: None,
                 writer,
             },
         },
@@ -124,6 +134,13 @@ fn simulate_with<S: Stepper>(
     if until.settled {
         recorder.stop_when_settled(until.stop);
     }
+    if model.bit.contact == Contact::Unilateral {
+        recorder.track_bounces(BitContact::from_model(model), 0.5 * model.simulation.duration);
+    }
+    recorder.rop = model
+        .rop
+        .as_ref()
+        .map(|r| RopTracker::new(RopLaw::from_model(r), model.bit.rpm, 0.5 * model.simulation.duration));
     let mut progress = Progress::new(plan.steps, mesh.nodes(), quiet);
     let mut observers = vec![
         Scheduled { every: 1, observer: &mut recorder },
@@ -138,6 +155,8 @@ fn simulate_with<S: Stepper>(
         statistics: recorder.statistics.clone(),
         steady: recorder.steady.result(),
         simulated: recorder.last_time,
+        bounce: recorder.bounce.take(),
+        rop: recorder.rop,
         writer: recorder.into_writer(),
     }
 }

@@ -2,10 +2,12 @@
 //! printed as one screen. Both come from the same list.
 
 use crate::recorder::STEADY_SERIES;
+use bitbounce_coupling::bounce::BounceTracker;
+use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{RunStatistics, SeriesStatistics, StaticState, SteadyState};
 use bitbounce_integrator::StepPlan;
 use bitbounce_model::STANDARD_GRAVITY;
-use bitbounce_store::AttrValue;
+use bitbounce_store::{AttrValue, RunWriter, StoreError};
 
 /// `/summary` attributes (SI).
 pub fn summary_attributes(stats: &RunStatistics, statics: &StaticState, plan: &StepPlan) -> Vec<(String, AttrValue)> {
@@ -159,5 +161,79 @@ pub fn print_steady_state(steady: &SteadyState, window: usize) {
         amplitude("displacement_collar_bottom") * 1e3,
         amplitude("wob") / 1e3,
         amplitude("hook_load") / 1e3
+    );
+}
+
+/// `/summary` attributes of a unilateral run, over its steady part (the
+/// second half of the run): `lift_off_fraction` (of the steps, 1),
+/// `bounces_per_second` (1/s), `lift_offs` (all, count), and
+/// `steady_contact_wob_{min,max,mean,rms}` (N; rms is the RMS fluctuation
+/// about the mean) of the contact force.
+pub fn bounce_attributes(bounce: &BounceTracker) -> Vec<(String, AttrValue)> {
+    let wob = &bounce.steady_wob;
+    vec![
+        ("lift_off_fraction".into(), AttrValue::F64(bounce.lift_off_fraction())),
+        ("bounces_per_second".into(), AttrValue::F64(bounce.bounces_per_second())),
+        ("lift_offs".into(), AttrValue::U64(bounce.bounces.len() as u64)),
+        ("steady_contact_wob_min".into(), AttrValue::F64(wob.min)),
+        ("steady_contact_wob_max".into(), AttrValue::F64(wob.max)),
+        ("steady_contact_wob_mean".into(), AttrValue::F64(wob.mean())),
+        ("steady_contact_wob_rms".into(), AttrValue::F64(wob.rms_fluctuation())),
+    ]
+}
+
+/// The `/events` table of a unilateral run: one entry per lift-off, as 1-D
+/// datasets `lift_off_time`, `landing_time`, `flight_duration` (s),
+/// `max_gap` (m), `landing_velocity` (m/s, closing), `peak_impact_force`
+/// (N); NaN for a flight still going on at the end.
+pub fn write_events(writer: &mut RunWriter, bounce: &BounceTracker) -> Result<(), StoreError> {
+    let column = |f: fn(&bitbounce_coupling::bounce::Bounce) -> f64| bounce.bounces.iter().map(f).collect::<Vec<f64>>();
+    writer.write_array("/events/lift_off_time", "s", &column(|b| b.lift_off_time))?;
+    writer.write_array("/events/landing_time", "s", &column(|b| b.landing_time))?;
+    writer.write_array("/events/flight_duration", "s", &column(|b| b.flight_duration()))?;
+    writer.write_array("/events/max_gap", "m", &column(|b| b.max_gap))?;
+    writer.write_array("/events/landing_velocity", "m/s", &column(|b| b.landing_velocity))?;
+    writer.write_array("/events/peak_impact_force", "N", &column(|b| b.peak_impact_force))
+}
+
+/// The bounce lines of the printed summary.
+pub fn print_bounce(bounce: &BounceTracker) {
+    let wob = &bounce.steady_wob;
+    println!(
+        "bit bounce (unilateral contact, second half of the run): lift-off {:.2}% of the time, {:.3} bounces/s, {} lift-offs in all",
+        100.0 * bounce.lift_off_fraction(),
+        bounce.bounces_per_second(),
+        bounce.bounces.len()
+    );
+    println!(
+        "  contact WOB kN: min {:.2}, max {:.2}, mean {:.2}, RMS fluctuation {:.2}",
+        wob.min / 1e3,
+        wob.max / 1e3,
+        wob.mean() / 1e3,
+        wob.rms_fluctuation() / 1e3
+    );
+}
+
+/// `/summary` attributes of `[rop]`: `rop_mean` (m/s, over the steady part =
+/// the second half of the run), `rop_static` (m/s, the law at WOB0, no
+/// vibration), `rop_reduction_percent` (`100 (1 − rop_mean/rop_static)`),
+/// `drilled_depth` (m, the whole run).
+pub fn rop_attributes(rop: &RopTracker, static_wob: f64) -> Vec<(String, AttrValue)> {
+    vec![
+        ("rop_mean".into(), AttrValue::F64(rop.steady.mean_rop())),
+        ("rop_static".into(), AttrValue::F64(rop.rop_at(static_wob))),
+        ("rop_reduction_percent".into(), AttrValue::F64(rop.reduction_percent(static_wob))),
+        ("drilled_depth".into(), AttrValue::F64(rop.total.depth)),
+    ]
+}
+
+/// The ROP line of the printed summary (m/h).
+pub fn print_rop(rop: &RopTracker, static_wob: f64) {
+    println!(
+        "ROP (second half of the run): mean {:.3} m/h against {:.3} m/h at WOB0 ({:+.2}% reduction); drilled {:.4} m in all",
+        rop.steady.mean_rop() * 3600.0,
+        rop.rop_at(static_wob) * 3600.0,
+        rop.reduction_percent(static_wob),
+        rop.total.depth
     );
 }

@@ -82,6 +82,66 @@ impl RopLaw {
     }
 }
 
+impl RopLaw {
+    /// The law of a config's `[rop]`.
+    pub fn from_model(rop: &bitbounce_model::RopModel) -> Self {
+        match *rop {
+            bitbounce_model::RopModel::Bingham {
+                coefficient,
+                wob_exponent,
+                rpm_exponent,
+                threshold_wob,
+                bit_diameter,
+            } => RopLaw::Bingham { coefficient, wob_exponent, rpm_exponent, threshold_wob, bit_diameter },
+            bitbounce_model::RopModel::Detournay {
+                intrinsic_specific_energy,
+                cutting_ratio,
+                friction_wob,
+                bit_diameter,
+            } => RopLaw::Detournay { intrinsic_specific_energy, cutting_ratio, friction_wob, bit_diameter },
+        }
+    }
+}
+
+/// ROP of a run, step by step from the bit force: the drilled depth over the
+/// whole run and over its steady part (`time ≥ steady_from`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RopTracker {
+    pub law: RopLaw,
+    /// RPM
+    pub rpm: f64,
+    /// s
+    pub steady_from: f64,
+    pub total: DrilledDepth,
+    pub steady: DrilledDepth,
+}
+
+impl RopTracker {
+    pub fn new(law: RopLaw, rpm: f64, steady_from: f64) -> Self {
+        RopTracker { law, rpm, steady_from, total: DrilledDepth::default(), steady: DrilledDepth::default() }
+    }
+
+    /// One step of `dt` (s) at time `time` (s) with bit force `wob` (N, 0 in flight).
+    pub fn push(&mut self, time: f64, wob: f64, dt: f64) {
+        let rop = self.law.rate(wob.max(0.0), self.rpm);
+        self.total.advance(rop, dt);
+        if time >= self.steady_from {
+            self.steady.advance(rop, dt);
+        }
+    }
+
+    /// ROP at a constant bit force `wob`, m/s (the static WOB0: the ROP without vibration).
+    pub fn rop_at(&self, wob: f64) -> f64 {
+        self.law.rate(wob, self.rpm)
+    }
+
+    /// Reduction of the steady mean ROP from the ROP at `static_wob`, %:
+    /// `100 (1 − mean/ROP(WOB0))` (negative: the vibration drills faster).
+    pub fn reduction_percent(&self, static_wob: f64) -> f64 {
+        100.0 * (1.0 - self.steady.mean_rop() / self.rop_at(static_wob))
+    }
+}
+
 /// Drilled depth and mean ROP, integrated step by step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct DrilledDepth {

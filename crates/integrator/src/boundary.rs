@@ -91,6 +91,54 @@ impl RockMotion {
     }
 }
 
+/// The bit as a body of its own on a one-sided rock spring and dashpot
+/// (unilateral contact): below the shock sub, or lumped with the collar
+/// bottom when there is none.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BitContact {
+    /// m_b, kg
+    pub mass: f64,
+    /// k_r, N/m
+    pub rock_stiffness: f64,
+    /// c_r, N·s/m
+    pub rock_damping: f64,
+    /// WOB0, the contact force at static equilibrium, N
+    pub static_wob: f64,
+}
+
+impl BitContact {
+    /// `Some` for `bit.contact = "unilateral"`.
+    pub fn from_model(model: &Model) -> Option<Self> {
+        (model.bit.contact == bitbounce_model::Contact::Unilateral).then_some(BitContact {
+            mass: model.bit.mass,
+            rock_stiffness: model.bit.rock_stiffness,
+            rock_damping: model.bit.rock_damping,
+            static_wob: model.bit.wob,
+        })
+    }
+
+    /// Unilateral contact law, N (compression positive):
+    /// `F = max(0, WOB0 + k_r δ + c_r δ̇)`, δ = u_bit − s the penetration
+    /// change from static equilibrium (m), δ̇ its rate (m/s).
+    pub fn contact_force(&self, penetration: f64, penetration_rate: f64) -> f64 {
+        (self.static_wob + self.rock_stiffness * penetration + self.rock_damping * penetration_rate).max(0.0)
+    }
+}
+
+/// The bit's state at one level, for observers.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BitView {
+    /// u_bit, m (positive down, from static equilibrium)
+    pub displacement: f64,
+    /// m/s
+    pub velocity: f64,
+    /// m/s²
+    pub acceleration: f64,
+    /// F, the rock's force on the bit, N (compression positive, never < 0)
+    pub contact_force: f64,
+    pub in_contact: bool,
+}
+
 impl Top {
     pub fn from_model(model: &Model) -> Self {
         Top { mass: model.rig.mass, stiffness: model.rig.stiffness, damping: model.rig.damping }

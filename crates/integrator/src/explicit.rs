@@ -12,8 +12,18 @@
 //! from lowering the stable step: the scheme is stable for Courant ≤ 1 with
 //! any k, K and M ≥ 0. It conserves the discrete energy of
 //! [`ExplicitStepper::discrete_energy`] exactly when undamped and unforced.
+//!
+//! Unilateral contact ([`BitContact`]): the bit is a body of its own below
+//! the shock sub (or lumped with the collar-bottom node when there is none)
+//! on the one-sided rock spring `F = max(0, WOB0 + k_r δ + c_r δ̇)`,
+//! δ = u_bit − s. The dynamic equation is about static equilibrium, so the
+//! bit feels `F − WOB0`. The shock sub and the contact are averaged over
+//! `n±1` like the boundary springs: each step solves the collar-bottom node
+//! and the bit together, a piecewise-linear scalar equation in the bit's new
+//! position solved exactly (the contact branch first, flight when that
+//! branch's force would be tensile), so k_r does not limit the step either.
 
-use crate::boundary::{Bottom, RockMotion, RockSurface, Top};
+use crate::boundary::{BitContact, BitView, Bottom, RockMotion, RockSurface, Top};
 use crate::run::Stepper;
 use crate::state::{Rates, StateView};
 use bitbounce_mesh::Mesh;
@@ -44,11 +54,39 @@ pub struct ExplicitStepper {
     node_mass: Vec<f64>,
     node_damping: Vec<f64>,
     element_stiffness: Vec<f64>,
+    /// Unilateral contact: the bit body.
+    bit: Option<BitBody>,
+}
+
+/// The bit body of the unilateral contact: its contact law and three levels.
+#[derive(Debug, Clone, Copy)]
+struct BitBody {
+    contact: BitContact,
+    /// u_bit at n−1, n, n+1, m (the collar-bottom node's when lumped with it).
+    prev: f64,
+    now: f64,
+    next: f64,
+    /// Contact force at level n, N, and whether the bit touches the rock.
+    force: f64,
+    in_contact: bool,
 }
 
 impl ExplicitStepper {
     /// Starts from rest at static equilibrium, `u = 0`, at t = 0.
     pub fn new(mesh: &Mesh, top: Top, bottom: Bottom, rock: RockSurface, dt: f64) -> Self {
+        Self::with_bit(mesh, top, bottom, rock, dt, None)
+    }
+
+    /// As [`Self::new`], with the bit on a unilateral contact when `bit` is
+    /// given (at rest on the rock with the static WOB0).
+    pub fn with_bit(
+        mesh: &Mesh,
+        top: Top,
+        bottom: Bottom,
+        rock: RockSurface,
+        dt: f64,
+        bit: Option<BitContact>,
+    ) -> Self {
         let n = mesh.nodes();
         let last = n - 1;
         let inv_dt2 = 1.0 / (dt * dt);
@@ -73,6 +111,18 @@ impl ExplicitStepper {
             node_mass: mesh.node_mass.clone(),
             node_damping: mesh.node_damping.clone(),
             element_stiffness: mesh.element_stiffness.clone(),
+            bit: bit.map(|contact| BitBody {
+                contact,
+                prev: 0.0,
+                now: 0.0,
+                next: 0.0,
+                force: contact.static_wob,
+                in_contact: true,
+            }),
+        };
+        let lumped_bit_mass = match (bottom, bit) {
+            (Bottom::Rigid, Some(b)) => b.mass,
+            _ => 0.0,
         };
         for i in 0..n {
             let k_left = if i > 0 { mesh.element_stiffness[i - 1] } else { 0.0 };
@@ -88,6 +138,7 @@ impl ExplicitStepper {
                     damping += c_s;
                     spring += stiffness;
                 }
+                mass += lumped_bit_mass;
             }
             let denominator = mass * inv_dt2 + damping * half_inv_dt + 0.5 * spring;
             stepper.coef_self[i] = (2.0 * mass * inv_dt2 - k_left - k_right) / denominator;
@@ -98,7 +149,7 @@ impl ExplicitStepper {
                 stepper.bottom_force_scale = 1.0 / denominator;
             }
         }
-        if bottom == Bottom::Rigid {
+        if bottom == Bottom::Rigid && bit.is_none() {
             // Prescribed node: its history is the rock's (u⁻¹ = s(−dt)).
             stepper.u_prev[last] = stepper.rock_prev.displacement;
             stepper.u[last] = stepper.rock_now.displacement;
@@ -144,6 +195,10 @@ impl ExplicitStepper {
             );
         }
         self.rock_next = RockMotion::of(&self.rock, (self.step + 1) as f64 * self.dt);
+        if self.bit.is_some() {
+            self.compute_bit_next();
+            return;
+        }
         match self.bottom {
             Bottom::Rigid => u_next[last] = self.rock_next.displacement,
             Bottom::ShockSub { stiffness, damping } => {
@@ -154,6 +209,52 @@ impl ExplicitStepper {
                     + self.bottom_force_scale * (stiffness * rock_mean + damping * rock_velocity);
             }
         }
+    }
+
+    /// Unilateral contact: the collar-bottom node and the bit at n+1.
+    ///
+    /// Both reduce to `α y = R − (F(y) − WOB0)` for the bit's new position
+    /// y, with `F(y) = max(0, f₀ + f₁ y)` the contact law at the averaged
+    /// penetration `(yⁿ⁺¹ + yⁿ⁻¹)/2 − (sⁿ⁺¹ + sⁿ⁻¹)/2` and the rate
+    /// `(yⁿ⁺¹ − yⁿ⁻¹)/(2dt) − ṡⁿ`; α > 0 and f₁ ≥ 0 make the root unique.
+    fn compute_bit_next(&mut self) {
+        let last = self.u.len() - 1;
+        let (inv_dt2, half_inv_dt) = (1.0 / (self.dt * self.dt), 0.5 / self.dt);
+        let Some(bit) = self.bit.as_mut() else { return };
+        let left = if last > 0 { self.coef_left[last] * self.u[last - 1] } else { 0.0 };
+        let free = self.coef_self[last] * self.u[last] + left - self.coef_prev[last] * self.u_prev[last];
+        let (alpha, rhs, collar) = match self.bottom {
+            // Lumped: the node's own update, `D y = D·free − (F − WOB0)`.
+            Bottom::Rigid => {
+                let d = 1.0 / self.bottom_force_scale;
+                (d, d * free, None)
+            }
+            // Collar node `x = A + B y` (the shock sub to the bit averaged over n±1),
+            // then the bit's equation with x substituted.
+            Bottom::ShockSub { stiffness, damping } => {
+                let h = 0.5 * stiffness + damping * half_inv_dt;
+                let h_prev = 0.5 * stiffness - damping * half_inv_dt;
+                let a = free + self.bottom_force_scale * h_prev * bit.prev;
+                let b = self.bottom_force_scale * h;
+                let m = bit.contact.mass;
+                let alpha = m * inv_dt2 + h * (1.0 - b);
+                let rhs = h * a - m * inv_dt2 * (bit.prev - 2.0 * bit.now) - h_prev * (bit.prev - self.u_prev[last]);
+                (alpha, rhs, Some((a, b)))
+            }
+        };
+        let c = bit.contact;
+        let rock_mean = 0.5 * (self.rock_next.displacement + self.rock_prev.displacement);
+        let f1 = 0.5 * c.rock_stiffness + c.rock_damping * half_inv_dt;
+        let f0 = c.static_wob + c.rock_stiffness * (0.5 * bit.prev - rock_mean)
+            - c.rock_damping * (bit.prev * half_inv_dt + self.rock_now.velocity);
+        let (y, force) = contact_step(alpha, rhs, c.static_wob, f0, f1);
+        bit.next = y;
+        bit.force = force;
+        bit.in_contact = force > 0.0;
+        self.u_next[last] = match collar {
+            None => y,
+            Some((a, b)) => a + b * y,
+        };
     }
 
     /// The state at the current level n, with its neighbours n−1 and n+1
@@ -171,6 +272,13 @@ impl ExplicitStepper {
             node_mass: &self.node_mass,
             node_damping: &self.node_damping,
             element_stiffness: &self.element_stiffness,
+            bit: self.bit.map(|b| BitView {
+                displacement: b.now,
+                velocity: (b.next - b.prev) / (2.0 * self.dt),
+                acceleration: (b.next - 2.0 * b.now + b.prev) / (self.dt * self.dt),
+                contact_force: b.force,
+                in_contact: b.in_contact,
+            }),
         }
     }
 
@@ -180,6 +288,10 @@ impl ExplicitStepper {
         std::mem::swap(&mut self.u, &mut self.u_next);
         self.rock_prev = self.rock_now;
         self.rock_now = self.rock_next;
+        if let Some(bit) = self.bit.as_mut() {
+            bit.prev = bit.now;
+            bit.now = bit.next;
+        }
         self.step += 1;
     }
 
@@ -262,6 +374,21 @@ impl Stepper for ExplicitStepper {
 
     fn complete(&mut self) {
         self.rotate();
+    }
+}
+
+/// The bit's new position y and contact force F from the piecewise-linear
+/// `α y = R − (F − WOB0)`, `F = max(0, f₀ + f₁ y)` (N, m): the contact
+/// branch `y = (R + WOB0 − f₀)/(α + f₁)` if its force is not tensile, else
+/// flight, `y = (R + WOB0)/α` with F = 0.
+#[inline]
+fn contact_step(alpha: f64, rhs: f64, static_wob: f64, f0: f64, f1: f64) -> (f64, f64) {
+    let y = (rhs + static_wob - f0) / (alpha + f1);
+    let force = f0 + f1 * y;
+    if force >= 0.0 {
+        (y, force)
+    } else {
+        ((rhs + static_wob) / alpha, 0.0)
     }
 }
 

@@ -445,6 +445,7 @@ impl Stepper for ImplicitStepper {
             node_mass: &self.node_mass,
             node_damping: &self.node_damping,
             element_stiffness: &self.element_stiffness,
+            bit: None,
         }
     }
 

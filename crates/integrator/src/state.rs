@@ -4,7 +4,7 @@
 //! the acceleration the equation of motion gives at that level), the rock
 //! surface, and the axial forces at the two ends of the string.
 
-use crate::boundary::{spring_force, Bottom, RockMotion, Top};
+use crate::boundary::{spring_force, BitView, Bottom, RockMotion, Top};
 
 /// Axial force `N = EA ∂u/∂x` (tension positive) at the ends of the string, N.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,6 +44,8 @@ pub struct StateView<'a> {
     pub node_mass: &'a [f64],
     pub node_damping: &'a [f64],
     pub element_stiffness: &'a [f64],
+    /// The bit body under unilateral contact (`None`: bonded).
+    pub bit: Option<BitView>,
 }
 
 impl StateView<'_> {
@@ -121,15 +123,25 @@ impl StateView<'_> {
             // Node 0: m₀ü₀ + c₀u̇₀ = N₁ − N(0)  ⇒  N(0) = N₁ − m₀ü₀ − c₀u̇₀.
             let first_element = self.element_stiffness[0] * (self.u[1] - self.u[0]);
             let top = first_element - node_inertia(0);
-            let bottom = match self.bottom {
+            let bottom = match (self.bottom, self.bit) {
+                // Unilateral, no shock sub: the bit is lumped on node L, whose own
+                // half element gives N(L) = N_last + m_L ü_L + c_L u̇_L.
+                (Bottom::Rigid, Some(_)) => {
+                    let last_element = self.element_stiffness[last - 1] * (self.u[last] - self.u[last - 1]);
+                    last_element + node_inertia(last)
+                }
+                // Unilateral with a shock sub: the spring to the bit body.
+                (Bottom::ShockSub { stiffness, damping }, Some(bit)) => {
+                    -stiffness * (self.u[last] - bit.displacement) - damping * (self.velocity(last) - bit.velocity)
+                }
                 // Node L: m_L ü_L + c_L u̇_L = N(L) − N_last  ⇒  N(L) = N_last + m_L ü_L + c_L u̇_L,
                 // with the prescribed motion's exact ü, u̇.
-                Bottom::Rigid => {
+                (Bottom::Rigid, None) => {
                     let (_, v, a) = self.rock_motion();
                     let last_element = self.element_stiffness[last - 1] * (self.u[last] - self.u[last - 1]);
                     last_element + self.node_mass[last] * a + self.node_damping[last] * v
                 }
-                Bottom::ShockSub { stiffness, damping } => {
+                (Bottom::ShockSub { stiffness, damping }, None) => {
                     let (s, v, _) = self.rock_motion();
                     -stiffness * (self.u[last] - s) - damping * (self.velocity(last) - v)
                 }

@@ -4,7 +4,7 @@
 //! allocates up front). Counted per thread: the test harness's own threads
 //! allocate now and then.
 
-use bitbounce_integrator::{Bottom, ExplicitStepper, ImplicitStepper, RockSurface, Top};
+use bitbounce_integrator::{BitContact, Bottom, ExplicitStepper, ImplicitStepper, RockSurface, Top};
 use bitbounce_mesh::Mesh;
 use bitbounce_model::Section;
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -70,5 +70,15 @@ fn stepping_allocates_nothing() {
         let allocations = allocations() - before;
         assert_eq!(allocations, 0, "{bottom:?}: {allocations} allocations in 1000 steps");
         assert!(explicit.is_finite() && implicit.is_finite());
+        // Unilateral contact, bouncing (a0 = 1 in against a 10 kN static WOB).
+        let bit = BitContact { mass: 100.0, rock_stiffness: 1e9, rock_damping: 1e3, static_wob: 1e4 };
+        let mut bouncing = ExplicitStepper::with_bit(&mesh, top, bottom, rock, mesh.wave_time_step(), Some(bit));
+        let before = self::allocations();
+        for _ in 0..1000 {
+            bouncing.advance();
+        }
+        let made = self::allocations() - before;
+        assert_eq!(made, 0, "{bottom:?} unilateral: {made} allocations in 1000 steps");
+        assert!(bouncing.is_finite());
     }
 }

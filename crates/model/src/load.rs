@@ -105,6 +105,15 @@ fn read_model(root: &toml::Table, base: &std::path::Path) -> Result<Model, Confi
     };
     crate::well::require_diameters(&diameters, &well, &fluid)?;
 
+    let rop = match top.optional_table("rop")? {
+        None => None,
+        Some(mut t) => {
+            let rop = read_rop(&mut t)?;
+            t.finish()?;
+            Some(rop)
+        }
+    };
+
     let mut sim_table = top.required_table("simulation", "a [simulation] table with at least duration")?;
     let simulation = read_simulation(&mut sim_table)?;
     sim_table.finish()?;
@@ -127,7 +136,8 @@ fn read_model(root: &toml::Table, base: &std::path::Path) -> Result<Model, Confi
             reason: format!("needs at least one element per section ({} sections)", sections.len()),
         });
     }
-    Ok(Model { title, sections, diameters, rig, shock_sub, bit, fluid, well, simulation })
+    check_unilateral(&bit, &simulation)?;
+    Ok(Model { title, sections, diameters, rig, shock_sub, bit, fluid, well, simulation, rop })
 }
 
 fn read_sections(string: &mut TableReader) -> Result<(Vec<Section>, Vec<SectionDiameters>), ConfigError> {
@@ -192,15 +202,86 @@ fn read_bit(t: &mut TableReader) -> Result<Bit, ConfigError> {
     let wob = t.required_non_negative("wob", D::FORCE)?;
     let contact = match t.optional_choice("contact", &["bonded", "unilateral"])? {
         None | Some("bonded") => Contact::Bonded,
-        Some(_) => {
-            return Err(ConfigError::Invalid {
-                key: "bit.contact".into(),
-                reason: "\"unilateral\" (lift-off) is not available yet; use \"bonded\"".into(),
-            })
-        }
+        Some(_) => Contact::Unilateral,
     };
     let ramp = t.non_negative_quantity("ramp", D::TIME, 0.0)?;
-    Ok(Bit { rpm, lobes, amplitude, wob, contact, ramp })
+    let mass = t.non_negative_quantity("mass", D::MASS, Bit::DEFAULT_MASS)?;
+    let rock_stiffness = t.non_negative_quantity("rock_stiffness", D::STIFFNESS, Bit::DEFAULT_ROCK_STIFFNESS)?;
+    let rock_damping = t.non_negative_quantity("rock_damping", D::DAMPING, 0.0)?;
+    Ok(Bit { rpm, lobes, amplitude, wob, contact, ramp, mass, rock_stiffness, rock_damping })
+}
+
+/// `[rop]`: `law = "bingham"` (coefficient K in SI, `wob_exponent` a,
+/// `rpm_exponent` b, `threshold_wob`, `bit_diameter`) or `law = "detournay"`
+/// (`intrinsic_specific_energy`, `cutting_ratio`, `friction_wob`,
+/// `bit_diameter`).
+fn read_rop(t: &mut TableReader) -> Result<RopModel, ConfigError> {
+    let law = t
+        .optional_choice("law", &["bingham", "detournay"])?
+        .ok_or_else(|| ConfigError::Missing { key: "rop.law".into(), hint: "\"bingham\" or \"detournay\"".into() })?;
+    let bit_diameter = t.positive_quantity("bit_diameter", D::LENGTH)?;
+    if law == "bingham" {
+        // Every key read before any is found missing, so the error names the missing one.
+        let coefficient = t.optional_number("coefficient")?;
+        let wob_exponent = t.optional_number("wob_exponent")?;
+        let rpm_exponent = t.optional_number("rpm_exponent")?;
+        let threshold_wob = t.non_negative_quantity("threshold_wob", D::FORCE, 0.0)?;
+        let required = |key: &str, value: Option<f64>, hint: &str| {
+            value.ok_or_else(|| ConfigError::Missing { key: format!("rop.{key}"), hint: hint.into() })
+        };
+        let coefficient = required(
+            "coefficient",
+            coefficient,
+            "K of ROP = K·((W − W_t)/d_b)^a·RPM^b in SI (m/s per (N/m)^a per rpm^b)",
+        )?;
+        t.require("coefficient", coefficient >= 0.0, "must not be negative")?;
+        let wob_exponent =
+            required("wob_exponent", wob_exponent, "the WOB exponent a of the Bingham law, e.g. wob_exponent = 1")?;
+        let rpm_exponent =
+            required("rpm_exponent", rpm_exponent, "the RPM exponent b of the Bingham law, e.g. rpm_exponent = 0.5")?;
+        Ok(RopModel::Bingham { coefficient, wob_exponent, rpm_exponent, threshold_wob, bit_diameter })
+    } else {
+        let intrinsic_specific_energy = t.optional_quantity("intrinsic_specific_energy", D::PRESSURE)?;
+        let cutting_ratio = t.optional_number("cutting_ratio")?;
+        let friction_wob = t.non_negative_quantity("friction_wob", D::FORCE, 0.0)?;
+        let intrinsic_specific_energy = intrinsic_specific_energy.ok_or_else(|| ConfigError::Missing {
+            key: "rop.intrinsic_specific_energy".into(),
+            hint: "ε of the rock, a pressure, e.g. intrinsic_specific_energy = \"100 MPa\"".into(),
+        })?;
+        t.require("intrinsic_specific_energy", intrinsic_specific_energy > 0.0, "must be positive")?;
+        let cutting_ratio = cutting_ratio.ok_or_else(|| ConfigError::Missing {
+            key: "rop.cutting_ratio".into(),
+            hint: "ζ, vertical over horizontal cutting force, e.g. cutting_ratio = 0.6".into(),
+        })?;
+        t.require("cutting_ratio", cutting_ratio > 0.0, "must be positive")?;
+        Ok(RopModel::Detournay { intrinsic_specific_energy, cutting_ratio, friction_wob, bit_diameter })
+    }
+}
+
+/// What the unilateral contact needs of the scheme: the explicit scheme
+/// (the implicit one does not solve the contact yet), and a contact spring
+/// whose own stable step `2√(m_b/k_r)` is at least [`Bit::MIN_CONTACT_STEP`].
+fn check_unilateral(bit: &Bit, simulation: &Simulation) -> Result<(), ConfigError> {
+    if bit.contact != Contact::Unilateral {
+        return Ok(());
+    }
+    if simulation.scheme == Scheme::Implicit {
+        return Err(ConfigError::Invalid {
+            key: "bit.contact".into(),
+            reason: "\"unilateral\" needs scheme = \"explicit\" for now (the implicit scheme does not solve the contact yet)".into(),
+        });
+    }
+    let step = bit.contact_stable_step();
+    if step < Bit::MIN_CONTACT_STEP {
+        return Err(ConfigError::Invalid {
+            key: "bit.rock_stiffness".into(),
+            reason: format!(
+                "k_r = {:.4e} N/m on the bit mass m_b = {:.4e} kg has a stable explicit step 2√(m_b/k_r) = {step:.4e} s, below {:.0e} s; soften the rock, raise bit.mass, or use the implicit scheme",
+                bit.rock_stiffness, bit.mass, Bit::MIN_CONTACT_STEP
+            ),
+        });
+    }
+    Ok(())
 }
 
 fn read_simulation(t: &mut TableReader) -> Result<Simulation, ConfigError> {

@@ -73,12 +73,18 @@ pub struct ShockSub {
 pub enum Contact {
     /// The bit follows the rock surface; the linear model of the seed.
     Bonded,
+    /// The bit is a body of its own ([`Bit::mass`]) pressed on the rock by a
+    /// one-sided spring and dashpot ([`Bit::rock_stiffness`],
+    /// [`Bit::rock_damping`]): it may lift off, and the contact force is
+    /// never tensile.
+    Unilateral,
 }
 
 impl Contact {
     pub fn as_str(self) -> &'static str {
         match self {
             Contact::Bonded => "bonded",
+            Contact::Unilateral => "unilateral",
         }
     }
 }
@@ -98,6 +104,13 @@ pub struct Bit {
     pub contact: Contact,
     /// Duration of the smooth start of the excitation, s (0: none).
     pub ramp: f64,
+    /// Unilateral contact: mass of the bit (and the sub below the shock
+    /// sub) that can lift off, kg.
+    pub mass: f64,
+    /// Unilateral contact: rock stiffness k_r under the bit, N/m.
+    pub rock_stiffness: f64,
+    /// Unilateral contact: rock damping c_r under the bit, N·s/m.
+    pub rock_damping: f64,
 }
 
 impl Bit {
@@ -105,6 +118,56 @@ impl Bit {
     pub fn excitation_angular_frequency(&self) -> f64 {
         f64::from(self.lobes) * self.rpm * std::f64::consts::TAU / 60.0
     }
+
+    /// Default [`Bit::mass`]: a roller-cone bit and its sub, kg.
+    pub const DEFAULT_MASS: f64 = 100.0;
+    /// Default [`Bit::rock_stiffness`], N/m: stiff rock, 1 mm of extra
+    /// penetration per MN.
+    pub const DEFAULT_ROCK_STIFFNESS: f64 = 1e9;
+    /// Smallest stable step of the contact spring on the bit mass allowed
+    /// with the explicit scheme, s.
+    pub const MIN_CONTACT_STEP: f64 = 1e-9;
+
+    /// Stable explicit step of the bit mass on the rock spring,
+    /// `2 √(m_b / k_r)`, s (∞ for a rock without stiffness).
+    pub fn contact_stable_step(&self) -> f64 {
+        if self.rock_stiffness > 0.0 {
+            2.0 * (self.mass / self.rock_stiffness).sqrt()
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
+/// Rate-of-penetration law of `[rop]` (SI): evaluated each step from the
+/// instantaneous contact force.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RopModel {
+    /// Bingham/Maurer: `ROP = K ((W − W_t)/d_b)^a · RPM^b` for W > W_t.
+    Bingham {
+        /// K, m/s per (N/m)^a per rpm^b
+        coefficient: f64,
+        /// a
+        wob_exponent: f64,
+        /// b
+        rpm_exponent: f64,
+        /// W_t, N
+        threshold_wob: f64,
+        /// d_b, m
+        bit_diameter: f64,
+    },
+    /// Detournay–Defourny: depth of cut per revolution
+    /// `(W − W_f)/(ζ ε d_b/2)`, `ROP = depth · RPM/60`.
+    Detournay {
+        /// ε, Pa
+        intrinsic_specific_energy: f64,
+        /// ζ
+        cutting_ratio: f64,
+        /// W_f, N
+        friction_wob: f64,
+        /// d_b, m
+        bit_diameter: f64,
+    },
 }
 
 /// Drilling fluid around and inside the string.
@@ -201,6 +264,8 @@ pub struct Model {
     /// Survey, friction and torque on bit; vertical when no survey is given.
     pub well: Well,
     pub simulation: Simulation,
+    /// `[rop]`, when given.
+    pub rop: Option<RopModel>,
 }
 
 impl Model {

@@ -12,6 +12,11 @@ use serde_json::json;
 use std::path::Path;
 
 /// How the explicit scheme keeps the boundary springs from lowering the step.
+/// How the explicit scheme treats the unilateral bit–rock contact.
+const CONTACT_TREATMENT: &str =
+    "the contact (and the shock sub to the bit) is averaged over n±1 at the bit and solved exactly each step \
+(contact branch, else flight), so k_r does not limit the explicit step";
+
 const BOUNDARY_TREATMENT: &str = "boundary springs (rig k, shock sub K) and dashpots are implicit at their node, \
 so dt = courant · min(dx/a) is stable with any k, K, M";
 
@@ -112,6 +117,12 @@ fn report_json(p: &Prepared, resolution: &TimeResolution) -> serde_json::Value {
         "string_length_m": model.string_length(),
         "excitation_angular_frequency_rad_s": model.bit.excitation_angular_frequency(),
         "excitation_frequency_hz": model.bit.excitation_angular_frequency() / std::f64::consts::TAU,
+        "bit": {
+            "contact": model.bit.contact.as_str(), "mass_kg": model.bit.mass,
+            "rock_stiffness_n_m": model.bit.rock_stiffness, "rock_damping_n_s_m": model.bit.rock_damping,
+            "contact_stable_step_s": model.bit.contact_stable_step(),
+            "contact_treatment": (model.bit.contact == bitbounce_model::Contact::Unilateral).then_some(CONTACT_TREATMENT),
+        },
         "static": {
             "air_weight_n": p.statics.air_weight, "buoyed_weight_n": p.statics.buoyed_weight,
             "wob_n": p.statics.wob, "hook_load_n": p.statics.hook_load,
@@ -180,6 +191,24 @@ fn print_report(p: &Prepared, resolution: &TimeResolution) {
         model.bit.amplitude * 1e3,
         model.bit.contact.as_str()
     );
+    if model.bit.contact == bitbounce_model::Contact::Unilateral {
+        let bit = &model.bit;
+        println!(
+            "bit (unilateral): m_b = {:.4e} kg, k_r = {:.4e} N/m, c_r = {:.4e} N·s/m; contact step 2√(m_b/k_r) = {:.4e} s ({:.1} × dt); {CONTACT_TREATMENT}",
+            bit.mass,
+            bit.rock_stiffness,
+            bit.rock_damping,
+            bit.contact_stable_step(),
+            bit.contact_stable_step() / p.plan.dt
+        );
+        // Stable at any step, but resolved only with several steps per contact period π√(m_b/k_r)·2.
+        if bit.contact_stable_step() < 10.0 * p.plan.dt {
+            println!(
+                "warning: dt = {:.4e} s is more than a tenth of 2√(m_b/k_r): the bit's contact oscillation is not resolved, so the count and timing of short bounces depend on dt (refine the mesh, raise bit.mass or soften the rock to resolve them)",
+                p.plan.dt
+            );
+        }
+    }
     println!(
         "static: weight in air {:.2} kN, buoyed {:.2} kN, WOB0 {:.2} kN, hook load HL0 {:.2} kN",
         p.statics.air_weight / 1e3,

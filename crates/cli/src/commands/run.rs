@@ -5,8 +5,13 @@ use crate::failure::{Classify, Failure};
 use crate::prepare::{prepare_with, PrepareOptions, Prepared};
 use crate::recorder::run_series;
 use crate::simulation::{simulate, Simulated, Until};
-use crate::summary::{print_steady_state, print_summary, steady_attributes, summary_attributes};
+use crate::summary::{
+    bounce_attributes, print_bounce, print_rop, print_steady_state, print_summary, rop_attributes, steady_attributes,
+    summary_attributes, write_events,
+};
 use anyhow::anyhow;
+use bitbounce_coupling::bounce::BounceTracker;
+use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{RunStatistics, SteadyState};
 use bitbounce_integrator::RunOutcome;
 use bitbounce_store::{AttrValue, RootAttributes, RunStatus, RunWriter};
@@ -31,6 +36,10 @@ pub struct RunReport {
     pub steady: SteadyState,
     /// Time of the last stored sample, s.
     pub simulated: f64,
+    /// Unilateral contact: the bounces and their steady statistics.
+    pub bounce: Option<BounceTracker>,
+    /// `[rop]`: drilled depth and ROP.
+    pub rop: Option<RopTracker>,
 }
 
 /// `force`: accept an implicit time step above a quarter of the excitation period.
@@ -66,6 +75,12 @@ pub fn run(
             report.path.display()
         );
         print_summary(&report.statistics, &prepared.statics, report.simulated);
+        if let Some(bounce) = &report.bounce {
+            print_bounce(bounce);
+        }
+        if let Some(rop) = &report.rop {
+            print_rop(rop, prepared.statics.wob);
+        }
         print_steady_state(&report.steady, prepared.model().simulation.steady_periods);
     }
     Ok(())
@@ -85,7 +100,7 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
     writer.write_array("/mesh/x", "m", &mesh.x).runtime()?;
     writer.write_group_attributes("/", &[("kind".into(), AttrValue::Str("run".into()))]).runtime()?;
 
-    let Simulated { outcome, statistics, steady, simulated, writer } =
+    let Simulated { outcome, statistics, steady, simulated, bounce, rop, writer } =
         simulate(prepared, Some(writer), quiet, Until { stop: Some(stop), settled: false });
     let Some(mut writer) = writer else {
         return Err(anyhow!("the run lost its output file")).runtime();
@@ -93,11 +108,18 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
     let mut summary = summary_attributes(&statistics, &prepared.statics, &plan);
     summary.push(("simulated_time".into(), AttrValue::F64(simulated)));
     summary.extend(steady_attributes(&steady));
+    if let Some(bounce) = &bounce {
+        summary.extend(bounce_attributes(bounce));
+        write_events(&mut writer, bounce).runtime()?;
+    }
+    if let Some(rop) = &rop {
+        summary.extend(rop_attributes(rop, prepared.statics.wob));
+    }
     match outcome {
         Ok(RunOutcome::Complete { .. }) => {
             writer.write_group_attributes("/summary", &summary).runtime()?;
             let path = writer.finish(RunStatus::Complete).runtime()?;
-            Ok(RunReport { path, statistics, steady, simulated })
+            Ok(RunReport { path, statistics, steady, simulated, bounce, rop })
         }
         Ok(RunOutcome::Interrupted { time, .. }) => {
             writer.write_group_attributes("/summary", &summary).runtime()?;

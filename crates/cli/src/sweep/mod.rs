@@ -13,12 +13,12 @@ use crate::simulation::{simulate, Until};
 use bitbounce_analytic::steady_state;
 use bitbounce_integrator::{RunError, RunOutcome};
 use bitbounce_mesh::Mesh;
-use bitbounce_model::{load_file, LoadedConfig, Scheme};
+use bitbounce_model::{load_file, Contact, LoadedConfig, Scheme};
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
 /// The time-domain figures of a case, with their units, in column order.
-pub const QUANTITIES: [(&str, &str); 13] = [
+pub const QUANTITIES: [(&str, &str); 14] = [
     ("amplitude_top", "m"),
     ("amplitude_collar_bottom", "m"),
     ("amplitude_bit", "m"),
@@ -32,6 +32,7 @@ pub const QUANTITIES: [(&str, &str); 13] = [
     ("lift_off_fraction", "1"),
     ("settled", "1"),
     ("simulated_time", "s"),
+    ("rop_mean", "m/s"),
 ];
 
 /// The analytic figures, with their units, in column order.
@@ -100,11 +101,15 @@ pub fn prepare_cases(cases: Vec<LoadedConfig>) -> Result<Vec<Prepared>, Failure>
     cases.into_iter().map(prepare_loaded).collect()
 }
 
-/// Runs one case to its steady state.
+/// Runs one case to its steady state (bonded), or for its whole maximum
+/// duration (unilateral contact or `[rop]`: the lift-off fraction and the
+/// mean ROP are those of the second half of the run, which a settled stop
+/// could leave empty).
 pub fn run_case(prepared: &Prepared, settings: &SweepSettings) -> CaseResult {
     let stop = AtomicBool::new(false);
-    let simulated = simulate(prepared, None, true, Until { stop: Some(&stop), settled: true });
     let model = prepared.model();
+    let settled = model.bit.contact == Contact::Bonded && model.rop.is_none();
+    let simulated = simulate(prepared, None, true, Until { stop: Some(&stop), settled });
     let failure = match &simulated.outcome {
         Ok(RunOutcome::Complete { .. } | RunOutcome::Interrupted { .. }) => None,
         Err(e @ RunError::Unstable { .. }) | Err(e @ RunError::Observer { .. }) => Some(e.to_string()),
@@ -123,9 +128,18 @@ pub fn run_case(prepared: &Prepared, settings: &SweepSettings) -> CaseResult {
         amplitude("hook_load_scenario2"),
         amplitude("acceleration_top"),
         amplitude("acceleration_collar_bottom"),
-        lift_off_fraction(wob_mean, wob),
+        match &simulated.bounce {
+            Some(bounce) if failure.is_none() => bounce.lift_off_fraction(),
+            Some(_) => f64::NAN,
+            None => lift_off_fraction(wob_mean, wob),
+        },
         if simulated.steady.settled { 1.0 } else { 0.0 },
         simulated.simulated,
+        // `[rop]`: mean ROP over the second half of the run (NaN without one).
+        match &simulated.rop {
+            Some(rop) if failure.is_none() => rop.steady.mean_rop(),
+            _ => f64::NAN,
+        },
     ];
     let analytic = settings.analytic.then(|| {
         let omega = model.bit.excitation_angular_frequency();

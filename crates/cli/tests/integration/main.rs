@@ -2,6 +2,7 @@
 
 mod analytic;
 mod bad_input;
+mod bounce;
 mod check;
 mod implicit;
 mod interrupt;
