@@ -104,6 +104,10 @@ pub fn print_summary(stats: &RunStatistics, statics: &StaticState, simulated: f6
         })
         .collect();
     println!("peak acceleration: {}", accelerations.join(", "));
+}
+
+/// The bonded model's verdict on lift-off: where its WOB went tensile.
+pub fn print_tensile_wob(stats: &RunStatistics) {
     if stats.tensile_wob_steps == 0 {
         println!("lift-off: none (the WOB stayed compressive)");
     } else {

@@ -6,8 +6,8 @@ use crate::prepare::{prepare_with, PrepareOptions, Prepared};
 use crate::recorder::run_series;
 use crate::simulation::{simulate, Simulated, Until};
 use crate::summary::{
-    bounce_attributes, print_bounce, print_rop, print_steady_state, print_summary, rop_attributes, steady_attributes,
-    summary_attributes, write_events,
+    bounce_attributes, print_bounce, print_rop, print_steady_state, print_summary, print_tensile_wob, rop_attributes,
+    steady_attributes, summary_attributes, write_events,
 };
 use anyhow::anyhow;
 use bitbounce_coupling::bounce::BounceTracker;
@@ -75,8 +75,9 @@ pub fn run(
             report.path.display()
         );
         print_summary(&report.statistics, &prepared.statics, report.simulated);
-        if let Some(bounce) = &report.bounce {
-            print_bounce(bounce);
+        match &report.bounce {
+            Some(bounce) => print_bounce(bounce),
+            None => print_tensile_wob(&report.statistics),
         }
         if let Some(rop) = &report.rop {
             print_rop(rop, prepared.statics.wob);
