@@ -7,7 +7,7 @@ use crate::prepare::Prepared;
 use crate::progress::Progress;
 use crate::recorder::{Recorder, STEADY_SERIES};
 use bitbounce_coupling::bounce::BounceTracker;
-use bitbounce_coupling::rop::{RopLaw, RopTracker};
+use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{RunStatistics, SteadyState, SteadyStateTracker};
 use bitbounce_integrator::{
     run, BitContact, Bottom, ExplicitStepper, ImplicitError, ImplicitStepper, RockSurface, RunError, RunOutcome,
@@ -137,10 +137,7 @@ fn simulate_with<S: Stepper>(
     if model.bit.contact == Contact::Unilateral {
         recorder.track_bounces(BitContact::from_model(model), 0.5 * model.simulation.duration);
     }
-    recorder.rop = model
-        .rop
-        .as_ref()
-        .map(|r| RopTracker::new(RopLaw::from_model(r), model.bit.rpm, 0.5 * model.simulation.duration));
+    recorder.rop = model.rop.as_ref().map(|r| RopTracker::new(*r, model.bit.rpm, 0.5 * model.simulation.duration));
     let mut progress = Progress::new(plan.steps, mesh.nodes(), quiet);
     let mut observers = vec![
         Scheduled { every: 1, observer: &mut recorder },

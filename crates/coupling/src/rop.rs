@@ -2,37 +2,8 @@
 //! power law with a threshold WOB, and a Detournay–Defourny depth-of-cut law.
 //! Evaluated each step (0 in flight), integrated to the drilled depth.
 
-/// How the bit drills.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum RopLaw {
-    /// Bingham (1964) / Maurer (1962) type:
-    /// `ROP = K · ((W − W_t)/d_b)^a · N^b` for `W > W_t`, else 0.
-    Bingham {
-        /// K, in m/s per (N/m)^a per rpm^b.
-        coefficient: f64,
-        /// a
-        wob_exponent: f64,
-        /// b
-        rpm_exponent: f64,
-        /// W_t, N
-        threshold_wob: f64,
-        /// d_b, m
-        bit_diameter: f64,
-    },
-    /// Detournay & Defourny (1992) drag-bit law with the contact (friction)
-    /// part fully mobilised: depth of cut per revolution
-    /// `δ = (W − W_f)/(ζ ε a)`, `ROP = δ · N/60`, for `W > W_f`, else 0.
-    Detournay {
-        /// ε, intrinsic specific energy of the rock, Pa
-        intrinsic_specific_energy: f64,
-        /// ζ, ratio of vertical to horizontal cutting force
-        cutting_ratio: f64,
-        /// W_f, force carried by the wear flats (contact), N
-        friction_wob: f64,
-        /// d_b, m (a = d_b/2)
-        bit_diameter: f64,
-    },
-}
+/// How the bit drills: the config's `[rop]` law (see [`bitbounce_model::RopModel`]).
+pub use bitbounce_model::RopModel as RopLaw;
 
 /// Bingham/Maurer type law: `ROP = K · ((W − W_t)/d_b)^a · N^b`, m/s,
 /// with W the bit force (N), d_b (m) and N in RPM.
@@ -68,37 +39,14 @@ pub fn detournay_rop(
     depth_of_cut * rpm / 60.0
 }
 
-impl RopLaw {
-    /// ROP at bit force `wob` (N, 0 in flight) and rotary speed `rpm`, m/s.
-    pub fn rate(&self, wob: f64, rpm: f64) -> f64 {
-        match *self {
-            RopLaw::Bingham { coefficient, wob_exponent, rpm_exponent, threshold_wob, bit_diameter } => {
-                bingham_rop(coefficient, wob_exponent, rpm_exponent, threshold_wob, bit_diameter, wob, rpm)
-            }
-            RopLaw::Detournay { intrinsic_specific_energy, cutting_ratio, friction_wob, bit_diameter } => {
-                detournay_rop(intrinsic_specific_energy, cutting_ratio, friction_wob, bit_diameter, wob, rpm)
-            }
+/// ROP of `law` at bit force `wob` (N, 0 in flight) and rotary speed `rpm`, m/s.
+pub fn rop_rate(law: &RopLaw, wob: f64, rpm: f64) -> f64 {
+    match *law {
+        RopLaw::Bingham { coefficient, wob_exponent, rpm_exponent, threshold_wob, bit_diameter } => {
+            bingham_rop(coefficient, wob_exponent, rpm_exponent, threshold_wob, bit_diameter, wob, rpm)
         }
-    }
-}
-
-impl RopLaw {
-    /// The law of a config's `[rop]`.
-    pub fn from_model(rop: &bitbounce_model::RopModel) -> Self {
-        match *rop {
-            bitbounce_model::RopModel::Bingham {
-                coefficient,
-                wob_exponent,
-                rpm_exponent,
-                threshold_wob,
-                bit_diameter,
-            } => RopLaw::Bingham { coefficient, wob_exponent, rpm_exponent, threshold_wob, bit_diameter },
-            bitbounce_model::RopModel::Detournay {
-                intrinsic_specific_energy,
-                cutting_ratio,
-                friction_wob,
-                bit_diameter,
-            } => RopLaw::Detournay { intrinsic_specific_energy, cutting_ratio, friction_wob, bit_diameter },
+        RopLaw::Detournay { intrinsic_specific_energy, cutting_ratio, friction_wob, bit_diameter } => {
+            detournay_rop(intrinsic_specific_energy, cutting_ratio, friction_wob, bit_diameter, wob, rpm)
         }
     }
 }
@@ -123,7 +71,7 @@ impl RopTracker {
 
     /// One step of `dt` (s) at time `time` (s) with bit force `wob` (N, 0 in flight).
     pub fn push(&mut self, time: f64, wob: f64, dt: f64) {
-        let rop = self.law.rate(wob.max(0.0), self.rpm);
+        let rop = rop_rate(&self.law, wob.max(0.0), self.rpm);
         self.total.advance(rop, dt);
         if time >= self.steady_from {
             self.steady.advance(rop, dt);
@@ -132,7 +80,7 @@ impl RopTracker {
 
     /// ROP at a constant bit force `wob`, m/s (the static WOB0: the ROP without vibration).
     pub fn rop_at(&self, wob: f64) -> f64 {
-        self.law.rate(wob, self.rpm)
+        rop_rate(&self.law, wob, self.rpm)
     }
 
     /// Reduction of the steady mean ROP from the ROP at `static_wob`, %:
