@@ -9,9 +9,9 @@
 //!   matrix in place, faer's sparse Cholesky (`LLᵀ`, simplicial, natural
 //!   order, `Par::Seq`) against Thomas (`LDLᵀ`). Target: faer within 2×.
 
-use bitbounce_integrator::{Bottom, ExplicitStepper, ImplicitStepper, RockSurface, SparseCholesky, Thomas, Top};
+use bitbounce_benches::{seed_feet_mesh, BOTTOM, ROCK, TOP};
+use bitbounce_integrator::{ExplicitStepper, ImplicitStepper, SparseCholesky, Thomas};
 use bitbounce_mesh::Mesh;
-use bitbounce_model::Section;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
 
@@ -19,30 +19,8 @@ const STEPS_PER_ITERATION: u64 = 200;
 const SIZES: [usize; 3] = [1_000, 10_000, 100_000];
 
 fn mesh(nodes: usize) -> Mesh {
-    let sections = [
-        Section {
-            name: "pipe".into(),
-            length: 2865.0,
-            area: 3.787e-3,
-            youngs_modulus: 2.068e11,
-            density: 7801.4,
-            damping: 61.2,
-        },
-        Section {
-            name: "collars".into(),
-            length: 183.0,
-            area: 1.9097e-2,
-            youngs_modulus: 2.068e11,
-            density: 7801.4,
-            damping: 91.8,
-        },
-    ];
-    Mesh::new(&sections, nodes - 1).expect("mesh")
+    seed_feet_mesh(nodes)
 }
-
-const TOP: Top = Top { mass: 6812.0, stiffness: 1.138e7, damping: 0.0 };
-const BOTTOM: Bottom = Bottom::ShockSub { stiffness: 7.0e6, damping: 0.0 };
-const ROCK: RockSurface = RockSurface { amplitude: 0.0254, angular_frequency: 39.58, ramp: 0.0, offset: 0.0 };
 
 fn implicit(mesh: &Mesh) -> ImplicitStepper {
     ImplicitStepper::new(mesh, TOP, BOTTOM, ROCK, 20.0 * mesh.wave_time_step(), 0.9).expect("implicit stepper")

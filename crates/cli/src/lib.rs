@@ -12,3 +12,13 @@ pub mod simulation;
 pub mod summary;
 pub mod sweep;
 pub mod validation;
+
+/// The root attributes every file bitbounce writes carries: software,
+/// version and the fully resolved config.
+pub fn root_attributes(config: &str) -> bitbounce_store::RootAttributes {
+    bitbounce_store::RootAttributes {
+        software: "bitbounce".into(),
+        version: env!("CARGO_PKG_VERSION").into(),
+        config: config.into(),
+    }
+}

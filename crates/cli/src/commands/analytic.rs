@@ -5,7 +5,7 @@ use crate::failure::{Classify, Failure};
 use anyhow::anyhow;
 use bitbounce_analytic::{frequency_response, ResponsePoint};
 use bitbounce_model::load_file;
-use bitbounce_store::{write_table_file, AttrValue, Column, RootAttributes};
+use bitbounce_store::{write_table_file, AttrValue, Column};
 use std::path::{Path, PathBuf};
 
 /// Most RPM values one command takes.
@@ -63,11 +63,7 @@ pub fn analytic(
                 values: points.iter().map(|p| p.values()[i]).collect(),
             })
             .collect();
-        let root = RootAttributes {
-            software: "bitbounce".into(),
-            version: env!("CARGO_PKG_VERSION").into(),
-            config: loaded.resolved.clone(),
-        };
+        let root = crate::root_attributes(&loaded.resolved);
         let kind = [("/".to_string(), vec![("kind".to_string(), AttrValue::Str("frequency_response".into()))])];
         write_table_file(&output, &root, &columns, &kind)
             .bad_input_with(format!("cannot write the output file {}", output.display()))?;

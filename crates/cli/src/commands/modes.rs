@@ -5,7 +5,7 @@
 use crate::failure::{Classify, Failure};
 use bitbounce_analytic::{discrete_natural_frequencies, natural_frequencies, EigenSolver, NaturalMode};
 use bitbounce_model::{load_file, Model};
-use bitbounce_store::{write_table_file, AttrValue, Column, RootAttributes};
+use bitbounce_store::{write_table_file, AttrValue, Column};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -73,11 +73,7 @@ fn write_modes(
         ("/modes".to_string(), vec![("lobes".to_string(), AttrValue::U64(u64::from(lobes)))]),
         ("/".to_string(), vec![("kind".to_string(), AttrValue::Str("modes".into()))]),
     ];
-    let root = RootAttributes {
-        software: "bitbounce".into(),
-        version: env!("CARGO_PKG_VERSION").into(),
-        config: config.into(),
-    };
+    let root = crate::root_attributes(config);
     write_table_file(output, &root, &columns, &group_attrs)
         .bad_input_with(format!("cannot write the output file {}", output.display()))?;
     Ok(())

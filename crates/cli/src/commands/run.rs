@@ -14,7 +14,7 @@ use bitbounce_coupling::bounce::BounceTracker;
 use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{RunStatistics, SteadyState};
 use bitbounce_integrator::RunOutcome;
-use bitbounce_store::{AttrValue, RootAttributes, RunStatus, RunWriter};
+use bitbounce_store::{AttrValue, RunStatus, RunWriter};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -91,11 +91,7 @@ pub fn run(
 /// `.partial`, renamed when closed). Stops cleanly when `stop` is raised.
 pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBool) -> Result<RunReport, Failure> {
     let (mesh, plan) = (&prepared.mesh, prepared.plan);
-    let root = RootAttributes {
-        software: "bitbounce".into(),
-        version: env!("CARGO_PKG_VERSION").into(),
-        config: prepared.config.resolved.clone(),
-    };
+    let root = crate::root_attributes(&prepared.config.resolved);
     let mut writer = RunWriter::create(output, &root, &run_series(mesh), CHUNK_SAMPLES)
         .bad_input_with(format!("cannot write the output file {}", output.display()))?;
     writer.write_array("/mesh/x", "m", &mesh.x).runtime()?;

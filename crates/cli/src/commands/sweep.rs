@@ -7,7 +7,7 @@ use crate::sweep::spec::{case_count, case_indices, case_overrides, parse_vary, V
 use crate::sweep::{load_cases, prepare_cases, run_case, CaseResult, SweepSettings, ANALYTIC_QUANTITIES, QUANTITIES};
 use anyhow::anyhow;
 use bitbounce_model::load_file;
-use bitbounce_store::{write_table_file, AttrValue, Column, RootAttributes};
+use bitbounce_store::{write_table_file, AttrValue, Column};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use std::io::IsTerminal;
@@ -150,11 +150,7 @@ fn write_sweep(output: &Path, config: &str, varied: &[Varied], results: &[CaseRe
         ));
     }
     group_attrs.push(("/".to_string(), vec![("kind".to_string(), AttrValue::Str("sweep".into()))]));
-    let root = RootAttributes {
-        software: "bitbounce".into(),
-        version: env!("CARGO_PKG_VERSION").into(),
-        config: config.into(),
-    };
+    let root = crate::root_attributes(config);
     write_table_file(output, &root, &columns, &group_attrs)
         .bad_input_with(format!("cannot write the output file {}", output.display()))?;
     Ok(())

@@ -7,7 +7,7 @@ use crate::failure::{Classify, Failure};
 use bitbounce_coupling::torque_drag::ELEMENT_LENGTH;
 use bitbounce_coupling::{Mode, TorqueDrag};
 use bitbounce_model::{load_file, LoadedConfig, Model};
-use bitbounce_store::{write_table_file, AttrValue, Column, RootAttributes};
+use bitbounce_store::{write_table_file, AttrValue, Column};
 use serde_json::{json, Map, Value};
 use std::path::{Path, PathBuf};
 
@@ -181,10 +181,6 @@ fn write_file(output: &Path, loaded: &LoadedConfig, td: &TorqueDrag) -> Result<P
         summary.push(("neutral_point_tvd".to_string(), AttrValue::F64(p.tvd)));
     }
     groups.push(("/torque_drag".to_string(), summary));
-    let root = RootAttributes {
-        software: "bitbounce".into(),
-        version: env!("CARGO_PKG_VERSION").into(),
-        config: loaded.resolved.clone(),
-    };
+    let root = crate::root_attributes(&loaded.resolved);
     write_table_file(output, &root, &columns, &groups)
 }
