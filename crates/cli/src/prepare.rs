@@ -46,6 +46,18 @@ impl Prepared {
             }
             (Scheme::Explicit, None) => {}
         }
+        let bit = &model.bit;
+        let undamped_contact = model.simulation.scheme == Scheme::Implicit
+            && model.simulation.rho_infinity == 1.0
+            && bit.contact == bitbounce_model::Contact::Unilateral
+            && bit.contact_stable_step() < 10.0 * self.plan.dt;
+        if undamped_contact {
+            warnings.push(format!(
+                "`simulation.rho_infinity` = 1 (the trapezoidal rule) does not damp the bit's unresolved contact oscillation (2√(m_b/k_r) = {:.3e} s against dt = {:.3e} s): the contact force rings and the bounce statistics are not to be trusted; use rho_infinity < 1 (e.g. 0.9) or a time step below a tenth of the contact step",
+                bit.contact_stable_step(),
+                self.plan.dt
+            ));
+        }
         warnings
     }
 

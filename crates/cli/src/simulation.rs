@@ -65,13 +65,14 @@ pub fn simulate(prepared: &Prepared, writer: Option<RunWriter>, quiet: bool, unt
 /// systems that cannot be factorised before anything is written.
 pub fn implicit_stepper(prepared: &Prepared) -> Result<ImplicitStepper, ImplicitError> {
     let model = prepared.model();
-    ImplicitStepper::new(
+    ImplicitStepper::with_bit(
         &prepared.mesh,
         Top::from_model(model),
         Bottom::from_model(model),
         RockSurface::from_model(model),
         prepared.plan.dt,
         model.simulation.rho_infinity,
+        BitContact::from_model(model),
     )
 }
 

@@ -123,6 +123,24 @@ impl BitContact {
     pub fn contact_force(&self, penetration: f64, penetration_rate: f64) -> f64 {
         (self.static_wob + self.rock_stiffness * penetration + self.rock_damping * penetration_rate).max(0.0)
     }
+
+    /// The contact spring's potential about static equilibrium,
+    /// `V(δ) = ∫₀^δ (max(0, WOB0 + k_r x) − WOB0) dx`, J: `½ k_r δ²` while the
+    /// spring is compressed, growing as `−WOB0 δ` beyond lift-off (the static
+    /// load lifted with the bit). Its rate is the elastic part of the contact
+    /// force's power; the rest of `(F − WOB0) δ̇` is the contact dissipation.
+    pub fn potential(&self, penetration: f64) -> f64 {
+        let (k, w) = (self.rock_stiffness, self.static_wob);
+        if k <= 0.0 {
+            return -w * penetration;
+        }
+        let lift_off = -w / k;
+        if penetration >= lift_off {
+            0.5 * k * penetration * penetration
+        } else {
+            0.5 * k * lift_off * lift_off - w * (penetration - lift_off)
+        }
+    }
 }
 
 /// The bit's state at one level, for observers.

@@ -86,7 +86,8 @@ impl StateView<'_> {
     pub fn equilibrium_acceleration(&self, node: usize) -> f64 {
         let last = self.collar_bottom();
         if node == last && self.bottom == Bottom::Rigid {
-            return self.rock.acceleration;
+            // Lumped with a unilateral bit the node is the bit; otherwise it rides the rock.
+            return self.bit.map_or(self.rock.acceleration, |bit| bit.acceleration);
         }
         let mut mass = self.node_mass[node];
         let mut damping = self.node_damping[node];
@@ -99,7 +100,13 @@ impl StateView<'_> {
             if let Bottom::ShockSub { damping: c_s, .. } = self.bottom {
                 damping += c_s;
             }
-            force += self.bottom.rock_force(self.rock);
+            force += match (self.bottom, self.bit) {
+                // The shock sub to a unilateral bit body.
+                (Bottom::ShockSub { stiffness, damping }, Some(bit)) => {
+                    stiffness * bit.displacement + damping * bit.velocity
+                }
+                _ => self.bottom.rock_force(self.rock),
+            };
         }
         (force - damping * self.velocity(node)) / mass
     }

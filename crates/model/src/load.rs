@@ -258,18 +258,12 @@ fn read_rop(t: &mut TableReader) -> Result<RopModel, ConfigError> {
     }
 }
 
-/// What the unilateral contact needs of the scheme: the explicit scheme
-/// (the implicit one does not solve the contact yet), and a contact spring
-/// whose own stable step `2√(m_b/k_r)` is at least [`Bit::MIN_CONTACT_STEP`].
+/// What the unilateral contact needs of the scheme: under the explicit
+/// scheme a contact spring whose own stable step `2√(m_b/k_r)` is at least
+/// [`Bit::MIN_CONTACT_STEP`] (the implicit scheme is stable at any k_r).
 fn check_unilateral(bit: &Bit, simulation: &Simulation) -> Result<(), ConfigError> {
-    if bit.contact != Contact::Unilateral {
+    if bit.contact != Contact::Unilateral || simulation.scheme == Scheme::Implicit {
         return Ok(());
-    }
-    if simulation.scheme == Scheme::Implicit {
-        return Err(ConfigError::Invalid {
-            key: "bit.contact".into(),
-            reason: "\"unilateral\" needs scheme = \"explicit\" for now (the implicit scheme does not solve the contact yet)".into(),
-        });
     }
     let step = bit.contact_stable_step();
     if step < Bit::MIN_CONTACT_STEP {

@@ -17,6 +17,18 @@ const CONTACT_TREATMENT: &str =
     "the contact (and the shock sub to the bit) is averaged over n±1 at the bit and solved exactly each step \
 (contact branch, else flight), so k_r does not limit the explicit step";
 
+/// How the implicit scheme treats it.
+const IMPLICIT_CONTACT_TREATMENT: &str = "the contact force at n+1 is solved exactly each step through the bit's \
+influence column S⁻¹e_bit (an active set of one: contact branch, else flight; no iteration, no chattering)";
+
+/// The contact treatment of the model's scheme.
+fn contact_treatment(scheme: Scheme) -> &'static str {
+    match scheme {
+        Scheme::Explicit => CONTACT_TREATMENT,
+        Scheme::Implicit => IMPLICIT_CONTACT_TREATMENT,
+    }
+}
+
 const BOUNDARY_TREATMENT: &str = "boundary springs (rig k, shock sub K) and dashpots are implicit at their node, \
 so dt = courant · min(dx/a) is stable with any k, K, M";
 
@@ -121,7 +133,7 @@ fn report_json(p: &Prepared, resolution: &TimeResolution) -> serde_json::Value {
             "contact": model.bit.contact.as_str(), "mass_kg": model.bit.mass,
             "rock_stiffness_n_m": model.bit.rock_stiffness, "rock_damping_n_s_m": model.bit.rock_damping,
             "contact_stable_step_s": model.bit.contact_stable_step(),
-            "contact_treatment": (model.bit.contact == bitbounce_model::Contact::Unilateral).then_some(CONTACT_TREATMENT),
+            "contact_treatment": (model.bit.contact == bitbounce_model::Contact::Unilateral).then_some(contact_treatment(model.simulation.scheme)),
         },
         "static": {
             "air_weight_n": p.statics.air_weight, "buoyed_weight_n": p.statics.buoyed_weight,
@@ -194,12 +206,13 @@ fn print_report(p: &Prepared, resolution: &TimeResolution) {
     if model.bit.contact == bitbounce_model::Contact::Unilateral {
         let bit = &model.bit;
         println!(
-            "bit (unilateral): m_b = {:.4e} kg, k_r = {:.4e} N/m, c_r = {:.4e} N·s/m; contact step 2√(m_b/k_r) = {:.4e} s ({:.1} × dt); {CONTACT_TREATMENT}",
+            "bit (unilateral): m_b = {:.4e} kg, k_r = {:.4e} N/m, c_r = {:.4e} N·s/m; contact step 2√(m_b/k_r) = {:.4e} s ({:.1} × dt); {}",
             bit.mass,
             bit.rock_stiffness,
             bit.rock_damping,
             bit.contact_stable_step(),
-            bit.contact_stable_step() / p.plan.dt
+            bit.contact_stable_step() / p.plan.dt,
+            contact_treatment(model.simulation.scheme)
         );
         // Stable at any step, but resolved only with several steps per contact period π√(m_b/k_r)·2.
         if bit.contact_stable_step() < 10.0 * p.plan.dt {

@@ -61,7 +61,6 @@ const CASES: &[Case] = &[
     Case { name: "negative rock stiffness", spoil: Spoil::Args(&["--set", "bit.rock_stiffness=-1e9 N/m"]), expect: &["bit.rock_stiffness", "must not be negative"] },
     Case { name: "negative rock damping", spoil: Spoil::Args(&["--set", "bit.rock_damping=-1 N*s/m"]), expect: &["bit.rock_damping", "must not be negative"] },
     Case { name: "contact step below 1e-9 s", spoil: Spoil::Args(&["--set", "bit.contact=unilateral", "--set", "bit.rock_stiffness=1e21 N/m"]), expect: &["bit.rock_stiffness", "2√(m_b/k_r) = 6.3246e-10 s", "1e-9 s", "implicit scheme"] },
-    Case { name: "unilateral with the implicit scheme", spoil: Spoil::ReplaceWithArgs("scheme = \"explicit\"", "scheme = \"implicit\"\ntime_step = \"1 ms\"", &["--set", "bit.contact=unilateral"]), expect: &["bit.contact", "explicit"] },
     Case { name: "ROP exponent missing", spoil: Spoil::Args(&["--set", "rop.law=bingham", "--set", "rop.bit_diameter=8.5 in", "--set", "rop.coefficient=1e-10", "--set", "rop.rpm_exponent=0.5"]), expect: &["missing key `rop.wob_exponent`"] },
     Case { name: "ROP law missing", spoil: Spoil::Args(&["--set", "rop.bit_diameter=8.5 in"]), expect: &["missing key `rop.law`"] },
     Case { name: "string with no support", spoil: Spoil::Replace("stiffness = \"40000 lbf/in\"", "stiffness = \"0 lbf/in\""), expect: &["shock_sub.stiffness", "positive"] },

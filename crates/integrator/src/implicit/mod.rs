@@ -1,0 +1,513 @@
+//! The implicit stepper: generalized-α ([`crate::alpha`]) on the same
+//! lumped-mass mesh and boundary conditions as the explicit scheme,
+//! unconditionally stable at any step.
+//!
+//! `M ü + C u̇ + K u = F(t)` on the lumped chain of [`chain`]: M, C and K
+//! tridiagonal at most (C diagonal but for a shock-sub dashpot to a bit
+//! body). The bonded shock sub drives the collar bottom with
+//! `F = K s(t) + c_s ṡ(t)`. A rigid bottom is a prescribed displacement
+//! `u(L) = s(t)`, handled exactly by partitioning: the collar-bottom node is
+//! not an unknown, its displacement, velocity and acceleration are
+//! `s, ṡ, s̈` at every level, and its spring to the free node above moves to
+//! the right-hand side.
+//!
+//! Each step solves `S a_{n+1} = r` with the effective matrix
+//! `S = (1−αm) M + (1−αf) γ dt C + (1−αf) β dt² K` (symmetric positive
+//! definite: M > 0), factorised once per step size with faer
+//! ([`crate::cholesky`]); nothing is allocated per step. Observers see
+//! `dⁿ`, `vⁿ` and the acceleration that satisfies the equation of motion at
+//! tⁿ, `M⁻¹(F − C vⁿ − K dⁿ)`, computed on demand for the nodes they probe
+//! ([`Rates::Equilibrium`]) — second order at tⁿ itself (the method's own
+//! `aⁿ` approximates ü at `tⁿ + (αm − αf) dt`).
+//!
+//! Unilateral contact ([`BitContact`]): the bit is one more unknown (below
+//! the shock sub) or lumped on the collar bottom (no shock sub), loaded by
+//! `−(F − WOB0)` with `F = max(0, WOB0 + k_r δ + c_r δ̇)` at n+1−αf. The
+//! contact force enters the step through the bit's unknown only, so with
+//! `S x = r` (the step without the new contact force) and the influence
+//! `S z = e_bit` (once per step size), `aⁿ⁺¹ = x − (1−αf)(Fⁿ⁺¹ − WOB0) z`
+//! and Fⁿ⁺¹ solves a scalar piecewise-linear equation, strictly monotone,
+//! whose one root is found exactly by an active set of one: the contact
+//! branch, or flight when that branch's force would be tensile. No
+//! iteration, no chattering; the residual of the contact law is tracked
+//! ([`ImplicitStepper::contact_residual`]).
+
+mod chain;
+
+use crate::alpha::{AlphaError, GeneralizedAlpha};
+use crate::boundary::{BitContact, BitView, Bottom, RockMotion, RockSurface, Top};
+use crate::cholesky::{FactorizationError, SparseCholesky};
+use crate::run::Stepper;
+use crate::state::{Rates, StateView};
+use bitbounce_mesh::Mesh;
+use chain::Chain;
+
+/// Why an implicit stepper could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ImplicitError {
+    #[error("time step {0} s: must be positive and finite")]
+    TimeStep(f64),
+    #[error(transparent)]
+    Alpha(#[from] AlphaError),
+    #[error("the implicit system matrix (mass, damping and stiffness at dt = {dt:e} s) cannot be factorised")]
+    Singular { dt: f64, source: FactorizationError },
+}
+
+/// The implicit stepper's state at one level and its constant operators.
+#[derive(Debug)]
+pub struct ImplicitStepper {
+    dt: f64,
+    step: u64,
+    /// Level `origin_step` is at `time_origin`; later ones follow every dt.
+    origin_step: u64,
+    time_origin: f64,
+    params: GeneralizedAlpha,
+    top: Top,
+    bottom: Bottom,
+    rock: RockSurface,
+    /// The rock surface at tⁿ and tⁿ⁺¹.
+    rock_now: RockMotion,
+    rock_next: RockMotion,
+    /// String nodes (the chain may hold one more: the bit body).
+    nodes: usize,
+    /// Unknowns per step: the chain but a rigid bottom's prescribed collar bottom.
+    free: usize,
+    chain: Chain,
+    /// dⁿ, vⁿ and the method's aⁿ, one per chain node (the prescribed node's: s, ṡ, s̈).
+    d: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+    /// The predictor `qⁿ = dt vⁿ + dt² (½ − β) aⁿ`, m (free nodes).
+    predictor: Vec<f64>,
+    /// `wⁿ = dⁿ + (1−αf) qⁿ`, the displacement the stiffness sees at
+    /// `n+1−αf` before the new acceleration is added, m (prescribed node:
+    /// `(1−αf) sⁿ⁺¹ + αf sⁿ`).
+    late: Vec<f64>,
+    /// `αm Mᵢ + (1−αf)(1−γ) dt Cᵢ`, the weight of aⁿ in the right-hand side
+    /// of a node with dashpots to ground only, kg.
+    inertia: Vec<f64>,
+    /// The step's right-hand side, then `aⁿ⁺¹` (free nodes).
+    rhs: Vec<f64>,
+    /// Mesh values, for the observers' views.
+    node_mass: Vec<f64>,
+    node_damping: Vec<f64>,
+    element_stiffness: Vec<f64>,
+    solver: SparseCholesky,
+    contact: Option<ImplicitContact>,
+}
+
+/// The unilateral bit in the implicit step.
+#[derive(Debug, Clone)]
+struct ImplicitContact {
+    law: BitContact,
+    /// The bit's chain node (the collar bottom when lumped).
+    index: usize,
+    /// `z = S⁻¹ e_bit`, m/s² per N.
+    influence: Vec<f64>,
+    /// Fⁿ, N.
+    force: f64,
+    /// Largest |F − max(0, WOB0 + k_r δ + c_r δ̇)| after a step, N.
+    worst_residual: f64,
+}
+
+impl ImplicitStepper {
+    /// Starts from rest at static equilibrium, `u = 0`, at t = 0, with step
+    /// `dt` (s) and high-frequency spectral radius `rho_infinity`.
+    pub fn new(
+        mesh: &Mesh,
+        top: Top,
+        bottom: Bottom,
+        rock: RockSurface,
+        dt: f64,
+        rho_infinity: f64,
+    ) -> Result<Self, ImplicitError> {
+        Self::with_bit(mesh, top, bottom, rock, dt, rho_infinity, None)
+    }
+
+    /// As [`Self::new`], with the bit on a unilateral contact when `bit` is
+    /// given (at rest on the rock with the static WOB0).
+    pub fn with_bit(
+        mesh: &Mesh,
+        top: Top,
+        bottom: Bottom,
+        rock: RockSurface,
+        dt: f64,
+        rho_infinity: f64,
+        bit: Option<BitContact>,
+    ) -> Result<Self, ImplicitError> {
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(ImplicitError::TimeStep(dt));
+        }
+        let params = GeneralizedAlpha::new(rho_infinity)?;
+        let nodes = mesh.nodes();
+        let chain = Chain::new(mesh, top, bottom, bit);
+        let size = chain.len();
+        let free = if bottom == Bottom::Rigid && bit.is_none() { nodes - 1 } else { size };
+        let (diagonal, off_diagonal) = chain.effective_matrix(params.effective_weights(dt), free);
+        let solver =
+            SparseCholesky::new(&diagonal, &off_diagonal).map_err(|source| ImplicitError::Singular { dt, source })?;
+        let contact = bit.map(|law| ImplicitContact {
+            law,
+            index: size - 1,
+            influence: vec![0.0; free],
+            force: law.static_wob,
+            worst_residual: 0.0,
+        });
+        let mut stepper = ImplicitStepper {
+            dt,
+            step: 0,
+            origin_step: 0,
+            time_origin: 0.0,
+            params,
+            top,
+            bottom,
+            rock,
+            rock_now: RockMotion::of(&rock, 0.0),
+            rock_next: RockMotion::of(&rock, dt),
+            nodes,
+            free,
+            chain,
+            d: vec![0.0; size],
+            v: vec![0.0; size],
+            a: vec![0.0; size],
+            predictor: vec![0.0; size],
+            late: vec![0.0; size],
+            inertia: vec![0.0; size],
+            rhs: vec![0.0; free],
+            node_mass: mesh.node_mass.clone(),
+            node_damping: mesh.node_damping.clone(),
+            element_stiffness: mesh.element_stiffness.clone(),
+            solver,
+            contact,
+        };
+        stepper.set_influence();
+        stepper.set_prescribed(stepper.rock_now);
+        stepper.set_inertia();
+        stepper.start_from_equilibrium();
+        Ok(stepper)
+    }
+
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    pub fn step_index(&self) -> u64 {
+        self.step
+    }
+
+    /// Time of the current level, s.
+    pub fn time(&self) -> f64 {
+        self.time_of(self.step)
+    }
+
+    /// Time of level `step`, s.
+    fn time_of(&self, step: u64) -> f64 {
+        self.time_origin + (step - self.origin_step) as f64 * self.dt
+    }
+
+    /// String nodes (the bit body not counted).
+    pub fn nodes(&self) -> usize {
+        self.nodes
+    }
+
+    pub fn parameters(&self) -> GeneralizedAlpha {
+        self.params
+    }
+
+    /// Current displacements dⁿ of the string's nodes, m.
+    pub fn displacement(&self) -> &[f64] {
+        &self.d[..self.nodes]
+    }
+
+    /// Current velocities vⁿ of the string's nodes, m/s.
+    pub fn velocity(&self) -> &[f64] {
+        &self.v[..self.nodes]
+    }
+
+    /// Unilateral contact: the largest residual of the contact law after a
+    /// step so far, N (rounding only: the contact is solved exactly).
+    pub fn contact_residual(&self) -> Option<f64> {
+        self.contact.as_ref().map(|c| c.worst_residual)
+    }
+
+    /// The effective matrix `S` on the free nodes, (diagonal, super-diagonal),
+    /// kg: what the stepper factorises (for benches and checks).
+    pub fn effective_matrix(&self) -> (Vec<f64>, Vec<f64>) {
+        self.chain.effective_matrix(self.params.effective_weights(self.dt), self.free)
+    }
+
+    /// Changes the step size: one numeric refactorisation (the symbolic
+    /// analysis is kept); the state carries over.
+    pub fn set_time_step(&mut self, dt: f64) -> Result<(), ImplicitError> {
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(ImplicitError::TimeStep(dt));
+        }
+        let (diagonal, off_diagonal) = self.chain.effective_matrix(self.params.effective_weights(dt), self.free);
+        self.solver.refactorize(&diagonal, &off_diagonal).map_err(|source| ImplicitError::Singular { dt, source })?;
+        // Later levels are tⁿ + k·dt.
+        self.time_origin = self.time();
+        self.origin_step = self.step;
+        self.dt = dt;
+        self.rock_next = RockMotion::of(&self.rock, self.time_of(self.step + 1));
+        self.set_influence();
+        self.set_inertia();
+        self.set_predictor();
+        Ok(())
+    }
+
+    /// A free initial displacement at rest (the prescribed node keeps s(t)).
+    pub fn set_initial_displacement(&mut self, shape: &[f64]) {
+        let free = self.free.min(self.nodes);
+        self.d[..free].copy_from_slice(&shape[..free]);
+        self.v.iter_mut().take(free).for_each(|v| *v = 0.0);
+        self.start_from_equilibrium();
+    }
+
+    /// Any initial displacement and velocity of the free string nodes.
+    pub fn set_initial_state(&mut self, displacement: &[f64], velocity: &[f64]) {
+        let free = self.free.min(self.nodes);
+        self.d[..free].copy_from_slice(&displacement[..free]);
+        self.v[..free].copy_from_slice(&velocity[..free]);
+        self.start_from_equilibrium();
+    }
+
+    /// The mechanical energy `½ vᵀ M v + ½ dᵀ K d` (rig and shock-sub springs
+    /// and a bit's contact potential included, the rock at rest), J.
+    /// Undamped and unforced, the trapezoidal rule (ρ∞ = 1) conserves it;
+    /// with ρ∞ < 1 it never exceeds its initial value from a start with
+    /// velocity only, but from an initial displacement with modes at
+    /// ω dt ≫ 1 it overshoots for a few steps (the method's start-up
+    /// overshoot) before it decays.
+    pub fn energy(&self) -> f64 {
+        let contact =
+            self.contact.as_ref().map_or(0.0, |c| c.law.potential(self.d[c.index] - self.rock_now.displacement));
+        self.chain.energy(&self.d, &self.v) + contact
+    }
+
+    /// Whether every node's displacement is finite.
+    pub fn is_finite(&self) -> bool {
+        self.d.iter().all(|v| v.is_finite())
+    }
+
+    /// One whole step.
+    pub fn advance(&mut self) {
+        self.prepare_step();
+        self.complete_step();
+    }
+
+    /// The prescribed collar-bottom node follows the rock (rigid bottom).
+    fn set_prescribed(&mut self, rock: RockMotion) {
+        if self.free < self.nodes {
+            let last = self.nodes - 1;
+            self.d[last] = rock.displacement;
+            self.v[last] = rock.velocity;
+            self.a[last] = rock.acceleration;
+        }
+    }
+
+    /// `z = S⁻¹ e_bit` for the current step size.
+    fn set_influence(&mut self) {
+        if let Some(contact) = self.contact.as_mut() {
+            contact.influence.iter_mut().for_each(|z| *z = 0.0);
+            contact.influence[contact.index] = 1.0;
+            self.solver.solve_in_place(&mut contact.influence);
+        }
+    }
+
+    /// The method's aⁿ from the equation of motion at the current level.
+    fn start_from_equilibrium(&mut self) {
+        for i in 0..self.free {
+            self.a[i] = self.equilibrium_acceleration(i);
+        }
+        self.set_predictor();
+    }
+
+    /// `αm Mᵢ + (1−αf)(1−γ) dt Cᵢ` for the current step.
+    fn set_inertia(&mut self) {
+        let GeneralizedAlpha { alpha_m, alpha_f, gamma, .. } = self.params;
+        let damping_lead = (1.0 - alpha_f) * (1.0 - gamma) * self.dt;
+        for ((w, m), c) in self.inertia.iter_mut().zip(&self.chain.mass).zip(&self.chain.ground_damping) {
+            *w = alpha_m * m + damping_lead * c;
+        }
+    }
+
+    /// `qⁿ = dt vⁿ + dt² (½ − β) aⁿ` and `wⁿ = dⁿ + (1−αf) qⁿ` on the free nodes.
+    fn set_predictor(&mut self) {
+        let (dt, half_dt2) = (self.dt, self.dt * self.dt * (0.5 - self.params.beta));
+        let late = 1.0 - self.params.alpha_f;
+        for i in 0..self.free {
+            self.predictor[i] = dt * self.v[i] + half_dt2 * self.a[i];
+            self.late[i] = self.d[i] + late * self.predictor[i];
+        }
+    }
+
+    /// External force on chain node i at a rock state and contact force, N:
+    /// the bonded shock sub's [`Bottom::rock_force`] on the collar bottom,
+    /// `−(F − WOB0)` on a unilateral bit, zero elsewhere.
+    fn external_force(&self, i: usize, rock: RockMotion, contact_force: f64) -> f64 {
+        match &self.contact {
+            Some(c) if i == c.index => c.law.static_wob - contact_force,
+            Some(_) => 0.0,
+            None if i == self.nodes - 1 => self.bottom.rock_force(rock),
+            None => 0.0,
+        }
+    }
+
+    /// The equation of motion at tⁿ solved for chain node i's acceleration, m/s².
+    fn equilibrium_acceleration(&self, i: usize) -> f64 {
+        let force = self.contact.as_ref().map_or(0.0, |c| c.force);
+        let restoring = self.chain.restoring_force(|j| self.d[j], |j| self.v[j], i);
+        (self.external_force(i, self.rock_now, force) - restoring) / self.chain.mass[i]
+    }
+
+    /// The step's right-hand side
+    /// `r = F_{n+1−αf} − αm M aⁿ − C (vⁿ + (1−αf)(1−γ) dt aⁿ) − K wⁿ`, N,
+    /// with `wⁿ = dⁿ + (1−αf) qⁿ` from [`Self::set_predictor`]; a unilateral
+    /// bit's `(1−αf)(WOB0 − Fⁿ⁺¹)` follows the solve ([`Self::solve_contact`]).
+    fn prepare_step(&mut self) {
+        let n = self.nodes;
+        let last = n - 1;
+        let GeneralizedAlpha { alpha_m, alpha_f, gamma, .. } = self.params;
+        let late = 1.0 - alpha_f;
+        if self.free < n {
+            self.late[last] = late * self.rock_next.displacement + alpha_f * self.rock_now.displacement;
+        }
+        if n > 2 {
+            // Interior string nodes: element springs and dashpots to ground only.
+            let m = last - 1;
+            let (w, k) = (&self.late, &self.chain.link_spring);
+            let (w_left, w_centre, w_right) = (&w[..m], &w[1..m + 1], &w[2..m + 2]);
+            let (k_left, k_right) = (&k[..m], &k[1..m + 1]);
+            let (v, a) = (&self.v[1..m + 1], &self.a[1..m + 1]);
+            let (inertia, damping) = (&self.inertia[1..m + 1], &self.chain.ground_damping[1..m + 1]);
+            let rhs = &mut self.rhs[1..m + 1];
+            for j in 0..m {
+                let spring = k_left[j] * (w_centre[j] - w_left[j]) + k_right[j] * (w_centre[j] - w_right[j]);
+                rhs[j] = -inertia[j] * a[j] - damping[j] * v[j] - spring;
+            }
+        }
+        // The chain's ends: node 0, the collar bottom and a bit body, when free.
+        let lead = late * (1.0 - gamma) * self.dt;
+        let force_now = self.contact.as_ref().map_or(0.0, |c| c.force);
+        for i in [0, last, self.chain.len() - 1] {
+            if i >= self.free {
+                continue;
+            }
+            let external_now = self.external_force(i, self.rock_now, force_now);
+            let external_late = match &self.contact {
+                Some(c) if i == c.index => alpha_f * external_now,
+                _ => external_now + late * (self.external_force(i, self.rock_next, force_now) - external_now),
+            };
+            let restoring = self.chain.restoring_force(|j| self.late[j], |j| self.v[j] + lead * self.a[j], i);
+            self.rhs[i] = external_late - alpha_m * self.chain.mass[i] * self.a[i] - restoring;
+        }
+    }
+
+    /// Unilateral contact: `Fⁿ⁺¹` and the new accelerations from the solve
+    /// without it (`rhs` = x on entry): `aⁿ⁺¹ = x − (1−αf)(Fⁿ⁺¹ − WOB0) z`,
+    /// with `Fⁿ⁺¹ = max(0, WOB0 + k_r δⁿ⁺¹ + c_r δ̇ⁿ⁺¹)` and δⁿ⁺¹, δ̇ⁿ⁺¹
+    /// linear in the bit's `aⁿ⁺¹` (Newmark's update).
+    fn solve_contact(&mut self) {
+        let GeneralizedAlpha { alpha_f, gamma, beta, .. } = self.params;
+        let dt = self.dt;
+        let rock = self.rock_next;
+        let Some(contact) = self.contact.as_mut() else { return };
+        let (b, law) = (contact.index, contact.law);
+        // δⁿ⁺¹ = (dⁿ + qⁿ − sⁿ⁺¹) + β dt² aⁿ⁺¹,  δ̇ⁿ⁺¹ = (vⁿ + (1−γ) dt aⁿ − ṡⁿ⁺¹) + γ dt aⁿ⁺¹.
+        let penetration = self.d[b] + self.predictor[b] - rock.displacement;
+        let rate = self.v[b] + (1.0 - gamma) * dt * self.a[b] - rock.velocity;
+        let (x, z, share) = (self.rhs[b], contact.influence[b], 1.0 - alpha_f);
+        let base = law.static_wob + law.rock_stiffness * penetration + law.rock_damping * rate;
+        let slope = law.rock_stiffness * beta * dt * dt + law.rock_damping * gamma * dt;
+        // The contact branch F = base + slope (x − share (F − WOB0) z); z > 0
+        // (S is positive definite), so when it is tensile flight is the root.
+        let force = ((base + slope * (x + share * law.static_wob * z)) / (1.0 + slope * share * z)).max(0.0);
+        let correction = share * (force - law.static_wob);
+        for (a, z) in self.rhs.iter_mut().zip(&contact.influence) {
+            *a -= correction * z;
+        }
+        let acceleration = self.rhs[b];
+        let law_force =
+            law.contact_force(penetration + beta * dt * dt * acceleration, rate + gamma * dt * acceleration);
+        contact.worst_residual = contact.worst_residual.max((force - law_force).abs());
+        contact.force = force;
+    }
+
+    /// Solves for `aⁿ⁺¹` and updates `d = dⁿ + qⁿ + β dt² aⁿ⁺¹`,
+    /// `v = vⁿ + dt ((1−γ) aⁿ + γ aⁿ⁺¹)` and the next predictor: level n+1
+    /// becomes current.
+    fn complete_step(&mut self) {
+        self.solver.solve_in_place(&mut self.rhs);
+        self.solve_contact();
+        let GeneralizedAlpha { alpha_f, gamma, beta, .. } = self.params;
+        let dt = self.dt;
+        let (beta_dt2, old_weight, new_weight) = (beta * dt * dt, (1.0 - gamma) * dt, gamma * dt);
+        let (half_dt2, late) = (dt * dt * (0.5 - beta), 1.0 - alpha_f);
+        let free = self.free;
+        let (d, v, a) = (&mut self.d[..free], &mut self.v[..free], &mut self.a[..free]);
+        let (q, w) = (&mut self.predictor[..free], &mut self.late[..free]);
+        let new = &self.rhs[..free];
+        for i in 0..free {
+            d[i] += q[i] + beta_dt2 * new[i];
+            v[i] += old_weight * a[i] + new_weight * new[i];
+            a[i] = new[i];
+            q[i] = dt * v[i] + half_dt2 * new[i];
+            w[i] = d[i] + late * q[i];
+        }
+        self.step += 1;
+        self.rock_now = self.rock_next;
+        self.rock_next = RockMotion::of(&self.rock, self.time_of(self.step + 1));
+        self.set_prescribed(self.rock_now);
+    }
+
+    /// The unilateral bit at the current level.
+    fn bit_view(&self) -> Option<BitView> {
+        self.contact.as_ref().map(|c| BitView {
+            displacement: self.d[c.index],
+            velocity: self.v[c.index],
+            acceleration: self.equilibrium_acceleration(c.index),
+            contact_force: c.force,
+            in_contact: c.force > 0.0,
+        })
+    }
+}
+
+impl Stepper for ImplicitStepper {
+    fn step_index(&self) -> u64 {
+        self.step
+    }
+
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// The step's right-hand side (level n's rates need nothing more).
+    fn prepare(&mut self) {
+        self.prepare_step();
+    }
+
+    fn view(&self) -> StateView<'_> {
+        StateView {
+            step: self.step,
+            time: self.time(),
+            dt: self.dt,
+            u: &self.d[..self.nodes],
+            rates: Rates::Equilibrium { velocity: &self.v[..self.nodes] },
+            top: self.top,
+            bottom: self.bottom,
+            rock: self.rock_now,
+            node_mass: &self.node_mass,
+            node_damping: &self.node_damping,
+            element_stiffness: &self.element_stiffness,
+            bit: self.bit_view(),
+        }
+    }
+
+    fn newest(&self) -> (u64, &[f64]) {
+        (self.step, &self.d)
+    }
+
+    fn complete(&mut self) {
+        self.complete_step();
+    }
+}
