@@ -13,8 +13,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 /// The probes of a run: (name, what it is).
 pub const PROBES: [&str; 3] = ["top", "collar_bottom", "bit"];
 
-/// The series of a run, in the order [`Recorder`] pushes them.
-pub fn run_series(mesh: &Mesh) -> Vec<SeriesSpec> {
+/// The series of a run, in the order [`Recorder`] pushes them; with `[rop]`
+/// (`drilling`) also `/bit/drilled_depth`.
+pub fn run_series(mesh: &Mesh, drilling: bool) -> Vec<SeriesSpec> {
     let f64_series = |path: &str, units: &str, attributes: Vec<(String, AttrValue)>| SeriesSpec {
         path: path.to_string(),
         units: units.to_string(),
@@ -38,6 +39,9 @@ pub fn run_series(mesh: &Mesh) -> Vec<SeriesSpec> {
         dtype: SeriesType::U8,
         attributes: vec![],
     });
+    if drilling {
+        series.push(f64_series("/bit/drilled_depth", "m", vec![]));
+    }
     series
 }
 
@@ -54,8 +58,8 @@ pub const STEADY_SERIES: [&str; 8] = [
     "hook_load_scenario2",
 ];
 
-/// Number of series in [`run_series`].
-const SERIES: usize = 1 + 3 * 3 + 4 + 1;
+/// Number of series in [`run_series`] with `[rop]` (without: one fewer).
+const SERIES: usize = 1 + 3 * 3 + 4 + 1 + 1;
 
 pub struct Recorder<'a> {
     /// `None`: statistics and steady state only, nothing stored.
@@ -174,9 +178,10 @@ impl Observer for Recorder<'_> {
                 forces.hook_load_scenario1,
                 forces.hook_load_scenario2,
                 contact,
+                self.rop.map_or(0.0, |r| r.total.depth),
             ];
             if let Some(writer) = &mut self.writer {
-                writer.push(&row)?;
+                writer.push(&row[..SERIES - usize::from(self.rop.is_none())])?;
             }
             self.steady.push(
                 view.time,

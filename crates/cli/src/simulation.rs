@@ -10,8 +10,8 @@ use bitbounce_coupling::bounce::BounceTracker;
 use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{RunStatistics, SteadyState, SteadyStateTracker};
 use bitbounce_integrator::{
-    run, BitContact, Bottom, ExplicitStepper, ImplicitError, ImplicitStepper, RockSurface, RunError, RunOutcome,
-    Scheduled, Stepper, Top,
+    run, BitContact, Bottom, Drilling, ExplicitStepper, ImplicitError, ImplicitStepper, RockSurface, RunError,
+    RunOutcome, Scheduled, Stepper, Top,
 };
 use bitbounce_model::{Contact, Scheme};
 use bitbounce_store::RunWriter;
@@ -74,6 +74,7 @@ pub fn implicit_stepper(prepared: &Prepared) -> Result<ImplicitStepper, Implicit
         model.simulation.rho_infinity,
         BitContact::from_model(model),
     )
+    .map(|stepper| stepper.with_drilling(Drilling::from_model(model)))
 }
 
 /// [`simulate`] with more observers beside the recorder and progress bar
@@ -95,7 +96,8 @@ pub fn simulate_observed(
                 RockSurface::from_model(model),
                 plan.dt,
                 BitContact::from_model(model),
-            );
+            )
+            .with_drilling(Drilling::from_model(model));
             simulate_with(&mut stepper, prepared, writer, quiet, until, extra)
         }
         Scheme::Implicit => match implicit_stepper(prepared) {

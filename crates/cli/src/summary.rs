@@ -221,20 +221,30 @@ pub fn print_bounce(bounce: &BounceTracker) {
 /// `/summary` attributes of `[rop]`: `rop_mean` (m/s, over the steady part =
 /// the second half of the run), `rop_static` (m/s, the law at WOB0, no
 /// vibration), `rop_reduction_percent` (`100 (1 − rop_mean/rop_static)`),
-/// `drilled_depth` (m, the whole run).
-pub fn rop_attributes(rop: &RopTracker, static_wob: f64) -> Vec<(String, AttrValue)> {
-    vec![
+/// `drilled_depth` (m, the whole run); under unilateral contact, where the
+/// drilled depth advances the rock surface, `rop_feed_rate` (m/s, the
+/// block's lowering speed `feed`).
+pub fn rop_attributes(rop: &RopTracker, static_wob: f64, feed: Option<f64>) -> Vec<(String, AttrValue)> {
+    let mut attributes = vec![
         ("rop_mean".into(), AttrValue::F64(rop.steady.mean_rop())),
         ("rop_static".into(), AttrValue::F64(rop.rop_at(static_wob))),
         ("rop_reduction_percent".into(), AttrValue::F64(rop.reduction_percent(static_wob))),
         ("drilled_depth".into(), AttrValue::F64(rop.total.depth)),
-    ]
+    ];
+    if let Some(feed) = feed {
+        attributes.push(("rop_feed_rate".into(), AttrValue::F64(feed)));
+    }
+    attributes
 }
 
-/// The ROP line of the printed summary (m/h).
-pub fn print_rop(rop: &RopTracker, static_wob: f64) {
+/// The ROP line of the printed summary (m/h), with the block's feed when
+/// the drilled depth advances the rock surface (unilateral contact).
+pub fn print_rop(rop: &RopTracker, static_wob: f64, feed: Option<f64>) {
+    let feed = feed.map_or(String::new(), |f| {
+        format!("; the rock surface advanced with it, the block fed at {:.3} m/h", f * 3600.0)
+    });
     println!(
-        "ROP (second half of the run): mean {:.3} m/h against {:.3} m/h at WOB0 ({:+.2}% reduction); drilled {:.4} m in all",
+        "ROP (second half of the run): mean {:.3} m/h against {:.3} m/h at WOB0 ({:+.2}% reduction); drilled {:.4} m in all{feed}",
         rop.steady.mean_rop() * 3600.0,
         rop.rop_at(static_wob) * 3600.0,
         rop.reduction_percent(static_wob),

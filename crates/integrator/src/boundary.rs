@@ -1,7 +1,7 @@
 //! Boundary conditions: the rig on top, the bottom on the rock, and the rock
 //! surface's prescribed motion.
 
-use bitbounce_model::Model;
+use bitbounce_model::{Model, RopModel};
 use std::f64::consts::PI;
 
 /// The travelling block etc. on the cable/derrick spring, attached to node 0:
@@ -143,6 +143,78 @@ impl BitContact {
     }
 }
 
+/// How the bit drills under unilateral contact (`[rop]`): the law, the
+/// rotary speed and the driller's feed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Drilling {
+    pub law: RopModel,
+    /// RPM
+    pub rpm: f64,
+    /// The block's lowering speed, m/s.
+    pub feed_rate: f64,
+}
+
+impl Drilling {
+    /// `Some` for a unilateral contact with `[rop]`: the feed is
+    /// `rop.feed_rate`, or the law's ROP at WOB0 (steady drilling).
+    pub fn from_model(model: &Model) -> Option<Self> {
+        let law = model.rop?;
+        (model.bit.contact == bitbounce_model::Contact::Unilateral).then(|| Drilling {
+            law,
+            rpm: model.bit.rpm,
+            feed_rate: model.rop_feed_rate.unwrap_or_else(|| law.rate(model.bit.wob, model.bit.rpm)),
+        })
+    }
+}
+
+/// The rock surface's advance under a drilling bit: it moves down by the
+/// drilled depth `D(t) = ∫ ROP(F) dt` and the string's static reference
+/// with the fed length `v_f t`, so the surface under the bit sits at
+/// `s(t) + D(t) − v_f t` in the string's frame. ROP is taken from each
+/// level's contact force for the next step (explicit Euler: ROP is 10⁻³
+/// of the bit's vibration velocities, so the lag is far below the scheme's
+/// own error).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DrilledSurface {
+    pub drilling: Drilling,
+    /// D, m
+    pub drilled: f64,
+    /// v_f t, m
+    pub fed: f64,
+    /// `ROP − v_f` of the last step, m/s
+    pub rate: f64,
+}
+
+impl DrilledSurface {
+    pub fn new(drilling: Drilling) -> Self {
+        DrilledSurface { drilling, drilled: 0.0, fed: 0.0, rate: 0.0 }
+    }
+
+    /// `D − v_f t`, the surface's offset below its static position, m.
+    pub fn offset(&self) -> f64 {
+        self.drilled - self.fed
+    }
+
+    /// One step of `dt` (s) drilled at contact force `force` (N).
+    pub fn advance(&mut self, force: f64, dt: f64) {
+        let Drilling { law, rpm, feed_rate } = self.drilling;
+        let rop = law.rate(force, rpm);
+        self.drilled += rop * dt;
+        self.fed += feed_rate * dt;
+        self.rate = rop - feed_rate;
+    }
+
+    /// The rock's motion with the surface's advance added.
+    pub fn shift(&self, rock: RockMotion) -> RockMotion {
+        RockMotion { displacement: rock.displacement + self.offset(), velocity: rock.velocity + self.rate, ..rock }
+    }
+}
+
+/// The surface of an optional drilling, for the steppers.
+pub fn shifted(surface: &Option<DrilledSurface>, rock: RockMotion) -> RockMotion {
+    surface.as_ref().map_or(rock, |s| s.shift(rock))
+}
+
 /// The bit's state at one level, for observers.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct BitView {
@@ -155,6 +227,8 @@ pub struct BitView {
     /// F, the rock's force on the bit, N (compression positive, never < 0)
     pub contact_force: f64,
     pub in_contact: bool,
+    /// D, the depth drilled so far (0 without `[rop]`), m
+    pub drilled_depth: f64,
 }
 
 impl Top {

@@ -23,7 +23,7 @@
 //! position solved exactly (the contact branch first, flight when that
 //! branch's force would be tensile), so k_r does not limit the step either.
 
-use crate::boundary::{BitContact, BitView, Bottom, RockMotion, RockSurface, Top};
+use crate::boundary::{shifted, BitContact, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top};
 use crate::run::Stepper;
 use crate::state::{Rates, StateView};
 use bitbounce_mesh::Mesh;
@@ -69,6 +69,8 @@ struct BitBody {
     /// Contact force at level n, N, and whether the bit touches the rock.
     force: f64,
     in_contact: bool,
+    /// `[rop]`: the rock surface advanced by the drilled depth.
+    surface: Option<DrilledSurface>,
 }
 
 impl ExplicitStepper {
@@ -118,6 +120,7 @@ impl ExplicitStepper {
                 next: 0.0,
                 force: contact.static_wob,
                 in_contact: true,
+                surface: None,
             }),
         };
         let lumped_bit_mass = match (bottom, bit) {
@@ -155,6 +158,15 @@ impl ExplicitStepper {
             stepper.u[last] = stepper.rock_now.displacement;
         }
         stepper
+    }
+
+    /// Lets a unilateral bit drill: the rock surface advances by the drilled
+    /// depth less the fed length ([`DrilledSurface`]). No effect when bonded.
+    pub fn with_drilling(mut self, drilling: Option<Drilling>) -> Self {
+        if let Some(bit) = self.bit.as_mut() {
+            bit.surface = drilling.map(DrilledSurface::new);
+        }
+        self
     }
 
     pub fn dt(&self) -> f64 {
@@ -243,10 +255,12 @@ impl ExplicitStepper {
             }
         };
         let c = bit.contact;
-        let rock_mean = 0.5 * (self.rock_next.displacement + self.rock_prev.displacement);
+        let (offset, offset_rate) = bit.surface.map_or((0.0, 0.0), |s| (s.offset(), s.rate));
+        let rock_mean = 0.5 * (self.rock_next.displacement + self.rock_prev.displacement) + offset;
+        let rock_velocity = self.rock_now.velocity + offset_rate;
         let f1 = 0.5 * c.rock_stiffness + c.rock_damping * half_inv_dt;
         let f0 = c.static_wob + c.rock_stiffness * (0.5 * bit.prev - rock_mean)
-            - c.rock_damping * (bit.prev * half_inv_dt + self.rock_now.velocity);
+            - c.rock_damping * (bit.prev * half_inv_dt + rock_velocity);
         let (y, force) = contact_step(alpha, rhs, c.static_wob, f0, f1);
         bit.next = y;
         bit.force = force;
@@ -268,7 +282,7 @@ impl ExplicitStepper {
             rates: Rates::CentralDifferences { u_prev: &self.u_prev, u_next: &self.u_next },
             top: self.top,
             bottom: self.bottom,
-            rock: self.rock_now,
+            rock: shifted(&self.bit.and_then(|b| b.surface), self.rock_now),
             node_mass: &self.node_mass,
             node_damping: &self.node_damping,
             element_stiffness: &self.element_stiffness,
@@ -278,6 +292,7 @@ impl ExplicitStepper {
                 acceleration: (b.next - 2.0 * b.now + b.prev) / (self.dt * self.dt),
                 contact_force: b.force,
                 in_contact: b.in_contact,
+                drilled_depth: b.surface.map_or(0.0, |s| s.drilled),
             }),
         }
     }
@@ -291,6 +306,9 @@ impl ExplicitStepper {
         if let Some(bit) = self.bit.as_mut() {
             bit.prev = bit.now;
             bit.now = bit.next;
+            if let Some(surface) = bit.surface.as_mut() {
+                surface.advance(bit.force, self.dt);
+            }
         }
         self.step += 1;
     }

@@ -10,6 +10,7 @@ mod load;
 mod overrides;
 mod problem;
 mod reader;
+pub mod rop;
 pub mod units;
 pub mod well;
 

@@ -105,12 +105,20 @@ fn read_model(root: &toml::Table, base: &std::path::Path) -> Result<Model, Confi
     };
     crate::well::require_diameters(&diameters, &well, &fluid)?;
 
-    let rop = match top.optional_table("rop")? {
-        None => None,
+    let (rop, rop_feed_rate) = match top.optional_table("rop")? {
+        None => (None, None),
         Some(mut t) => {
             let rop = read_rop(&mut t)?;
+            let feed_rate = t.optional_quantity("feed_rate", D::VELOCITY)?;
+            if let Some(feed) = feed_rate {
+                t.require(
+                    "feed_rate",
+                    feed >= 0.0,
+                    "must not be negative (the block is lowered, 0 is a drill-off test)",
+                )?;
+            }
             t.finish()?;
-            Some(rop)
+            (Some(rop), feed_rate)
         }
     };
 
@@ -137,7 +145,7 @@ fn read_model(root: &toml::Table, base: &std::path::Path) -> Result<Model, Confi
         });
     }
     check_unilateral(&bit, &simulation)?;
-    Ok(Model { title, sections, diameters, rig, shock_sub, bit, fluid, well, simulation, rop })
+    Ok(Model { title, sections, diameters, rig, shock_sub, bit, fluid, well, simulation, rop, rop_feed_rate })
 }
 
 fn read_sections(string: &mut TableReader) -> Result<(Vec<Section>, Vec<SectionDiameters>), ConfigError> {

@@ -266,6 +266,11 @@ pub struct Model {
     pub simulation: Simulation,
     /// `[rop]`, when given.
     pub rop: Option<RopModel>,
+    /// `[rop] feed_rate`: the speed the driller lowers the block at, m/s
+    /// (`None`: the law's ROP at the static WOB0, steady drilling). Under
+    /// unilateral contact the rock surface under the bit advances by the
+    /// drilled depth less the fed length; 0 is a drill-off test.
+    pub rop_feed_rate: Option<f64>,
 }
 
 impl Model {

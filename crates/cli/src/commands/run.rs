@@ -80,7 +80,7 @@ pub fn run(
             None => print_tensile_wob(&report.statistics),
         }
         if let Some(rop) = &report.rop {
-            print_rop(rop, prepared.statics.wob);
+            print_rop(rop, prepared.statics.wob, feed_rate(prepared.model()));
         }
         print_steady_state(&report.steady, prepared.model().simulation.steady_periods);
     }
@@ -92,7 +92,7 @@ pub fn run(
 pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBool) -> Result<RunReport, Failure> {
     let (mesh, plan) = (&prepared.mesh, prepared.plan);
     let root = crate::root_attributes(&prepared.config.resolved);
-    let mut writer = RunWriter::create(output, &root, &run_series(mesh), CHUNK_SAMPLES)
+    let mut writer = RunWriter::create(output, &root, &run_series(mesh, prepared.model().rop.is_some()), CHUNK_SAMPLES)
         .bad_input_with(format!("cannot write the output file {}", output.display()))?;
     writer.write_array("/mesh/x", "m", &mesh.x).runtime()?;
     writer.write_group_attributes("/", &[("kind".into(), AttrValue::Str("run".into()))]).runtime()?;
@@ -110,7 +110,7 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
         write_events(&mut writer, bounce).runtime()?;
     }
     if let Some(rop) = &rop {
-        summary.extend(rop_attributes(rop, prepared.statics.wob));
+        summary.extend(rop_attributes(rop, prepared.statics.wob, feed_rate(prepared.model())));
     }
     match outcome {
         Ok(RunOutcome::Complete { .. }) => {
@@ -134,4 +134,9 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
             Err(anyhow!("{error}; the samples before it are in {} (status = interrupted)", path.display())).runtime()
         }
     }
+}
+
+/// The block's feed when the drilled depth advances the rock surface, m/s.
+fn feed_rate(model: &bitbounce_model::Model) -> Option<f64> {
+    bitbounce_integrator::Drilling::from_model(model).map(|d| d.feed_rate)
 }

@@ -229,7 +229,10 @@ fn sweep_reports_the_unilateral_lift_off_fraction() {
     for set in ["bit.contact=unilateral", "bit.mass=0.001 kg", "bit.rock_stiffness=1e11 N/m", "bit.ramp=5 s"] {
         cmd.args(["--set", set]);
     }
-    for set in ["rop.law=detournay", "rop.bit_diameter=8.5 in", "rop.intrinsic_specific_energy=100 MPa"] {
+    // A hard rock (ε = 10 GPa, 1.4 m/h at WOB0): the drilled depth advances
+    // the rock surface, a viscous element `1/c` in series with k_r, here
+    // ≥ 1e10 N/m at the excitation, so the onsets stay the linear ones.
+    for set in ["rop.law=detournay", "rop.bit_diameter=8.5 in", "rop.intrinsic_specific_energy=10 GPa"] {
         cmd.args(["--set", set, "--set", "rop.cutting_ratio=0.6"]);
     }
     cmd.args(["--set", "simulation.duration=30 s", "--set", "bit.amplitude=0.99 in"]).assert().success();
@@ -240,10 +243,16 @@ fn sweep_reports_the_unilateral_lift_off_fraction() {
     // static one, (WOB0/(ζ ε d_b/2))·RPM/60, to the 1 % the mean WOB of
     // the second half leaves; bouncing at 100 RPM it is still positive.
     let rop = file.series_f64("/sweep/rop_mean").unwrap();
-    let static_rop = 150e3 / (0.6 * 100e6 * 0.5 * 8.5 * 0.0254) * 80.0 / 60.0;
+    let static_rop = 150e3 / (0.6 * 10e9 * 0.5 * 8.5 * 0.0254) * 80.0 / 60.0;
     assert!((rop[0] / static_rop - 1.0).abs() < 0.01, "{} vs {static_rop}", rop[0]);
     assert!(rop[1] > 0.0, "{}", rop[1]);
-    let single = run(&unilateral(&["bit.rpm=100".into(), "bit.amplitude=0.99 in".into()]));
+    let single_case: Vec<String> =
+        ["bit.rpm=100", "bit.amplitude=0.99 in", "rop.law=detournay", "rop.bit_diameter=8.5 in"]
+            .iter()
+            .chain(&["rop.intrinsic_specific_energy=10 GPa", "rop.cutting_ratio=0.6"])
+            .map(|s| s.to_string())
+            .collect();
+    let single = run(&unilateral(&single_case));
     let expected = single.bounce.expect("tracked").lift_off_fraction();
     assert!(expected > 0.1, "{expected}");
     assert_eq!(fraction[1], expected, "the sweep's case is the single run");

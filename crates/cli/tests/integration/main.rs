@@ -4,6 +4,7 @@ mod analytic;
 mod bad_input;
 mod bounce;
 mod check;
+mod drilling;
 mod implicit;
 mod interrupt;
 mod plot;

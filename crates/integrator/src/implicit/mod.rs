@@ -35,7 +35,7 @@
 mod chain;
 
 use crate::alpha::{AlphaError, GeneralizedAlpha};
-use crate::boundary::{BitContact, BitView, Bottom, RockMotion, RockSurface, Top};
+use crate::boundary::{shifted, BitContact, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top};
 use crate::cholesky::{FactorizationError, SparseCholesky};
 use crate::run::Stepper;
 use crate::state::{Rates, StateView};
@@ -108,6 +108,8 @@ struct ImplicitContact {
     force: f64,
     /// Largest |F − max(0, WOB0 + k_r δ + c_r δ̇)| after a step, N.
     worst_residual: f64,
+    /// `[rop]`: the rock surface advanced by the drilled depth.
+    surface: Option<DrilledSurface>,
 }
 
 impl ImplicitStepper {
@@ -152,6 +154,7 @@ impl ImplicitStepper {
             influence: vec![0.0; free],
             force: law.static_wob,
             worst_residual: 0.0,
+            surface: None,
         });
         let mut stepper = ImplicitStepper {
             dt,
@@ -185,6 +188,15 @@ impl ImplicitStepper {
         stepper.set_inertia();
         stepper.start_from_equilibrium();
         Ok(stepper)
+    }
+
+    /// Lets a unilateral bit drill: the rock surface advances by the drilled
+    /// depth less the fed length ([`DrilledSurface`]). No effect when bonded.
+    pub fn with_drilling(mut self, drilling: Option<Drilling>) -> Self {
+        if let Some(contact) = self.contact.as_mut() {
+            contact.surface = drilling.map(DrilledSurface::new);
+        }
+        self
     }
 
     pub fn dt(&self) -> f64 {
@@ -279,8 +291,10 @@ impl ImplicitStepper {
     /// ω dt ≫ 1 it overshoots for a few steps (the method's start-up
     /// overshoot) before it decays.
     pub fn energy(&self) -> f64 {
-        let contact =
-            self.contact.as_ref().map_or(0.0, |c| c.law.potential(self.d[c.index] - self.rock_now.displacement));
+        let contact = self
+            .contact
+            .as_ref()
+            .map_or(0.0, |c| c.law.potential(self.d[c.index] - shifted(&c.surface, self.rock_now).displacement));
         self.chain.energy(&self.d, &self.v) + contact
     }
 
@@ -410,8 +424,12 @@ impl ImplicitStepper {
     fn solve_contact(&mut self) {
         let GeneralizedAlpha { alpha_f, gamma, beta, .. } = self.params;
         let dt = self.dt;
-        let rock = self.rock_next;
         let Some(contact) = self.contact.as_mut() else { return };
+        if let Some(surface) = contact.surface.as_mut() {
+            // Drilled at Fⁿ over the step: the surface at n+1.
+            surface.advance(contact.force, dt);
+        }
+        let rock = shifted(&contact.surface, self.rock_next);
         let (b, law) = (contact.index, contact.law);
         // δⁿ⁺¹ = (dⁿ + qⁿ − sⁿ⁺¹) + β dt² aⁿ⁺¹,  δ̇ⁿ⁺¹ = (vⁿ + (1−γ) dt aⁿ − ṡⁿ⁺¹) + γ dt aⁿ⁺¹.
         let penetration = self.d[b] + self.predictor[b] - rock.displacement;
@@ -468,6 +486,7 @@ impl ImplicitStepper {
             acceleration: self.equilibrium_acceleration(c.index),
             contact_force: c.force,
             in_contact: c.force > 0.0,
+            drilled_depth: c.surface.map_or(0.0, |s| s.drilled),
         })
     }
 }
@@ -495,7 +514,7 @@ impl Stepper for ImplicitStepper {
             rates: Rates::Equilibrium { velocity: &self.v[..self.nodes] },
             top: self.top,
             bottom: self.bottom,
-            rock: self.rock_now,
+            rock: self.contact.as_ref().map_or(self.rock_now, |c| shifted(&c.surface, self.rock_now)),
             node_mass: &self.node_mass,
             node_damping: &self.node_damping,
             element_stiffness: &self.element_stiffness,
