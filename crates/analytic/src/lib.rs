@@ -12,6 +12,7 @@
 //! quantity is `q(t) = Im(Q e^{iωt})`, so amplitudes `|Q|` are peak values
 //! and `arg Q` is the phase lead over the rock motion.
 
+mod contact;
 mod discrete;
 mod error;
 mod modes;
@@ -23,6 +24,7 @@ mod transfer;
 #[cfg(test)]
 mod test_models;
 
+pub use contact::{contact_force, lift_off_onset_ratio};
 pub use discrete::{discrete_natural_frequencies, EigenSolver, LumpedChain, DENSE_LIMIT, DENSE_MAX};
 pub use error::{check_model, AnalyticError};
 pub use modes::{characteristic_function, critical_rpm, natural_frequencies, natural_frequencies_below, NaturalMode};

@@ -1,10 +1,13 @@
 //! A heat map of a quantity over a two-parameter sweep: one cell per case,
 //! the parameters' values as tick labels (so `rigid` and unevenly spaced lists
 //! show as given), viridis colours and a colour bar with the quantity's units.
-//! Cells with no value are grey; cells large enough carry their value.
+//! Cells with no value are grey; cells large enough carry their value. An
+//! overlay (the linear lift-off onset) draws contour lines over the cells,
+//! white on a dark halo so they read on every colour, with its legend entry
+//! under the caption.
 
 use plotters::coord::Shift;
-use plotters::element::{Rectangle, Text};
+use plotters::element::{PathElement, Rectangle, Text};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -25,7 +28,23 @@ pub(crate) struct HeatMap {
     pub values: Vec<f64>,
     /// The colour bar's label, with units.
     pub colour_label: String,
+    /// A fixed colour range (a fraction: 0 … 1); otherwise the values'.
+    pub range: Option<(f64, f64)>,
+    /// Lines drawn over the cells.
+    pub overlay: Option<Overlay>,
 }
+
+/// Contour lines over a heat map, in cell coordinates (column, row: cell
+/// centres at whole numbers), and their legend entry.
+#[derive(Debug, Clone)]
+pub(crate) struct Overlay {
+    pub lines: Vec<Vec<(f64, f64)>>,
+    pub label: String,
+}
+
+/// The overlay's line: white, on a dark halo.
+const LINE: RGBColor = RGBColor(255, 255, 255);
+const HALO: RGBColor = RGBColor(0, 0, 0);
 
 /// Matplotlib's viridis at nine stops.
 const VIRIDIS: [(u8, u8, u8); 9] = [
@@ -60,6 +79,28 @@ fn category_label(labels: &[String], value: f64) -> String {
     labels.get(index as usize).cloned().unwrap_or_default()
 }
 
+type Chart<'a, DB> =
+    ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>;
+
+/// The overlay's legend entry centred on the row at `y`: a line swatch and its label.
+fn draw_legend<DB: DrawingBackend>(
+    head: &DrawingArea<DB, Shift>,
+    label: &str,
+    y: i32,
+    sizes: &Sizes,
+) -> Result<(), String> {
+    let (width, _) = head.dim_in_pixel();
+    let style = text_style(sizes.legend, RGBColor(0, 0, 0)).pos(Pos::new(HPos::Left, VPos::Center));
+    let text_width = head.estimate_text_size(label, &style).map(|(w, _)| w as i32).unwrap_or(0);
+    let swatch = (sizes.legend * 2.2) as i32;
+    let gap = (sizes.legend * 0.6) as i32;
+    let left = (width as i32 - swatch - gap - text_width).max(0) / 2;
+    for (colour, stroke) in [(HALO, sizes.line + 3 * sizes.px), (LINE, sizes.line + sizes.px)] {
+        drawn(head.draw(&PathElement::new(vec![(left, y), (left + swatch, y)], colour.stroke_width(stroke))))?;
+    }
+    drawn(head.draw_text(label, &style, (left + swatch + gap, y)))
+}
+
 impl HeatMap {
     /// Draws the heat map onto `root`, `px` device pixels to a figure pixel.
     pub(crate) fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, px: u32) -> Result<(), String> {
@@ -67,13 +108,18 @@ impl HeatMap {
         let (width, height) = root.dim_in_pixel();
         let sizes = Sizes::of(width, height, px);
         let caption_height = sizes.whole(sizes.caption * 1.8);
-        let (head, body) = root.split_vertically(caption_height);
+        let legend_height = if self.overlay.is_some() { sizes.whole(sizes.legend * 1.6) } else { 0 };
+        let (head, body) = root.split_vertically(caption_height + legend_height);
         let style = caption_style(&head, &self.caption, &sizes).pos(Pos::new(HPos::Center, VPos::Center));
         drawn(head.draw_text(&self.caption, &style, (width as i32 / 2, caption_height as i32 / 2)))?;
+        if let Some(overlay) = &self.overlay {
+            draw_legend(&head, &overlay.label, caption_height as i32 + legend_height as i32 / 2, &sizes)?;
+        }
 
         let bar_width = sizes.whole(f64::from(width) * 0.16);
         let (main, bar) = body.split_horizontally(width.saturating_sub(bar_width));
-        let range = padded(finite_extent(self.values.iter().copied()).unwrap_or((0.0, 1.0)), 0.0);
+        let range =
+            self.range.unwrap_or_else(|| padded(finite_extent(self.values.iter().copied()).unwrap_or((0.0, 1.0)), 0.0));
         self.draw_cells(&main, range, &sizes)?;
         self.draw_bar(&bar, range, &sizes)
     }
@@ -128,10 +174,30 @@ impl HeatMap {
 
         let (plot_w, plot_h) = chart.plotting_area().dim_in_pixel();
         let (cell_w, cell_h) = (plot_w as f64 / columns as f64, plot_h as f64 / rows as f64);
-        let format = formatter((low, high), 8);
-        if cell_h < sizes.note * 1.6 {
-            return Ok(());
+        // Cells carry a decimal more than the colour bar's ticks (where it fits).
+        let format = formatter((low, high), 80);
+        if cell_h >= sizes.note * 1.6 {
+            self.draw_values(&chart, (low, span), format, cell_w, sizes)?;
         }
+        if let Some(overlay) = &self.overlay {
+            for (colour, width) in [(HALO, sizes.line + 3 * sizes.px), (LINE, sizes.line + sizes.px)] {
+                let style = colour.stroke_width(width);
+                drawn(chart.draw_series(overlay.lines.iter().map(|line| PathElement::new(line.clone(), style))))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Each cell's value at its centre, where it fits.
+    fn draw_values<DB: DrawingBackend>(
+        &self,
+        chart: &Chart<'_, DB>,
+        (low, span): (f64, f64),
+        format: impl Fn(&f64) -> String,
+        cell_w: f64,
+        sizes: &Sizes,
+    ) -> Result<(), String> {
+        let columns = self.x_ticks.len().max(1);
         for (k, &v) in self.values.iter().enumerate() {
             let text = if v.is_finite() { format(&v) } else { "no value".into() };
             let ink = if v.is_finite() && (v - low) / span > 0.6 { RGBColor(0, 0, 0) } else { RGBColor(255, 255, 255) };

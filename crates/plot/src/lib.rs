@@ -17,12 +17,14 @@
 //! is a [`PlotError`] naming the file and, for a file that lacks what was asked,
 //! what it has.
 
+mod contour;
 mod error;
 mod figure;
 mod font;
 mod heatmap;
 mod modes;
 mod names;
+mod onset;
 mod response;
 mod run;
 mod source;

@@ -27,6 +27,9 @@ const DEFAULT: &str = "amplitude_top";
 const PARAMETERS: &str = "/sweep/parameters/";
 const ANALYTIC: &str = "/sweep/analytic/";
 
+/// Quantities that are fractions (0 … 1): their heat maps' colour scale is the whole range.
+const FRACTIONS: [&str; 2] = ["lift_off_fraction", "settled"];
+
 /// Most series a line figure takes before it asks for a heat map.
 const MAX_SERIES: usize = 12;
 
@@ -441,15 +444,22 @@ fn heat_map(source: &Source, table: &Table, x: usize, what: &str, options: &Plot
     let ((x_label, x_ticks), (y_label, y_ticks)) = (axis(x), axis(y));
     let (name, scale) = names::quantity(what);
     let unit = display_unit(&units, scale, options.units);
-    let mut cells = Vec::with_capacity(table.cases());
-    for row in 0..table.shape[y] {
-        for column in 0..table.shape[x] {
-            let mut indices = vec![0; 2];
-            indices[x] = column;
-            indices[y] = row;
-            cells.push(unit.show(values[table.case(&indices)]));
+    // Per-case values in the map's order: row (y) by row, columns along x.
+    let in_rows = |values: &[f64]| -> Vec<f64> {
+        let mut cells = Vec::with_capacity(table.cases());
+        for row in 0..table.shape[y] {
+            for column in 0..table.shape[x] {
+                let mut indices = vec![0; 2];
+                indices[x] = column;
+                indices[y] = row;
+                cells.push(values[table.case(&indices)]);
+            }
         }
-    }
+        cells
+    };
+    let cells = in_rows(&values).into_iter().map(|v| unit.show(v)).collect();
+    let keys = |i: usize| (table.parameters[i].key.as_str(), table.shape[i]);
+    let overlay = crate::onset::overlay(source, keys(x), keys(y), &in_rows)?;
     let source_words = if analytic { " (analytic)" } else { "" };
     let title = crate::source::legend_labels(std::slice::from_ref(source)).remove(0);
     Ok(HeatMap {
@@ -460,6 +470,9 @@ fn heat_map(source: &Source, table: &Table, x: usize, what: &str, options: &Plot
         y_ticks,
         values: cells,
         colour_label: unit.axis_label(&name),
+        // A fraction of time: its whole scale, 0 … 1, whatever the map holds.
+        range: FRACTIONS.contains(&what).then_some((0.0, 1.0)),
+        overlay,
     })
 }
 

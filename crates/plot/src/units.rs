@@ -37,6 +37,8 @@ pub enum LengthScale {
     Vibration,
     /// Depths, section lengths, positions along the string: m or ft.
     Geometry,
+    /// Rates of penetration: m/s shown as m/h or ft/h (otherwise as Geometry).
+    Penetration,
 }
 
 /// How a stored SI quantity is shown: `shown = stored / size`, labelled `label`.
@@ -81,9 +83,11 @@ pub fn display_unit(stored: &str, scale: LengthScale, system: UnitSystem) -> Dis
         "m" => match (scale, field) {
             (LengthScale::Vibration, false) => unit("mm", 1e-3),
             (LengthScale::Vibration, true) => unit("in", INCH),
-            (LengthScale::Geometry, false) => unit("m", 1.0),
-            (LengthScale::Geometry, true) => unit("ft", FOOT),
+            (LengthScale::Geometry | LengthScale::Penetration, false) => unit("m", 1.0),
+            (LengthScale::Geometry | LengthScale::Penetration, true) => unit("ft", FOOT),
         },
+        "m/s" if scale == LengthScale::Penetration && field => unit("ft/h", FOOT / 3600.0),
+        "m/s" if scale == LengthScale::Penetration => unit("m/h", 1.0 / 3600.0),
         "m/s" if field => unit("ft/s", FOOT),
         "m/s^2" if field => unit("ft/s²", FOOT),
         "N" if field => unit("klbf", 1e3 * LBF),
@@ -144,6 +148,9 @@ mod tests {
         close(shown("N·m", Geometry, Field, 1_355.817_948_331_400_4), "ft·lbf", 1_000.0);
         close(shown("m", Vibration, Si, 0.0254), "mm", 25.4);
         close(shown("m", Geometry, Si, 254.0), "m", 254.0);
+        close(shown("m/s", Penetration, Si, 0.01), "m/h", 36.0);
+        close(shown("m/s", Penetration, Field, 0.3048 / 3600.0), "ft/h", 1.0);
+        close(shown("m/s", Geometry, Field, 0.3048), "ft/s", 1.0);
     }
 
     #[test]

@@ -3,10 +3,11 @@
 //! its steady state, and writes one HDF5 table (one row per case).
 
 use crate::failure::{Classify, Failure};
+use crate::sweep::onset::{onset_grid, onset_ratio, OnsetGrid, GRID_DOC, RATIO_DOC};
 use crate::sweep::spec::{case_count, case_indices, case_overrides, parse_vary, Varied};
 use crate::sweep::{load_cases, prepare_cases, run_case, CaseResult, SweepSettings, ANALYTIC_QUANTITIES, QUANTITIES};
 use anyhow::anyhow;
-use bitbounce_model::load_file;
+use bitbounce_model::{load_file, Contact};
 use bitbounce_store::{write_table_file, AttrValue, Column};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
@@ -72,9 +73,20 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
     });
     bar.finish_and_clear();
 
-    write_sweep(&request.output, &base.resolved, &varied, &results)?;
+    // The linear lift-off onset, for unilateral sweeps or on request.
+    let unilateral = prepared.iter().any(|p| p.model().bit.contact == Contact::Unilateral);
+    let onset = (request.analytic || unilateral).then(|| {
+        let ratios: Vec<f64> = prepared.iter().map(|p| onset_ratio(p.model())).collect();
+        let text = std::fs::read_to_string(request.config).unwrap_or_default();
+        let base_dir = request.config.parent().unwrap_or(Path::new(""));
+        let origin = request.config.display().to_string();
+        let grid = pool.install(|| onset_grid(&text, &origin, base_dir, request.overrides, &varied));
+        Onset { ratios, grid }
+    });
+
+    write_sweep(&request.output, &base.resolved, &varied, &results, onset.as_ref())?;
     if !request.quiet {
-        print_table(&varied, &results);
+        print_table(&varied, &results, onset.as_ref());
         println!("{count} cases → {}", request.output.display());
     }
     let failures: Vec<String> = results
@@ -111,8 +123,55 @@ fn progress_bar(count: u64, quiet: bool) -> ProgressBar {
     bar
 }
 
+/// The linear lift-off onset of a sweep: every case's ratio and, over two
+/// parameters, the fine grid.
+struct Onset {
+    ratios: Vec<f64>,
+    grid: Option<OnsetGrid>,
+}
+
+type Attrs = Vec<(String, Vec<(String, AttrValue)>)>;
+
+/// `/sweep/analytic/liftoff_onset_ratio` and `/sweep/analytic/onset_grid/…`.
+fn onset_columns(onset: &Onset, columns: &mut Vec<Column>, attrs: &mut Attrs) {
+    let doc = |text: &str| ("doc".to_string(), AttrValue::Str(text.to_string()));
+    let ratio_path = "/sweep/analytic/liftoff_onset_ratio".to_string();
+    columns.push(Column { path: ratio_path.clone(), units: "1".into(), values: onset.ratios.clone() });
+    attrs.push((ratio_path, vec![doc(RATIO_DOC)]));
+    let Some(grid) = &onset.grid else { return };
+    let root = "/sweep/analytic/onset_grid";
+    let join = |f: fn(&crate::sweep::onset::GridAxis) -> String| grid.axes.iter().map(f).collect::<Vec<_>>().join(",");
+    attrs.push((
+        root.to_string(),
+        vec![
+            ("varied".to_string(), AttrValue::Str(join(|a| a.key.clone()))),
+            ("shape".to_string(), AttrValue::Str(join(|a| a.values.len().to_string()))),
+            ("refinement".to_string(), AttrValue::Str(join(|a| a.refinement.to_string()))),
+            ("level".to_string(), AttrValue::F64(1.0)),
+            doc(GRID_DOC),
+        ],
+    ));
+    for axis in &grid.axes {
+        let values = format!("{root}/parameters/{}", axis.key);
+        columns.push(Column { path: values.clone(), units: axis.units.clone(), values: axis.values.clone() });
+        attrs.push((values, vec![("key".to_string(), AttrValue::Str(axis.key.clone()))]));
+        let cells = format!("{root}/cell_index/{}", axis.key);
+        columns.push(Column { path: cells.clone(), units: "1".into(), values: axis.cells.clone() });
+        attrs.push((cells, vec![("key".to_string(), AttrValue::Str(axis.key.clone()))]));
+    }
+    let ratio = format!("{root}/liftoff_onset_ratio");
+    columns.push(Column { path: ratio.clone(), units: "1".into(), values: grid.ratio.clone() });
+    attrs.push((ratio, vec![doc(RATIO_DOC)]));
+}
+
 /// The table: `/sweep/parameters/<key>`, `/sweep/<quantity>`, `/sweep/analytic/<quantity>`.
-fn write_sweep(output: &Path, config: &str, varied: &[Varied], results: &[CaseResult]) -> Result<(), Failure> {
+fn write_sweep(
+    output: &Path,
+    config: &str,
+    varied: &[Varied],
+    results: &[CaseResult],
+    onset: Option<&Onset>,
+) -> Result<(), Failure> {
     let mut columns = Vec::new();
     let count = results.len();
     for (k, v) in varied.iter().enumerate() {
@@ -149,6 +208,9 @@ fn write_sweep(output: &Path, config: &str, varied: &[Varied], results: &[CaseRe
             ],
         ));
     }
+    if let Some(onset) = onset {
+        onset_columns(onset, &mut columns, &mut group_attrs);
+    }
     group_attrs.push(("/".to_string(), vec![("kind".to_string(), AttrValue::Str("sweep".into()))]));
     let root = crate::root_attributes(config);
     write_table_file(output, &root, &columns, &group_attrs)
@@ -156,10 +218,10 @@ fn write_sweep(output: &Path, config: &str, varied: &[Varied], results: &[CaseRe
     Ok(())
 }
 
-fn print_table(varied: &[Varied], results: &[CaseResult]) {
+fn print_table(varied: &[Varied], results: &[CaseResult], onset: Option<&Onset>) {
     let keys: Vec<&str> = varied.iter().map(|v| v.key.as_str()).collect();
     println!(
-        "{}  {:>12} {:>12} {:>12} {:>10} {:>12} {:>8} {:>8}",
+        "{}  {:>12} {:>12} {:>12} {:>10} {:>12} {:>8} {:>8}{}",
         keys.iter().map(|k| format!("{k:>16}")).collect::<Vec<_>>().join(" "),
         "top mm",
         "collar mm",
@@ -167,14 +229,16 @@ fn print_table(varied: &[Varied], results: &[CaseResult]) {
         "WOB %",
         "hook ±kN",
         "lift-off",
-        "settled"
+        "settled",
+        if onset.is_some() { format!(" {:>18}", "linear |ΔF|/WOB0") } else { String::new() }
     );
     for (i, r) in results.iter().enumerate() {
         let picks = case_indices(varied, i);
         let values: Vec<String> = varied.iter().zip(picks).map(|(v, p)| format!("{:>16}", v.values[p])).collect();
         let t = &r.time_domain;
+        let ratio = onset.map_or(String::new(), |o| format!(" {:>18.4}", o.ratios[i]));
         println!(
-            "{}  {:>12.4} {:>12.4} {:>12.3} {:>10.1} {:>12.3} {:>8.3} {:>8}",
+            "{}  {:>12.4} {:>12.4} {:>12.3} {:>10.1} {:>12.3} {:>8.3} {:>8}{ratio}",
             values.join(" "),
             t[0] * 1e3,
             t[1] * 1e3,

@@ -5,6 +5,7 @@
 //! deterministic, so results are bit-identical whatever the thread count.
 //! Nothing touches HDF5 here: the command writes the table from one place.
 
+pub mod onset;
 pub mod spec;
 
 use crate::failure::{Classify, Failure};
@@ -18,7 +19,7 @@ use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
 /// The time-domain figures of a case, with their units, in column order.
-pub const QUANTITIES: [(&str, &str); 14] = [
+pub const QUANTITIES: [(&str, &str); 16] = [
     ("amplitude_top", "m"),
     ("amplitude_collar_bottom", "m"),
     ("amplitude_bit", "m"),
@@ -33,6 +34,8 @@ pub const QUANTITIES: [(&str, &str); 14] = [
     ("settled", "1"),
     ("simulated_time", "s"),
     ("rop_mean", "m/s"),
+    ("rop_static", "m/s"),
+    ("rop_reduction_percent", "%"),
 ];
 
 /// The analytic figures, with their units, in column order.
@@ -135,9 +138,15 @@ pub fn run_case(prepared: &Prepared, settings: &SweepSettings) -> CaseResult {
         },
         if simulated.steady.settled { 1.0 } else { 0.0 },
         simulated.simulated,
-        // `[rop]`: mean ROP over the second half of the run (NaN without one).
+        // `[rop]`: mean ROP over the second half of the run, the law at WOB0
+        // and the reduction (NaN without one).
         match &simulated.rop {
             Some(rop) if failure.is_none() => rop.steady.mean_rop(),
+            _ => f64::NAN,
+        },
+        simulated.rop.as_ref().map_or(f64::NAN, |rop| rop.rop_at(wob_mean)),
+        match &simulated.rop {
+            Some(rop) if failure.is_none() => rop.reduction_percent(wob_mean),
             _ => f64::NAN,
         },
     ];

@@ -133,3 +133,51 @@ fn a_torque_drag_file_plots_against_depth() {
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.contains("torque (ft·lbf)") && text.contains("measured depth (ft)"), "axis labels in field units");
 }
+
+/// A lift-off map from `bitbounce sweep` alone: the heat map of the
+/// lift-off fraction with the linear onset contour (from the file's onset
+/// grid) and its legend, in PNG and SVG; the ratio and the ROP columns are
+/// quantities of their own.
+#[test]
+fn a_lift_off_map_plots_with_the_linear_onset_contour() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = dir.path().join("map.h5");
+    super::sweep::lift_off_map(&map);
+    let svg = dir.path().join("map.svg");
+    let args = ["--what", "lift_off_fraction", "--style", "heatmap", "-o"];
+    bitbounce().arg("plot").arg(&map).args(args).arg(&svg).assert().success();
+    let text = std::fs::read_to_string(&svg).unwrap();
+    for label in
+        ["linear onset |ΔWOB|·a0 = WOB0", "fraction of time off bottom", "rotary speed (rpm)", "static WOB (kN)"]
+    {
+        assert!(text.contains(label), "missing {label:?}");
+    }
+    assert!(!text.contains("not in the map"), "the onset crosses this map");
+    // The contour (halo and line) and the legend swatch (halo and line).
+    assert!(text.matches("<polyline").count() >= 4, "{} polylines", text.matches("<polyline").count());
+    let png = dir.path().join("map.png");
+    bitbounce()
+        .arg("plot")
+        .arg(&map)
+        .args(args)
+        .arg(&png)
+        .args(["--width", "900", "--height", "700"])
+        .assert()
+        .success();
+    assert_eq!(png_size(&png), (900, 700));
+
+    let listed = bitbounce().arg("plot").arg("--list").arg(&map).assert().success();
+    let listed = String::from_utf8_lossy(&listed.get_output().stdout).into_owned();
+    for what in ["liftoff_onset_ratio", "lift_off_fraction", "rop_mean", "rop_reduction_percent"] {
+        assert!(listed.contains(what), "{what} in {listed}");
+    }
+    let ratio = dir.path().join("ratio.svg");
+    bitbounce()
+        .arg("plot")
+        .arg(&map)
+        .args(["--what", "liftoff_onset_ratio", "--style", "heatmap", "-o"])
+        .arg(&ratio)
+        .assert()
+        .success();
+    assert!(std::fs::read_to_string(&ratio).unwrap().contains("linear onset ratio |ΔWOB|·a0/WOB0"));
+}

@@ -68,3 +68,139 @@ fn bad_sweeps_exit_2_naming_the_problem() {
         assert!(!out.exists());
     }
 }
+
+/// The lift-off map of the integration tests: seed Table 1 as printed
+/// without shock sub (the bit lumped with the collar bottom), unilateral on
+/// a very stiff rock (k_r = 1e10 N/m, m_b = 100 kg), RPM 80…140 × WOB0 60,
+/// 120, 240 kN, 200 elements, 8 s per case (1 s ramp; the lift-off fraction
+/// is that of the last 4 s). The linear ratios of its cells run from 0.20
+/// to 25, none within 10 % of the onset (0.79 the closest below, 1.18 above).
+pub fn lift_off_map(out: &std::path::Path) {
+    bitbounce()
+        .args(["sweep", "--quiet", "-o"])
+        .arg(out)
+        .arg(config("seed-table1-no-shock-sub.toml"))
+        .args(["--vary", "bit.rpm=80:140:20", "--vary", "bit.wob=60 kN,120 kN,240 kN"])
+        .args(["--set", "bit.contact=unilateral", "--set", "bit.rock_stiffness=1e10 N/m", "--set", "bit.mass=100 kg"])
+        .args(["--set", "simulation.elements=200", "--max-duration", "8 s"])
+        .assert()
+        .success();
+}
+
+/// The linear onset ratio `|ΔF|/WOB0` of a unilateral case without shock
+/// sub, computed independently of `bitbounce_analytic::contact_force`: the
+/// bit lumped with the collar bottom on the rock makes the bottom condition
+/// `N(L) = −Z_a U(L) + Z_r S` with `Z_a = Z_r − m_b ω²`; the bonded model
+/// with a shock sub of impedance `Z_a` solves `N(L) = −Z_a (U(L) − S)`, whose
+/// collar bottom `U'` scales to the true `U(L) = U' Z_r/Z_a` (the system is
+/// linear), and `ΔF = Z_r (U(L) − S)`.
+fn independent_ratio(overrides: &[String]) -> f64 {
+    use bitbounce_analytic::{steady_state, Complex64};
+    let model = bitbounce_model::load_file(&config("seed-table1-no-shock-sub.toml"), overrides).unwrap().model;
+    let (bit, omega) = (&model.bit, model.bit.excitation_angular_frequency());
+    let zr = Complex64::new(bit.rock_stiffness, omega * bit.rock_damping);
+    let za = zr - bit.mass * omega * omega;
+    let mut bonded = model.clone();
+    bonded.bit.contact = bitbounce_model::Contact::Bonded;
+    bonded.shock_sub = Some(bitbounce_model::ShockSub { stiffness: za.re, damping: za.im / omega });
+    let u_collar = steady_state(&bonded, omega).unwrap().collar_bottom.displacement * zr / za;
+    (zr * (u_collar - bit.amplitude)).norm() / bit.wob
+}
+
+/// A 4 × 3 lift-off map: the datasets and their units, the per-case linear
+/// ratio against an independent computation (1e-9), the fine onset grid
+/// consistent with the cells, and the time domain on the right side of the
+/// onset in every cell more than 10 % from it.
+#[test]
+fn lift_off_map_has_the_linear_onset_and_agrees_with_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("map.h5");
+    lift_off_map(&out);
+    let file = RunReader::open(&out).unwrap();
+    let series = |path: &str| file.series_f64(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    for (path, units) in [
+        ("/sweep/lift_off_fraction", "1"),
+        ("/sweep/rop_mean", "m/s"),
+        ("/sweep/rop_reduction_percent", "%"),
+        ("/sweep/analytic/liftoff_onset_ratio", "1"),
+        ("/sweep/parameters/bit.wob", "N"),
+    ] {
+        assert_eq!(series(path).len(), 12, "{path}");
+        assert_eq!(file.units(path).unwrap(), units, "{path}");
+    }
+    assert!(file.attribute_string("/sweep/analytic/liftoff_onset_ratio", "doc").unwrap().contains("WOB0"));
+    let (rpm, wob) = (series("/sweep/parameters/bit.rpm"), series("/sweep/parameters/bit.wob"));
+    let (ratio, lift_off) = (series("/sweep/analytic/liftoff_onset_ratio"), series("/sweep/lift_off_fraction"));
+    let base = ["bit.contact=unilateral", "bit.rock_stiffness=1e10 N/m", "bit.mass=100 kg"].map(String::from);
+    for case in [0, 4, 7, 9] {
+        let mut overrides = base.to_vec();
+        overrides.extend([format!("bit.rpm={}", rpm[case]), format!("bit.wob={} N", wob[case])]);
+        let expected = independent_ratio(&overrides);
+        assert!((ratio[case] - expected).abs() < 1e-9 * expected, "case {case}: {} vs {expected}", ratio[case]);
+    }
+    let (mut below, mut above) = (0, 0);
+    for case in 0..12 {
+        let at = format!(
+            "{} RPM, WOB0 {} kN: ratio {}, lift-off {}",
+            rpm[case],
+            wob[case] / 1e3,
+            ratio[case],
+            lift_off[case]
+        );
+        if ratio[case] < 0.9 {
+            assert_eq!(lift_off[case], 0.0, "{at}");
+            below += 1;
+        } else if ratio[case] > 1.1 {
+            assert!(lift_off[case] > 0.0, "{at}");
+            above += 1;
+        }
+    }
+    assert!(below >= 4 && above >= 4, "{below} cells below and {above} above the onset");
+
+    // The fine grid: 8 points a cell from edge to edge, first key slowest,
+    // and at the cell centres the cells' own ratio.
+    let grid = "/sweep/analytic/onset_grid";
+    assert_eq!(file.attribute_string(grid, "varied").unwrap(), "bit.rpm,bit.wob");
+    assert_eq!(file.attribute_string(grid, "shape").unwrap(), "33,25");
+    assert_eq!(file.attribute_f64(grid, "level").unwrap(), 1.0);
+    let cells = series(&format!("{grid}/cell_index/bit.wob"));
+    assert_eq!((cells.len(), cells[0], cells[24]), (25, -0.5, 2.5));
+    let fine_rpm = series(&format!("{grid}/parameters/bit.rpm"));
+    assert_eq!((fine_rpm[0], fine_rpm[4], fine_rpm[32]), (70.0, 80.0, 150.0));
+    assert_eq!(file.units(&format!("{grid}/parameters/bit.wob")).unwrap(), "N");
+    let fine = series(&format!("{grid}/liftoff_onset_ratio"));
+    assert_eq!(fine.len(), 33 * 25);
+    for i in 0..4 {
+        for j in 0..3 {
+            let (at_centre, cell) = (fine[(8 * i + 4) * 25 + 8 * j + 4], ratio[3 * i + j]);
+            assert!((at_centre - cell).abs() < 1e-12 * cell, "cell ({i}, {j}): {at_centre} vs {cell}");
+        }
+    }
+}
+
+/// Bonded cases give the ratio only with --analytic: then it is the
+/// analytic WOB fluctuation over WOB0.
+#[test]
+fn bonded_sweeps_give_the_onset_ratio_with_analytic_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |name: &str, analytic: bool| {
+        let out = dir.path().join(name);
+        let mut cmd = bitbounce();
+        cmd.args(["sweep", "--quiet", "-o"]).arg(&out).arg(config("seed-table1.toml"));
+        cmd.args(["--vary", "bit.rpm=60,120", "--set", "simulation.elements=100", "--max-duration", "2 s"]);
+        if analytic {
+            cmd.arg("--analytic");
+        }
+        cmd.assert().success();
+        RunReader::open(&out).unwrap()
+    };
+    let plain = run("plain.h5", false);
+    assert!(!plain.dataset_paths().unwrap().iter().any(|d| d.contains("onset")));
+    let file = run("analytic.h5", true);
+    let ratio = file.series_f64("/sweep/analytic/liftoff_onset_ratio").unwrap();
+    let wob = file.series_f64("/sweep/analytic/wob_fluctuation").unwrap();
+    for (r, w) in ratio.iter().zip(&wob) {
+        assert!((r - w / 150e3).abs() < 1e-12 * r, "{r} vs {w} / 150 kN");
+    }
+    assert!(!file.dataset_paths().unwrap().iter().any(|d| d.contains("onset_grid")), "one parameter: no grid");
+}

@@ -5,6 +5,7 @@
 mod errors;
 mod files;
 mod kinds;
+mod liftoff;
 
 use std::path::{Path, PathBuf};
 
