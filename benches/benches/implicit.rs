@@ -4,13 +4,15 @@
 //! - `step/{explicit,implicit}/N`: node-updates per second for strings of
 //!   10³, 10⁴ and 10⁵ nodes (seed Table 1 steel, shock sub, damping on;
 //!   explicit at Courant 1, implicit at 20× that step). Target: the
-//!   implicit step costs ≤ 4× the explicit step per node.
-//! - `solve/{faer,thomas}/N`: one solve of the implicit scheme's effective
-//!   matrix in place, faer's sparse Cholesky (`LLᵀ`, simplicial, natural
-//!   order, `Par::Seq`) against Thomas (`LDLᵀ`). Target: faer within 2×.
+//!   implicit step (its default, partitioned solver) costs ≤ 4× the
+//!   explicit step per node.
+//! - `solve/{faer,partitioned,thomas}/N`: one solve of the implicit scheme's
+//!   effective matrix in place: faer's sparse `LDLᵀ` (simplicial, both ends
+//!   inwards, `Par::Seq`), the partitioned `LDLᵀ` the stepper uses, and the
+//!   hand-written Thomas baseline. Target: faer within 2× of Thomas.
 
 use bitbounce_benches::{seed_feet_mesh, BOTTOM, ROCK, TOP};
-use bitbounce_integrator::{ExplicitStepper, ImplicitStepper, SparseCholesky, Thomas};
+use bitbounce_integrator::{ExplicitStepper, ImplicitStepper, PartitionedLdlt, SparseCholesky, Thomas};
 use bitbounce_mesh::Mesh;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
@@ -65,6 +67,14 @@ fn solving(c: &mut Criterion) {
             b.iter(|| {
                 x.copy_from_slice(&rhs);
                 faer.solve_in_place(&mut x);
+                black_box(x[0])
+            })
+        });
+        let mut partitioned = PartitionedLdlt::new(&diagonal, &off).expect("partitioned factorisation");
+        group.bench_with_input(BenchmarkId::new("partitioned", nodes), &nodes, |b, _| {
+            b.iter(|| {
+                x.copy_from_slice(&rhs);
+                partitioned.solve_in_place(&mut x);
                 black_box(x[0])
             })
         });

@@ -7,8 +7,11 @@ use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{CoupledForces, ForceInputs, RunStatistics, StaticState, SteadyStateTracker};
 use bitbounce_integrator::{BitContact, Observer, ObserverError, StateView};
 use bitbounce_mesh::Mesh;
-use bitbounce_store::{AttrValue, RunWriter, SeriesSpec, SeriesType};
+use bitbounce_store::{AttrValue, BackgroundWriter, RunWriter, SeriesSpec, SeriesType, StoreError};
 use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Samples handed to the writer thread at a time (one HDF5 chunk's worth).
+const HANDOVER_ROWS: usize = 8192;
 
 /// The probes of a run: (name, what it is).
 pub const PROBES: [&str; 3] = ["top", "collar_bottom", "bit"];
@@ -63,7 +66,7 @@ const SERIES: usize = 1 + 3 * 3 + 4 + 1 + 1;
 
 pub struct Recorder<'a> {
     /// `None`: statistics and steady state only, nothing stored.
-    writer: Option<RunWriter>,
+    writer: Option<BackgroundWriter>,
     statics: StaticState,
     output_stride: u64,
     next_sample: u64,
@@ -90,7 +93,7 @@ impl<'a> Recorder<'a> {
         steady: SteadyStateTracker,
     ) -> Self {
         Recorder {
-            writer,
+            writer: writer.map(|w| BackgroundWriter::spawn(w, HANDOVER_ROWS)),
             statics,
             output_stride,
             next_sample: 0,
@@ -118,8 +121,10 @@ impl<'a> Recorder<'a> {
         self.settled_flag = flag;
     }
 
-    pub fn into_writer(self) -> Option<RunWriter> {
-        self.writer
+    /// The writer back, every sample written, with the first error its
+    /// thread met.
+    pub fn take_writer(&mut self) -> (Option<RunWriter>, Result<(), StoreError>) {
+        self.writer.take().map_or((None, Ok(())), BackgroundWriter::finish)
     }
 }
 

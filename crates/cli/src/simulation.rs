@@ -74,6 +74,7 @@ pub fn implicit_stepper(prepared: &Prepared) -> Result<ImplicitStepper, Implicit
         model.simulation.rho_infinity,
         BitContact::from_model(model),
     )
+    .and_then(|stepper| stepper.with_linear_solver(model.simulation.linear_solver))
     .map(|stepper| stepper.with_drilling(Drilling::from_model(model)))
 }
 
@@ -147,9 +148,15 @@ fn simulate_with<S: Stepper>(
         Scheduled { every: Progress::every(plan.steps), observer: &mut progress },
     ];
     observers.extend(extra.iter_mut().map(|o| Scheduled { every: o.every, observer: &mut *o.observer }));
-    let outcome = run(stepper, plan.steps, &mut observers, until.stop);
+    let mut outcome = run(stepper, plan.steps, &mut observers, until.stop);
     drop(observers);
     progress.finish();
+    let last_time = recorder.last_time;
+    let (writer, written) = recorder.take_writer();
+    if let (Ok(_), Err(error)) = (&outcome, written) {
+        // The writer thread's error, found when it was joined.
+        outcome = Err(RunError::Observer { step: stepper.step_index(), time: last_time, source: Box::new(error) });
+    }
     Simulated {
         outcome,
         statistics: recorder.statistics.clone(),
@@ -157,6 +164,6 @@ fn simulate_with<S: Stepper>(
         simulated: recorder.last_time,
         bounce: recorder.bounce.take(),
         rop: recorder.rop,
-        writer: recorder.into_writer(),
+        writer,
     }
 }

@@ -244,7 +244,7 @@ fn write_values(matrix: &mut SparseColMat<usize, f64>, diagonal: &[f64], off_dia
     }
 }
 
-fn check_entries(diagonal: &[f64], off_diagonal: &[f64]) -> Result<(), FactorizationError> {
+pub(crate) fn check_entries(diagonal: &[f64], off_diagonal: &[f64]) -> Result<(), FactorizationError> {
     let n = diagonal.len();
     if n == 0 {
         return Err(FactorizationError::Empty);

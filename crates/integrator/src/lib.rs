@@ -11,6 +11,7 @@ pub mod boundary;
 pub mod cholesky;
 pub mod explicit;
 pub mod implicit;
+pub mod partitioned;
 pub mod plan;
 pub mod run;
 pub mod state;
@@ -21,6 +22,7 @@ pub use boundary::{BitContact, BitView, Bottom, DrilledSurface, Drilling, RockMo
 pub use cholesky::{FactorizationError, SparseCholesky};
 pub use explicit::ExplicitStepper;
 pub use implicit::{ImplicitError, ImplicitStepper};
+pub use partitioned::PartitionedLdlt;
 pub use plan::{PlanError, StepPlan};
 pub use run::{run, Observer, ObserverError, RunError, RunOutcome, Scheduled, Stepper};
 pub use state::{EndForces, Rates, StateView};

@@ -317,3 +317,30 @@ fn bad_steps_and_singular_systems_are_reported() {
     // it may drift, but S = μM + κK is positive definite.
     assert!(build(&mesh, free, no_support, 1e-3, 0.9).is_ok());
 }
+
+/// The partitioned solver (the default) and faer's sparse `LDLᵀ` step the
+/// same transient to rounding: both solve each step exactly, so 200 steps
+/// of the shock-sub string at 20× the wave limit (κK-dominated, condition
+/// ~10³) agree to 1e-10 of the largest displacement.
+#[test]
+fn partitioned_and_faer_solvers_agree() {
+    use bitbounce_model::LinearSolver;
+    // 1000 elements: eight blocks and their separators (small meshes take one block).
+    let mesh = Mesh::new(&[steel(600.0, 3.8e-3, 0.02), steel(150.0, 1.9e-2, 0.03)], 1000).unwrap();
+    let dt = 20.0 * mesh.wave_time_step();
+    let series = |kind: LinearSolver| {
+        let stepper = ImplicitStepper::new(&mesh, RIG, SHOCK_SUB, moving_rock(), dt, 0.9).unwrap();
+        let mut stepper = stepper.with_linear_solver(kind).unwrap();
+        (0..200)
+            .flat_map(|_| {
+                stepper.advance();
+                stepper.displacement().to_vec()
+            })
+            .collect::<Vec<f64>>()
+    };
+    let (partitioned, faer) = (series(LinearSolver::Partitioned), series(LinearSolver::Faer));
+    let scale = faer.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+    assert!(scale > 1e-4, "the rock moved the string: {scale}");
+    let worst = partitioned.iter().zip(&faer).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(worst <= 1e-10 * scale, "partitioned vs faer: {worst} m (scale {scale} m)");
+}

@@ -293,6 +293,10 @@ fn read_simulation(t: &mut TableReader) -> Result<Simulation, ConfigError> {
         Some(_) => Scheme::Implicit,
     };
     let (time_step, rho_infinity) = read_implicit_settings(t, scheme)?;
+    let linear_solver = match t.optional_choice("linear_solver", &["partitioned", "faer"])? {
+        None | Some("partitioned") => LinearSolver::Partitioned,
+        Some(_) => LinearSolver::Faer,
+    };
     let elements = t.optional_count("elements", 1)?.unwrap_or(1000);
     let elements = usize::try_from(elements)
         .map_err(|_| ConfigError::Invalid { key: "simulation.elements".into(), reason: "too large".into() })?;
@@ -316,6 +320,7 @@ fn read_simulation(t: &mut TableReader) -> Result<Simulation, ConfigError> {
         courant,
         time_step,
         rho_infinity,
+        linear_solver,
         output_interval,
         steady_periods,
         steady_tolerance,

@@ -199,6 +199,26 @@ impl Scheme {
     }
 }
 
+/// How the implicit scheme solves its tridiagonal system each step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LinearSolver {
+    /// P independent block recurrences and their separators, swept side by
+    /// side (the default: about 2× the sequential solvers' speed).
+    #[default]
+    Partitioned,
+    /// faer's sparse `LDLᵀ` (the reference).
+    Faer,
+}
+
+impl LinearSolver {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            LinearSolver::Partitioned => "partitioned",
+            LinearSolver::Faer => "faer",
+        }
+    }
+}
+
 /// How to discretise and run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Simulation {
@@ -215,6 +235,8 @@ pub struct Simulation {
     /// Implicit: spectral radius ρ∞ ∈ [0, 1] of the generalized-α scheme
     /// for modes far above 1/dt (1: trapezoidal rule, no numerical damping).
     pub rho_infinity: f64,
+    /// Implicit: the per-step linear solver.
+    pub linear_solver: LinearSolver,
     /// Time between stored samples, s.
     pub output_interval: f64,
     /// Whole excitation periods at the end of a run over which its steady
@@ -241,6 +263,7 @@ impl Default for Simulation {
             courant: 1.0,
             time_step: None,
             rho_infinity: Simulation::DEFAULT_RHO_INFINITY,
+            linear_solver: LinearSolver::Partitioned,
             output_interval: 1e-3,
             steady_periods: 5,
             steady_tolerance: 1e-3,

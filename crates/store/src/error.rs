@@ -71,6 +71,13 @@ pub enum StoreError {
         got: usize,
     },
 
+    /// The background writer's thread ended before the run did (it panicked).
+    #[error("the writer thread of {} stopped before the run ended", path.display())]
+    WriterStopped {
+        /// The file concerned.
+        path: PathBuf,
+    },
+
     /// A dataset or group that was asked for does not exist.
     #[error("{} has no object {object}", path.display())]
     MissingObject {

@@ -7,6 +7,8 @@
 //!   and renames it to its final path on [`RunWriter::finish`], with the root
 //!   attribute `status` set to `"complete"` or `"interrupted"` (`"running"` while the
 //!   run is being written, so a crashed file says so).
+//! - [`BackgroundWriter`] runs a [`RunWriter`] on a thread of its own, so
+//!   compression overlaps the simulation.
 //! - [`write_table_file`] writes a small whole-table file (e.g. a frequency sweep) at once.
 //! - [`RunReader`] reads files back for tests and plotting.
 //!
@@ -15,6 +17,7 @@
 //! `hdf5-metno` bindings; failures come back as [`StoreError`], naming the file.
 
 mod attrs;
+mod background;
 mod error;
 mod reader;
 mod table;
@@ -26,6 +29,7 @@ mod tests;
 use std::path::{Path, PathBuf};
 
 pub use attrs::AttrValue;
+pub use background::BackgroundWriter;
 pub use error::StoreError;
 pub use reader::RunReader;
 pub use table::{write_table_file, Column};

@@ -240,6 +240,11 @@ impl RunWriter {
     }
 
     /// Number of samples pushed so far (written or still buffered).
+    /// Number of series, the length of a row.
+    pub fn width(&self) -> usize {
+        self.series.len()
+    }
+
     pub fn len(&self) -> usize {
         self.flushed + self.buffered
     }

@@ -143,6 +143,7 @@ fn report_json(p: &Prepared, resolution: &TimeResolution) -> serde_json::Value {
             "scheme": model.simulation.scheme.as_str(), "dt_s": p.plan.dt, "stability_limit_s": p.plan.wave_time_step,
             "unconditionally_stable": implicit,
             "rho_infinity": implicit.then_some(model.simulation.rho_infinity),
+            "linear_solver": implicit.then_some(model.simulation.linear_solver.as_str()),
             "courant": p.plan.courant, "steps": p.plan.steps, "output_stride": p.plan.output_stride,
             "output_interval_s": p.plan.output_interval(), "samples": p.plan.samples(),
             "steps_per_excitation_period": p.steps_per_excitation_period(),
@@ -235,8 +236,12 @@ fn print_report(p: &Prepared, resolution: &TimeResolution) {
             p.plan.dt, p.plan.wave_time_step, p.plan.courant
         ),
         Scheme::Implicit => println!(
-            "time step (implicit, ρ∞ = {}): dt = {:.4e} s, {:.3} × the explicit limit min dx/a = {:.4e} s; {IMPLICIT_TREATMENT}",
-            model.simulation.rho_infinity, p.plan.dt, p.plan.courant, p.plan.wave_time_step
+            "time step (implicit, ρ∞ = {}, {} solver): dt = {:.4e} s, {:.3} × the explicit limit min dx/a = {:.4e} s; {IMPLICIT_TREATMENT}",
+            model.simulation.rho_infinity,
+            model.simulation.linear_solver.as_str(),
+            p.plan.dt,
+            p.plan.courant,
+            p.plan.wave_time_step
         ),
     }
     if let Some(steps) = p.steps_per_excitation_period() {

@@ -115,13 +115,17 @@ fn check_reports_the_implicit_step_and_the_modes_it_resolves() {
     let text = bitbounce().arg("check").arg(config("seed-table1-feet.toml")).args(implicit).assert().success();
     let stdout = String::from_utf8_lossy(&text.get_output().stdout).to_string();
     for needle in [
-        "time step (implicit, ρ∞ = 0.9): dt = 1.0000e-3 s, 1.689 × the explicit limit min dx/a = 5.9195e-4 s",
+        "time step (implicit, ρ∞ = 0.9, partitioned solver): dt = 1.0000e-3 s, 1.689 × the explicit limit min dx/a = 5.9195e-4 s",
         "158.7 steps per excitation period",
         "modes resolved in time (dt·f ≤ 1/20): f ≤ 50.0000 Hz, the first",
     ] {
         assert!(stdout.contains(needle), "no {needle:?} in {stdout}");
     }
     assert!(!stdout.contains("warning"), "{stdout}");
+
+    assert_eq!(step["linear_solver"], "partitioned");
+    let faer = check_json(&[&implicit[..], &["--set", "simulation.linear_solver=faer"]].concat());
+    assert_eq!(faer["time_step"]["linear_solver"], "faer");
 
     // The explicit scheme: no ρ∞, its own (finer) resolution.
     let explicit = check_json(&[]);

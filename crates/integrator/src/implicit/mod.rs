@@ -33,14 +33,17 @@
 //! ([`ImplicitStepper::contact_residual`]).
 
 mod chain;
+mod linear;
 
 use crate::alpha::{AlphaError, GeneralizedAlpha};
 use crate::boundary::{shifted, BitContact, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top};
-use crate::cholesky::{FactorizationError, SparseCholesky};
+use crate::cholesky::FactorizationError;
 use crate::run::Stepper;
 use crate::state::{Rates, StateView};
 use bitbounce_mesh::Mesh;
+use bitbounce_model::LinearSolver;
 use chain::Chain;
+use linear::Factorization;
 
 /// Why an implicit stepper could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -77,8 +80,6 @@ pub struct ImplicitStepper {
     d: Vec<f64>,
     v: Vec<f64>,
     a: Vec<f64>,
-    /// The predictor `qⁿ = dt vⁿ + dt² (½ − β) aⁿ`, m (free nodes).
-    predictor: Vec<f64>,
     /// `wⁿ = dⁿ + (1−αf) qⁿ`, the displacement the stiffness sees at
     /// `n+1−αf` before the new acceleration is added, m (prescribed node:
     /// `(1−αf) sⁿ⁺¹ + αf sⁿ`).
@@ -86,15 +87,23 @@ pub struct ImplicitStepper {
     /// `αm Mᵢ + (1−αf)(1−γ) dt Cᵢ`, the weight of aⁿ in the right-hand side
     /// of a node with dashpots to ground only, kg.
     inertia: Vec<f64>,
-    /// The step's right-hand side, then `aⁿ⁺¹` (free nodes).
+    /// Whether the interior rows of the next step's right-hand side are
+    /// already in `rhs` (computed by the last step's update, chunk by chunk).
+    interior_ready: bool,
+    /// The step's right-hand side, then `aⁿ⁺¹` (free nodes; one per chain
+    /// node, so it and `a` trade buffers at the end of a step).
     rhs: Vec<f64>,
     /// Mesh values, for the observers' views.
     node_mass: Vec<f64>,
     node_damping: Vec<f64>,
     element_stiffness: Vec<f64>,
-    solver: SparseCholesky,
+    solver: Factorization,
     contact: Option<ImplicitContact>,
 }
+
+/// Nodes updated at a time before their right-hand side rows are computed:
+/// the chunk's arrays (about ten of them) fit the first-level cache.
+const UPDATE_CHUNK: usize = 256;
 
 /// The unilateral bit in the implicit step.
 #[derive(Debug, Clone)]
@@ -146,8 +155,8 @@ impl ImplicitStepper {
         let size = chain.len();
         let free = if bottom == Bottom::Rigid && bit.is_none() { nodes - 1 } else { size };
         let (diagonal, off_diagonal) = chain.effective_matrix(params.effective_weights(dt), free);
-        let solver =
-            SparseCholesky::new(&diagonal, &off_diagonal).map_err(|source| ImplicitError::Singular { dt, source })?;
+        let solver = Factorization::new(LinearSolver::default(), &diagonal, &off_diagonal)
+            .map_err(|source| ImplicitError::Singular { dt, source })?;
         let contact = bit.map(|law| ImplicitContact {
             law,
             index: size - 1,
@@ -173,10 +182,10 @@ impl ImplicitStepper {
             d: vec![0.0; size],
             v: vec![0.0; size],
             a: vec![0.0; size],
-            predictor: vec![0.0; size],
             late: vec![0.0; size],
             inertia: vec![0.0; size],
-            rhs: vec![0.0; free],
+            interior_ready: false,
+            rhs: vec![0.0; size],
             node_mass: mesh.node_mass.clone(),
             node_damping: mesh.node_damping.clone(),
             element_stiffness: mesh.element_stiffness.clone(),
@@ -188,6 +197,19 @@ impl ImplicitStepper {
         stepper.set_inertia();
         stepper.start_from_equilibrium();
         Ok(stepper)
+    }
+
+    /// Solves each step with `kind` (refactorises now; the default is
+    /// [`LinearSolver::Partitioned`]).
+    pub fn with_linear_solver(mut self, kind: LinearSolver) -> Result<Self, ImplicitError> {
+        if kind != self.solver.kind() {
+            let (diagonal, off_diagonal) = self.effective_matrix();
+            let dt = self.dt;
+            self.solver = Factorization::new(kind, &diagonal, &off_diagonal)
+                .map_err(|source| ImplicitError::Singular { dt, source })?;
+            self.set_influence();
+        }
+        Ok(self)
     }
 
     /// Lets a unilateral bit drill: the rock surface advances by the drilled
@@ -347,11 +369,11 @@ impl ImplicitStepper {
 
     /// `qⁿ = dt vⁿ + dt² (½ − β) aⁿ` and `wⁿ = dⁿ + (1−αf) qⁿ` on the free nodes.
     fn set_predictor(&mut self) {
+        self.interior_ready = false;
         let (dt, half_dt2) = (self.dt, self.dt * self.dt * (0.5 - self.params.beta));
         let late = 1.0 - self.params.alpha_f;
         for i in 0..self.free {
-            self.predictor[i] = dt * self.v[i] + half_dt2 * self.a[i];
-            self.late[i] = self.d[i] + late * self.predictor[i];
+            self.late[i] = self.d[i] + late * (dt * self.v[i] + half_dt2 * self.a[i]);
         }
     }
 
@@ -374,6 +396,13 @@ impl ImplicitStepper {
         (self.external_force(i, self.rock_now, force) - restoring) / self.chain.mass[i]
     }
 
+    /// Rows `start..end` (interior string nodes, clipped to `1..nodes−1`) of
+    /// the step's right-hand side `−(αm M + (1−αf)(1−γ) dt C) aⁿ − C vⁿ − K wⁿ`:
+    /// element springs and dashpots to ground only.
+    fn interior_rhs(&mut self, start: usize, end: usize) {
+        interior_rhs(self.nodes, &self.chain, &self.late, &self.v, &self.a, &self.inertia, &mut self.rhs, start, end);
+    }
+
     /// The step's right-hand side
     /// `r = F_{n+1−αf} − αm M aⁿ − C (vⁿ + (1−αf)(1−γ) dt aⁿ) − K wⁿ`, N,
     /// with `wⁿ = dⁿ + (1−αf) qⁿ` from [`Self::set_predictor`]; a unilateral
@@ -386,19 +415,8 @@ impl ImplicitStepper {
         if self.free < n {
             self.late[last] = late * self.rock_next.displacement + alpha_f * self.rock_now.displacement;
         }
-        if n > 2 {
-            // Interior string nodes: element springs and dashpots to ground only.
-            let m = last - 1;
-            let (w, k) = (&self.late, &self.chain.link_spring);
-            let (w_left, w_centre, w_right) = (&w[..m], &w[1..m + 1], &w[2..m + 2]);
-            let (k_left, k_right) = (&k[..m], &k[1..m + 1]);
-            let (v, a) = (&self.v[1..m + 1], &self.a[1..m + 1]);
-            let (inertia, damping) = (&self.inertia[1..m + 1], &self.chain.ground_damping[1..m + 1]);
-            let rhs = &mut self.rhs[1..m + 1];
-            for j in 0..m {
-                let spring = k_left[j] * (w_centre[j] - w_left[j]) + k_right[j] * (w_centre[j] - w_right[j]);
-                rhs[j] = -inertia[j] * a[j] - damping[j] * v[j] - spring;
-            }
+        if !self.interior_ready {
+            self.interior_rhs(1, last);
         }
         // The chain's ends: node 0, the collar bottom and a bit body, when free.
         let lead = late * (1.0 - gamma) * self.dt;
@@ -432,7 +450,8 @@ impl ImplicitStepper {
         let rock = shifted(&contact.surface, self.rock_next);
         let (b, law) = (contact.index, contact.law);
         // δⁿ⁺¹ = (dⁿ + qⁿ − sⁿ⁺¹) + β dt² aⁿ⁺¹,  δ̇ⁿ⁺¹ = (vⁿ + (1−γ) dt aⁿ − ṡⁿ⁺¹) + γ dt aⁿ⁺¹.
-        let penetration = self.d[b] + self.predictor[b] - rock.displacement;
+        let predictor = dt * self.v[b] + dt * dt * (0.5 - beta) * self.a[b];
+        let penetration = self.d[b] + predictor - rock.displacement;
         let rate = self.v[b] + (1.0 - gamma) * dt * self.a[b] - rock.velocity;
         let (x, z, share) = (self.rhs[b], contact.influence[b], 1.0 - alpha_f);
         let base = law.static_wob + law.rock_stiffness * penetration + law.rock_damping * rate;
@@ -441,7 +460,7 @@ impl ImplicitStepper {
         // (S is positive definite), so when it is tensile flight is the root.
         let force = ((base + slope * (x + share * law.static_wob * z)) / (1.0 + slope * share * z)).max(0.0);
         let correction = share * (force - law.static_wob);
-        for (a, z) in self.rhs.iter_mut().zip(&contact.influence) {
+        for (a, z) in self.rhs[..self.free].iter_mut().zip(&contact.influence) {
             *a -= correction * z;
         }
         let acceleration = self.rhs[b];
@@ -455,27 +474,61 @@ impl ImplicitStepper {
     /// `v = vⁿ + dt ((1−γ) aⁿ + γ aⁿ⁺¹)` and the next predictor: level n+1
     /// becomes current.
     fn complete_step(&mut self) {
-        self.solver.solve_in_place(&mut self.rhs);
+        self.solver.solve_in_place(&mut self.rhs[..self.free]);
         self.solve_contact();
+        self.step += 1;
+        self.rock_now = self.rock_next;
+        self.rock_next = RockMotion::of(&self.rock, self.time_of(self.step + 1));
+        let GeneralizedAlpha { alpha_f, .. } = self.params;
+        if self.free < self.nodes {
+            let last = self.nodes - 1;
+            self.late[last] = (1.0 - alpha_f) * self.rock_next.displacement + alpha_f * self.rock_now.displacement;
+        }
+        // Chunk by chunk, so the next step's interior rows read what the
+        // update just wrote from the first-level cache: a row is ready once
+        // its right neighbour is updated.
+        let free = self.free;
+        let mut start = 0;
+        while start < free {
+            let end = (start + UPDATE_CHUNK).min(free);
+            self.update(start, end);
+            // The next right-hand side goes into aⁿ's buffer (consumed by the
+            // update), from aⁿ⁺¹ in `rhs`; the two trade places below.
+            let rows = (start.saturating_sub(1), if end == free { free } else { end - 1 });
+            interior_rhs(
+                self.nodes,
+                &self.chain,
+                &self.late,
+                &self.v,
+                &self.rhs,
+                &self.inertia,
+                &mut self.a,
+                rows.0,
+                rows.1,
+            );
+            start = end;
+        }
+        std::mem::swap(&mut self.a, &mut self.rhs);
+        self.set_prescribed(self.rock_now);
+        self.interior_ready = true;
+    }
+
+    /// The Newmark update of free nodes `start..end` with `aⁿ⁺¹` in `rhs`:
+    /// `d += dt vⁿ + dt² (½ − β) aⁿ + β dt² aⁿ⁺¹`, `v += dt ((1−γ) aⁿ + γ aⁿ⁺¹)`,
+    /// and the next `w = d + (1−αf)(dt v + dt² (½ − β) aⁿ⁺¹)`; `aⁿ⁺¹` stays
+    /// in `rhs` (the buffers trade places after the step).
+    fn update(&mut self, start: usize, end: usize) {
         let GeneralizedAlpha { alpha_f, gamma, beta, .. } = self.params;
         let dt = self.dt;
         let (beta_dt2, old_weight, new_weight) = (beta * dt * dt, (1.0 - gamma) * dt, gamma * dt);
         let (half_dt2, late) = (dt * dt * (0.5 - beta), 1.0 - alpha_f);
-        let free = self.free;
-        let (d, v, a) = (&mut self.d[..free], &mut self.v[..free], &mut self.a[..free]);
-        let (q, w) = (&mut self.predictor[..free], &mut self.late[..free]);
-        let new = &self.rhs[..free];
-        for i in 0..free {
-            d[i] += q[i] + beta_dt2 * new[i];
+        let (d, v, a) = (&mut self.d[start..end], &mut self.v[start..end], &self.a[start..end]);
+        let (w, new) = (&mut self.late[start..end], &self.rhs[start..end]);
+        for i in 0..new.len() {
+            d[i] += dt * v[i] + half_dt2 * a[i] + beta_dt2 * new[i];
             v[i] += old_weight * a[i] + new_weight * new[i];
-            a[i] = new[i];
-            q[i] = dt * v[i] + half_dt2 * new[i];
-            w[i] = d[i] + late * q[i];
+            w[i] = d[i] + late * (dt * v[i] + half_dt2 * new[i]);
         }
-        self.step += 1;
-        self.rock_now = self.rock_next;
-        self.rock_next = RockMotion::of(&self.rock, self.time_of(self.step + 1));
-        self.set_prescribed(self.rock_now);
     }
 
     /// The unilateral bit at the current level.
@@ -488,6 +541,38 @@ impl ImplicitStepper {
             in_contact: c.force > 0.0,
             drilled_depth: c.surface.map_or(0.0, |s| s.drilled),
         })
+    }
+}
+
+/// Rows `start..end` (interior string nodes, clipped to `1..nodes−1`, of a
+/// string of `nodes`) of the step's right-hand side
+/// `−(αm M + (1−αf)(1−γ) dt C) a − C v − K w` into `rhs`, from the accelerations `a`: element springs and dashpots to
+/// ground only (`inertia` holds the first bracket).
+#[allow(clippy::too_many_arguments)]
+fn interior_rhs(
+    nodes: usize,
+    chain: &Chain,
+    late: &[f64],
+    v: &[f64],
+    a: &[f64],
+    inertia: &[f64],
+    rhs: &mut [f64],
+    start: usize,
+    end: usize,
+) {
+    let (start, end) = (start.max(1), end.min(nodes - 1));
+    if start >= end {
+        return;
+    }
+    let (w, k) = (late, &chain.link_spring);
+    let (w_left, w_centre, w_right) = (&w[start - 1..end - 1], &w[start..end], &w[start + 1..end + 1]);
+    let (k_left, k_right) = (&k[start - 1..end - 1], &k[start..end]);
+    let (v, a) = (&v[start..end], &a[start..end]);
+    let (inertia, damping) = (&inertia[start..end], &chain.ground_damping[start..end]);
+    let rhs = &mut rhs[start..end];
+    for j in 0..rhs.len() {
+        let spring = k_left[j] * (w_centre[j] - w_left[j]) + k_right[j] * (w_centre[j] - w_right[j]);
+        rhs[j] = -inertia[j] * a[j] - damping[j] * v[j] - spring;
     }
 }
 

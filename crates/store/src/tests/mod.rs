@@ -297,3 +297,30 @@ fn push_does_not_allocate_between_flushes() {
     assert_eq!(w.len(), CHUNK);
     w.finish(RunStatus::Complete).unwrap();
 }
+
+/// Through a [`BackgroundWriter`] (blocks of 333 rows, not a divisor of the
+/// chunk or the sample count) the file holds the same samples, bit for
+/// bit, as written directly; a row of the wrong length is refused at once.
+#[test]
+fn background_writer_writes_the_same_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let final_path = dir.path().join("background.h5");
+    let writer = RunWriter::create(&final_path, &root(), &specs(), CHUNK).expect("create");
+    let mut background = BackgroundWriter::spawn(writer, 333);
+    for i in 0..SAMPLES {
+        background.push(&row(i)).expect("push");
+    }
+    assert!(matches!(background.push(&[1.0]), Err(StoreError::RowLength { expected: 3, got: 1, .. })));
+    let (writer, result) = background.finish();
+    result.expect("no write error");
+    let writer = writer.expect("the writer comes back");
+    assert_eq!(writer.len(), SAMPLES);
+    let path = writer.finish(RunStatus::Complete).expect("finish");
+    let r = RunReader::open(&path).unwrap();
+    let (wob, bit) = (r.series_f64("/forces/wob").unwrap(), r.series_f64("/contact/bit").unwrap());
+    assert_eq!((wob.len(), bit.len()), (SAMPLES, SAMPLES));
+    for i in 0..SAMPLES {
+        assert_eq!(wob[i].to_bits(), row(i)[0].to_bits(), "wob[{i}]");
+        assert_eq!(bit[i], row(i)[2], "bit[{i}]");
+    }
+}

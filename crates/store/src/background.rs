@@ -1,0 +1,141 @@
+//! A [`RunWriter`] on a thread of its own. Samples are handed over in
+//! blocks through a bounded channel, so their deflate compression and the
+//! HDF5 appends overlap the simulation on another core (at 1 ms samples a
+//! run spends about a third of its time in zlib otherwise). The file is
+//! the same, sample for sample; the writer comes back for the final
+//! attributes and [`RunWriter::finish`]. If no thread can be started the
+//! writer works inline, as before.
+
+use crate::{RunWriter, StoreError};
+use std::path::PathBuf;
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+use std::thread::JoinHandle;
+
+/// Blocks in flight between the simulation and the writer thread (the
+/// simulation waits when the writer falls this far behind).
+const BLOCKS_IN_FLIGHT: usize = 2;
+
+/// What the writer thread returns: the writer, and the first error it met
+/// (`None`: it never received the writer).
+type Outcome = Option<(RunWriter, Result<(), StoreError>)>;
+
+/// A run writer fed from the simulation thread, writing on its own.
+pub struct BackgroundWriter {
+    path: PathBuf,
+    width: usize,
+    rows_per_block: usize,
+    /// Rows of the block being filled, row-major.
+    block: Vec<f64>,
+    mode: Mode,
+}
+
+enum Mode {
+    Threaded {
+        sender: SyncSender<Vec<f64>>,
+        /// Emptied blocks coming back for reuse: no allocation once running.
+        spares: Receiver<Vec<f64>>,
+        worker: JoinHandle<Outcome>,
+    },
+    /// No thread (it could not be started, or it stopped on an error and
+    /// handed the writer back).
+    Inline(RunWriter),
+    /// The thread panicked: the writer is gone.
+    Lost,
+}
+
+impl BackgroundWriter {
+    /// Moves `writer` to a thread of its own; rows are handed over
+    /// `rows_per_block` at a time (at least 1).
+    pub fn spawn(writer: RunWriter, rows_per_block: usize) -> Self {
+        let (path, width, rows_per_block) =
+            (writer.partial_path().to_path_buf(), writer.width(), rows_per_block.max(1));
+        let (sender, blocks) = sync_channel::<Vec<f64>>(BLOCKS_IN_FLIGHT);
+        let (spare_sender, spares) = sync_channel::<Vec<f64>>(BLOCKS_IN_FLIGHT + 1);
+        // The writer goes over once the thread exists, so a failed spawn keeps it here.
+        let (handoff, arrival) = sync_channel::<RunWriter>(1);
+        let spawned = std::thread::Builder::new().name("bitbounce-writer".into()).spawn(move || {
+            let mut writer = arrival.recv().ok()?;
+            for mut block in blocks {
+                for row in block.chunks_exact(writer.width()) {
+                    if let Err(error) = writer.push(row) {
+                        return Some((writer, Err(error)));
+                    }
+                }
+                block.clear();
+                // Spares are an optimisation: a full return queue just drops the block.
+                let _ = spare_sender.try_send(block);
+            }
+            Some((writer, Ok(())))
+        });
+        let mode = match spawned {
+            Ok(worker) => match handoff.send(writer) {
+                Ok(()) => Mode::Threaded { sender, spares, worker },
+                Err(returned) => Mode::Inline(returned.0),
+            },
+            Err(_) => Mode::Inline(writer),
+        };
+        BackgroundWriter { path, width, rows_per_block, block: Vec::with_capacity(rows_per_block * width), mode }
+    }
+
+    /// Appends one sample (as [`RunWriter::push`]). An error of the writer
+    /// thread comes back here, a block or two after it happened, or from
+    /// [`Self::finish`].
+    pub fn push(&mut self, row: &[f64]) -> Result<(), StoreError> {
+        if row.len() != self.width {
+            return Err(StoreError::RowLength { path: self.path.clone(), expected: self.width, got: row.len() });
+        }
+        if let Mode::Inline(writer) = &mut self.mode {
+            return writer.push(row);
+        }
+        self.block.extend_from_slice(row);
+        if self.block.len() == self.rows_per_block * self.width {
+            self.hand_over()?;
+        }
+        Ok(())
+    }
+
+    /// Sends the filled block to the writer thread and takes a spare one;
+    /// if the thread has stopped, takes its writer back and reports why.
+    fn hand_over(&mut self) -> Result<(), StoreError> {
+        let Mode::Threaded { sender, spares, .. } = &self.mode else {
+            return Ok(());
+        };
+        let spare = spares.try_recv().unwrap_or_else(|_| Vec::with_capacity(self.rows_per_block * self.width));
+        let block = std::mem::replace(&mut self.block, spare);
+        if sender.send(block).is_ok() {
+            return Ok(());
+        }
+        // The thread ended early: it met an error (its writer comes back) or panicked.
+        match std::mem::replace(&mut self.mode, Mode::Lost) {
+            Mode::Threaded { worker, .. } => match worker.join() {
+                Ok(Some((writer, result))) => {
+                    self.mode = Mode::Inline(writer);
+                    result.and(Err(StoreError::WriterStopped { path: self.path.clone() }))
+                }
+                _ => Err(StoreError::WriterStopped { path: self.path.clone() }),
+            },
+            other => {
+                self.mode = other;
+                Ok(())
+            }
+        }
+    }
+
+    /// Hands over the last rows, waits for the thread and gives the writer
+    /// back, every row pushed, with the first error met on the way (`None`
+    /// if the thread panicked).
+    pub fn finish(mut self) -> (Option<RunWriter>, Result<(), StoreError>) {
+        let handed = if self.block.is_empty() { Ok(()) } else { self.hand_over() };
+        match self.mode {
+            Mode::Threaded { sender, worker, .. } => {
+                drop(sender);
+                match worker.join() {
+                    Ok(Some((writer, result))) => (Some(writer), handed.and(result)),
+                    _ => (None, Err(StoreError::WriterStopped { path: self.path })),
+                }
+            }
+            Mode::Inline(writer) => (Some(writer), handed),
+            Mode::Lost => (None, handed.and(Err(StoreError::WriterStopped { path: self.path }))),
+        }
+    }
+}
