@@ -61,6 +61,16 @@ impl GeneralizedAlpha {
         let c = 1.0 - self.alpha_f;
         (1.0 - self.alpha_m, c * self.gamma * dt, c * self.beta * dt * dt)
     }
+
+    /// The leading relative period elongation of an undamped mode,
+    /// `T̃/T − 1 = c (ω dt)² + O((ω dt)⁴)` with `c = 1/12 + (3/8)(αf − αm)²`
+    /// (1/12 for the trapezoidal rule, 0.0844 at ρ∞ = 0.9): the method sees
+    /// every resolved mode that much slower, so a steady response forced at
+    /// ω is, to leading order, the exact one at `ω (1 + c (ω dt)²)`. (The
+    /// coefficient is checked against the amplification matrix in the tests.)
+    pub fn period_elongation_coefficient(&self) -> f64 {
+        1.0 / 12.0 + 0.375 * (self.alpha_f - self.alpha_m).powi(2)
+    }
 }
 
 #[cfg(test)]
@@ -123,6 +133,32 @@ mod tests {
                 let radius = spectral_radius(&p, omega_dt);
                 assert!(radius <= 1.0 + 1e-5, "ρ∞ = {rho}: spectral radius {radius} at ω dt = {omega_dt}");
             }
+        }
+    }
+
+    /// The principal eigenvalue pair's angle θ per step at ω dt = 2π/1000
+    /// gives the discrete period `2π/θ`: `(ω dt/θ − 1)/(ω dt)²` is the
+    /// elongation coefficient, to 1e-4 relative (the next term is
+    /// O((ω dt)²) = 4e-5 of it).
+    #[test]
+    fn period_elongation_matches_the_amplification_matrix() {
+        for rho in [0.0, 0.5, 0.9, 1.0] {
+            let p = GeneralizedAlpha::new(rho).unwrap();
+            let w = std::f64::consts::TAU / 1000.0;
+            let columns: Vec<(f64, f64, f64)> = [(1.0, 0.0, 0.0), (0.0, w, 0.0), (0.0, 0.0, w * w)]
+                .iter()
+                .map(|&unit| step(&p, w, 1.0, unit))
+                .collect();
+            let matrix = faer::Mat::<f64>::from_fn(3, 3, |i, j| {
+                let (d, v, a) = columns[j];
+                [d, v / w, a / (w * w)][i]
+            });
+            let eigenvalues = matrix.eigenvalues().unwrap();
+            let principal = eigenvalues.iter().max_by(|a, b| a.im.abs().total_cmp(&b.im.abs())).unwrap();
+            let theta = principal.im.atan2(principal.re).abs();
+            let measured = (w / theta - 1.0) / (w * w);
+            let c = p.period_elongation_coefficient();
+            assert!((measured / c - 1.0).abs() < 1e-4, "ρ∞ = {rho}: amplification matrix {measured}, formula {c}");
         }
     }
 

@@ -25,8 +25,10 @@ use crate::validation::cases::{all_cases, Case};
 use crate::validation::report::{verdict, Table};
 use crate::validation::{case_rpm, load_case, observed_orders, run_case_with, CaseRun, ORDER_SLACK, SETTLED};
 use anyhow::anyhow;
+use bitbounce_analytic::steady_state;
 use bitbounce_integrator::{
-    Bottom, ImplicitStepper, Observer, ObserverError, RockSurface, RunOutcome, Scheduled, StateView, Top,
+    Bottom, GeneralizedAlpha, ImplicitStepper, Observer, ObserverError, RockSurface, RunOutcome, Scheduled, StateView,
+    Top,
 };
 use bitbounce_mesh::Mesh;
 use bitbounce_model::{load_str, Scheme};
@@ -231,6 +233,8 @@ pub fn validate_implicit(quick: bool) -> Result<ImplicitValidation, Failure> {
         }
     }
     result.tables.push(order_table);
+    let warping = warping_table(&refined, refined_rpm, steps, refinement_runs, &mut result)?;
+    result.tables.push(warping);
 
     let mut transient = Table::new(
         "Implicit vs explicit on a full transient from rest (configs/seed-table1-feet.toml as shipped: 1000 elements, 1 s ramp, 20 s), top displacement at every explicit step",
@@ -282,6 +286,69 @@ pub fn validate_implicit(quick: bool) -> Result<ImplicitValidation, Failure> {
     }
     result.tables.push(stability);
     Ok(result)
+}
+
+/// How far the refinement study's errors may stray from the prediction of
+/// the method's period elongation, relative to the prediction, at `ω dt`:
+/// the next order, `0.15 (ω dt)²` (measured 0.65 % at 25 steps a period,
+/// 0.16 % at 50), and 5e-4 for the mesh's own error and the fit (0.05 % at
+/// 100). Tight enough that the trapezoidal coefficient 1/12 in place of
+/// ρ∞ = 0.9's (1.2 % off) fails from 50 steps on.
+fn warping_tolerance(omega_dt: f64) -> f64 {
+    0.15 * omega_dt * omega_dt + 5e-4
+}
+
+/// The refinement study's errors against the generalized-α period
+/// elongation: the method sees the forcing at `ω (1 + c (ω dt)²)`
+/// ([`GeneralizedAlpha::period_elongation_coefficient`]), so its steady
+/// amplitude should be the analytic one there. This is the whole error: a
+/// quantity whose amplitude changes fast with frequency (large
+/// `|d ln Q / d ln ω|`, the WOB near its anti-resonance) needs more steps
+/// per period for 1e-3 than one that does not (the top).
+fn warping_table(
+    case: &Case,
+    rpm: f64,
+    steps: &[f64],
+    runs: &[CaseRun],
+    result: &mut ImplicitValidation,
+) -> Result<Table, Failure> {
+    let mut table = Table::new(
+        "The implicit error is the method's period elongation: analytic at ω(1 + c(ω dt)²), c = 1/12 + (3/8)(αf − αm)² (ρ∞ = 0.9: c = 0.08437), against the refinement runs",
+        &["case", "quantity", "steps / period", "rel. error", "predicted", "|error − predicted| / |predicted|", "tolerance", ""],
+    );
+    let mut model = load_case(case, ELEMENTS)?.model;
+    model.bit.rpm = rpm;
+    let omega = model.bit.excitation_angular_frequency();
+    let c = GeneralizedAlpha::new(model.simulation.rho_infinity).bad_input()?.period_elongation_coefficient();
+    let exact = steady_state(&model, omega).bad_input()?;
+    for quantity in ["top amplitude", "WOB amplitude"] {
+        let amplitude = |state: &bitbounce_analytic::SteadyState| match quantity {
+            "top amplitude" => state.amplitude_top(),
+            _ => state.wob().amplitude(),
+        };
+        for (&n, run) in steps.iter().zip(runs) {
+            let omega_dt = TAU / n;
+            let warped = steady_state(&model, omega * (1.0 + c * omega_dt * omega_dt)).bad_input()?;
+            let predicted = amplitude(&warped) / amplitude(&exact) - 1.0;
+            let error =
+                run.comparisons.iter().find(|x| x.quantity == quantity).map_or(f64::NAN, |x| x.relative_error());
+            let deviation = ((error - predicted) / predicted).abs();
+            let tolerance = warping_tolerance(omega_dt);
+            let ok = deviation <= tolerance;
+            result.tally(ok);
+            table.push(vec![
+                case.name.to_string(),
+                quantity.to_string(),
+                format!("{n:.0}"),
+                format!("{error:+.4e}"),
+                format!("{predicted:+.4e}"),
+                format!("{deviation:.2e}"),
+                format!("{tolerance:.1e}"),
+                verdict(ok),
+            ]);
+        }
+    }
+    Ok(table)
 }
 
 /// Collects the top displacement every `every` steps.
