@@ -30,6 +30,9 @@ pub struct Simulated {
     pub bounce: Option<BounceTracker>,
     /// `[rop]`: the drilled depth and ROP (steady part: the second half).
     pub rop: Option<RopTracker>,
+    /// Implicit unilateral contact: the largest residual of the contact law
+    /// after a step, N (rounding: it is solved exactly).
+    pub contact_residual: Option<f64>,
     /// The writer it was given, with every sample pushed, not yet finished.
     pub writer: Option<RunWriter>,
 }
@@ -112,6 +115,7 @@ pub fn simulate_observed(
                 simulated: 0.0,
                 bounce: None,
                 rop: None,
+                contact_residual: None,
                 writer,
             },
         },
@@ -164,6 +168,7 @@ fn simulate_with<S: Stepper>(
         simulated: recorder.last_time,
         bounce: recorder.bounce.take(),
         rop: recorder.rop,
+        contact_residual: stepper.contact_residual(),
         writer,
     }
 }

@@ -173,9 +173,10 @@ pub fn print_steady_state(steady: &SteadyState, window: usize) {
 /// `bounces_per_second` (1/s), `lift_offs` (all, count), and
 /// `steady_contact_wob_{min,max,mean,rms}` (N; rms is the RMS fluctuation
 /// about the mean) of the contact force.
-pub fn bounce_attributes(bounce: &BounceTracker) -> Vec<(String, AttrValue)> {
+pub fn bounce_attributes(bounce: &BounceTracker, contact_residual: Option<f64>) -> Vec<(String, AttrValue)> {
     let wob = &bounce.steady_wob;
-    vec![
+    let residual = contact_residual.map(|r| ("contact_law_residual".to_string(), AttrValue::F64(r)));
+    let mut attributes = vec![
         ("lift_off_fraction".into(), AttrValue::F64(bounce.lift_off_fraction())),
         ("bounces_per_second".into(), AttrValue::F64(bounce.bounces_per_second())),
         ("lift_offs".into(), AttrValue::U64(bounce.bounces.len() as u64)),
@@ -183,7 +184,9 @@ pub fn bounce_attributes(bounce: &BounceTracker) -> Vec<(String, AttrValue)> {
         ("steady_contact_wob_max".into(), AttrValue::F64(wob.max)),
         ("steady_contact_wob_mean".into(), AttrValue::F64(wob.mean())),
         ("steady_contact_wob_rms".into(), AttrValue::F64(wob.rms_fluctuation())),
-    ]
+    ];
+    attributes.extend(residual);
+    attributes
 }
 
 /// The `/events` table of a unilateral run: one entry per lift-off, as 1-D
@@ -201,7 +204,7 @@ pub fn write_events(writer: &mut RunWriter, bounce: &BounceTracker) -> Result<()
 }
 
 /// The bounce lines of the printed summary.
-pub fn print_bounce(bounce: &BounceTracker) {
+pub fn print_bounce(bounce: &BounceTracker, contact_residual: Option<f64>) {
     let wob = &bounce.steady_wob;
     println!(
         "bit bounce (unilateral contact, second half of the run): lift-off {:.2}% of the time, {:.3} bounces/s, {} lift-offs in all",
@@ -216,6 +219,9 @@ pub fn print_bounce(bounce: &BounceTracker) {
         wob.mean() / 1e3,
         wob.rms_fluctuation() / 1e3
     );
+    if let Some(residual) = contact_residual {
+        println!("  contact solved exactly each step (implicit): largest residual of the contact law {residual:.2e} N");
+    }
 }
 
 /// `/summary` attributes of `[rop]`: `rop_mean` (m/s, over the steady part =

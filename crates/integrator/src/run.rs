@@ -24,6 +24,11 @@ pub trait Stepper {
     fn newest(&self) -> (u64, &[f64]);
     /// Finishes the step: level n+1 becomes current.
     fn complete(&mut self);
+    /// A contact solved each step (the implicit scheme's unilateral bit):
+    /// the largest residual of its law so far, N. `None` without one.
+    fn contact_residual(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// What an observer may fail with (I/O, typically); passed through.

@@ -40,6 +40,8 @@ pub struct RunReport {
     pub bounce: Option<BounceTracker>,
     /// `[rop]`: drilled depth and ROP.
     pub rop: Option<RopTracker>,
+    /// Implicit unilateral contact: the contact law's largest residual, N.
+    pub contact_residual: Option<f64>,
 }
 
 /// `force`: accept an implicit time step above a quarter of the excitation period.
@@ -76,7 +78,7 @@ pub fn run(
         );
         print_summary(&report.statistics, &prepared.statics, report.simulated);
         match &report.bounce {
-            Some(bounce) => print_bounce(bounce),
+            Some(bounce) => print_bounce(bounce, report.contact_residual),
             None => print_tensile_wob(&report.statistics),
         }
         if let Some(rop) = &report.rop {
@@ -97,7 +99,7 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
     writer.write_array("/mesh/x", "m", &mesh.x).runtime()?;
     writer.write_group_attributes("/", &[("kind".into(), AttrValue::Str("run".into()))]).runtime()?;
 
-    let Simulated { outcome, statistics, steady, simulated, bounce, rop, writer } =
+    let Simulated { outcome, statistics, steady, simulated, bounce, rop, contact_residual, writer } =
         simulate(prepared, Some(writer), quiet, Until { stop: Some(stop), settled: false });
     let Some(mut writer) = writer else {
         return Err(anyhow!("the run lost its output file")).runtime();
@@ -106,7 +108,7 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
     summary.push(("simulated_time".into(), AttrValue::F64(simulated)));
     summary.extend(steady_attributes(&steady));
     if let Some(bounce) = &bounce {
-        summary.extend(bounce_attributes(bounce));
+        summary.extend(bounce_attributes(bounce, contact_residual));
         write_events(&mut writer, bounce).runtime()?;
     }
     if let Some(rop) = &rop {
@@ -116,7 +118,7 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
         Ok(RunOutcome::Complete { .. }) => {
             writer.write_group_attributes("/summary", &summary).runtime()?;
             let path = writer.finish(RunStatus::Complete).runtime()?;
-            Ok(RunReport { path, statistics, steady, simulated, bounce, rop })
+            Ok(RunReport { path, statistics, steady, simulated, bounce, rop, contact_residual })
         }
         Ok(RunOutcome::Interrupted { time, .. }) => {
             writer.write_group_attributes("/summary", &summary).runtime()?;

@@ -112,7 +112,11 @@ fn implicit_and_explicit_agree_on_a_bouncing_case() {
     let case = ["bit.rpm=100".to_string(), "bit.amplitude=1.15 in".to_string()];
     let explicit = run(&unilateral_in("seed-table1.toml", &case)).bounce.expect("tracked");
     let implicit_case: Vec<String> = case.iter().cloned().chain(implicit()).collect();
-    let implicit = run(&unilateral_in("seed-table1.toml", &implicit_case)).bounce.expect("tracked");
+    let implicit_run = run(&unilateral_in("seed-table1.toml", &implicit_case));
+    // The implicit contact is solved exactly: its law's residual is rounding of WOB0 = 150 kN.
+    let residual = implicit_run.contact_residual.expect("the implicit scheme reports its contact residual");
+    assert!(residual < 1e-9 * 150e3, "contact law residual {residual} N");
+    let implicit = implicit_run.bounce.expect("tracked");
     let (fe, fi) = (explicit.lift_off_fraction(), implicit.lift_off_fraction());
     assert!(fe > 0.2 && fe < 0.8, "a bouncing case: lift-off fraction {fe}");
     assert!((fe - fi).abs() < 0.01, "lift-off fraction: explicit {fe}, implicit {fi}");

@@ -614,4 +614,8 @@ impl Stepper for ImplicitStepper {
     fn complete(&mut self) {
         self.complete_step();
     }
+
+    fn contact_residual(&self) -> Option<f64> {
+        ImplicitStepper::contact_residual(self)
+    }
 }
