@@ -288,14 +288,15 @@ pub fn validate_implicit(quick: bool) -> Result<ImplicitValidation, Failure> {
     Ok(result)
 }
 
-/// How far the refinement study's errors may stray from the prediction of
-/// the method's period elongation, relative to the prediction, at `ω dt`:
-/// the next order, `0.15 (ω dt)²` (measured 0.65 % at 25 steps a period,
-/// 0.16 % at 50), and 5e-4 for the mesh's own error and the fit (0.05 % at
-/// 100). Tight enough that the trapezoidal coefficient 1/12 in place of
-/// ρ∞ = 0.9's (1.2 % off) fails from 50 steps on.
-fn warping_tolerance(omega_dt: f64) -> f64 {
-    0.15 * omega_dt * omega_dt + 5e-4
+/// How far a refinement run's relative error may stray from the predicted
+/// one (both relative to the analytic amplitude) at `ω dt`: the next order,
+/// `0.15 (ω dt)²` of the prediction (measured 0.65 % of it at 25 steps a
+/// period, 0.16 % at 50), plus 1e-6 for the mesh's own error at 1000
+/// elements (≤ 6.6e-7 in this case, the explicit table) and the fit. Tight
+/// enough that the trapezoidal coefficient 1/12 in place of ρ∞ = 0.9's
+/// (1.2 % off the prediction) fails from 50 steps on.
+fn warping_tolerance(omega_dt: f64, predicted: f64) -> f64 {
+    0.15 * omega_dt * omega_dt * predicted.abs() + 1e-6
 }
 
 /// The refinement study's errors against the generalized-α period
@@ -314,7 +315,7 @@ fn warping_table(
 ) -> Result<Table, Failure> {
     let mut table = Table::new(
         "The implicit error is the method's period elongation: analytic at ω(1 + c(ω dt)²), c = 1/12 + (3/8)(αf − αm)² (ρ∞ = 0.9: c = 0.08437), against the refinement runs",
-        &["case", "quantity", "steps / period", "rel. error", "predicted", "|error − predicted| / |predicted|", "tolerance", ""],
+        &["case", "quantity", "steps / period", "rel. error", "predicted", "|error − predicted|", "tolerance", ""],
     );
     let mut model = load_case(case, ELEMENTS)?.model;
     model.bit.rpm = rpm;
@@ -332,8 +333,8 @@ fn warping_table(
             let predicted = amplitude(&warped) / amplitude(&exact) - 1.0;
             let error =
                 run.comparisons.iter().find(|x| x.quantity == quantity).map_or(f64::NAN, |x| x.relative_error());
-            let deviation = ((error - predicted) / predicted).abs();
-            let tolerance = warping_tolerance(omega_dt);
+            let deviation = (error - predicted).abs();
+            let tolerance = warping_tolerance(omega_dt, predicted);
             let ok = deviation <= tolerance;
             result.tally(ok);
             table.push(vec![
@@ -343,7 +344,7 @@ fn warping_table(
                 format!("{error:+.4e}"),
                 format!("{predicted:+.4e}"),
                 format!("{deviation:.2e}"),
-                format!("{tolerance:.1e}"),
+                format!("{tolerance:.2e}"),
                 verdict(ok),
             ]);
         }
