@@ -102,7 +102,7 @@ fn check_bit(bit: &Bit) -> Result<(), AnalyticError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::test_models::{model, rig, steel};
+    use crate::test_models::{dot, model, rig, steel, two_section_waves};
     use bitbounce_model::ShockSub;
     use nalgebra::{DMatrix, DVector};
 
@@ -132,24 +132,14 @@ mod tests {
             let m = unilateral(shock_sub, 250.0, 1e9, 2e4);
             for omega in [0.3, 17.0, 41.0, 95.0] {
                 let force = contact_force(&m, omega).unwrap().0;
-                let (p, c) = (&m.sections[0], &m.sections[1]);
-                let lambda = |sec: &bitbounce_model::Section| {
-                    Complex64::new(sec.mass_per_length() * omega * omega, -omega * sec.damping).sqrt()
-                        / sec.axial_stiffness().sqrt()
-                };
-                let (l1, l2) = (lambda(p), lambda(c));
-                let (e1, e2) = (p.axial_stiffness() * l1, c.axial_stiffness() * l2);
-                let (c1, s1) = ((l1 * p.length).cos(), (l1 * p.length).sin());
-                let (c2, s2) = ((l2 * c.length).cos(), (l2 * c.length).sin());
-                let z_top = Complex64::new(m.rig.stiffness - m.rig.mass * omega * omega, omega * m.rig.damping);
+                let waves = two_section_waves(&m, omega);
                 let zr = Complex64::new(m.bit.rock_stiffness, omega * m.bit.rock_damping);
                 let mu = Complex64::from(m.bit.mass * omega * omega);
-                let (zero, one) = (Complex64::from(0.0), Complex64::from(1.0));
+                let zero = Complex64::from(0.0);
                 let a0 = Complex64::from(m.bit.amplitude);
                 // U2(l2) and N2(l2) as rows over [A1, B1, A2, B2].
-                let (u_l, n_l) = ([zero, zero, c2, s2], [zero, zero, -e2 * s2, e2 * c2]);
-                let mut rows: Vec<Vec<Complex64>> =
-                    vec![vec![-z_top, e1, zero, zero], vec![c1, s1, -one, zero], vec![-e1 * s1, e1 * c1, zero, -e2]];
+                let (u_l, n_l) = (waves.bottom_displacement, waves.bottom_force);
+                let mut rows: Vec<Vec<Complex64>> = waves.interface_rows.iter().map(|row| row.to_vec()).collect();
                 let mut rhs = vec![zero, zero, zero];
                 let expected = match &m.shock_sub {
                     Some(sub) => {
@@ -170,7 +160,7 @@ mod tests {
                         rows.push((0..4).map(|j| n_l[j] + (zr - mu) * u_l[j]).collect());
                         rhs.push(zr * a0);
                         let x = DMatrix::from_fn(4, 4, |i, j| rows[i][j]).lu().solve(&DVector::from_vec(rhs)).unwrap();
-                        zr * (x[2] * c2 + x[3] * s2 - a0)
+                        zr * (dot(&u_l, x.as_slice()) - a0)
                     }
                 };
                 assert!((force - expected).norm() < 1e-9 * expected.norm(), "ω = {omega}: {force} vs {expected}");

@@ -183,7 +183,7 @@ impl SteadyState<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::test_models::{config, model, rig, section, steel, three_materials};
+    use crate::test_models::{config, dot, model, rig, section, steel, three_materials, two_section_waves};
     use bitbounce_mesh::Mesh;
     use bitbounce_model::ShockSub;
     use nalgebra::{DMatrix, DVector};
@@ -245,39 +245,26 @@ mod tests {
             );
             for omega in [0.3, 17.0, 41.0, 95.0] {
                 let s = steady_state(&m, omega).unwrap();
-                let (p, c) = (&m.sections[0], &m.sections[1]);
-                let lambda = |sec: &bitbounce_model::Section| {
-                    Complex64::new(sec.mass_per_length() * omega * omega, -omega * sec.damping).sqrt()
-                        / sec.axial_stiffness().sqrt()
-                };
-                let (l1, l2) = (lambda(p), lambda(c));
-                let (e1, e2) = (p.axial_stiffness() * l1, c.axial_stiffness() * l2);
-                let (c1, s1) = ((l1 * p.length).cos(), (l1 * p.length).sin());
-                let (c2, s2) = ((l2 * c.length).cos(), (l2 * c.length).sin());
-                let z_top = Complex64::new(m.rig.stiffness - m.rig.mass * omega * omega, omega * m.rig.damping);
-                let zero = Complex64::new(0.0, 0.0);
-                let a0 = Complex64::new(m.bit.amplitude, 0.0);
-                // Unknowns [A1, B1, A2, B2].
-                let mut rows = vec![
-                    [-z_top, e1, zero, zero],              // N1(0) = Z_top U1(0)
-                    [c1, s1, -Complex64::from(1.0), zero], // U1(l1) = U2(0)
-                    [-e1 * s1, e1 * c1, zero, -e2],        // N1(l1) = N2(0)
-                ];
+                let waves = two_section_waves(&m, omega);
+                let (zero, a0) = (Complex64::new(0.0, 0.0), Complex64::new(m.bit.amplitude, 0.0));
+                let (u_l, n_l) = (waves.bottom_displacement, waves.bottom_force);
+                let mut rows = waves.interface_rows.to_vec();
                 // Bottom: U2(l2) = a0 (rigid) or N2(l2) + Z_s U2(l2) = Z_s a0.
                 let (bottom_row, rhs_bottom) = match &m.shock_sub {
-                    None => ([zero, zero, c2, s2], a0),
+                    None => (u_l, a0),
                     Some(sub) => {
                         let zs = Complex64::new(sub.stiffness, omega * sub.damping);
-                        ([zero, zero, -e2 * s2 + zs * c2, e2 * c2 + zs * s2], zs * a0)
+                        (std::array::from_fn(|j| n_l[j] + zs * u_l[j]), zs * a0)
                     }
                 };
                 rows.push(bottom_row);
                 let a = DMatrix::from_fn(4, 4, |i, j| rows[i][j]);
                 let b = DVector::from_vec(vec![zero, zero, zero, rhs_bottom]);
                 let x = a.lu().solve(&b).unwrap();
+                let x = x.as_slice();
                 let u_top = x[0];
-                let n_bottom = -e2 * (x[2] * s2) + e2 * (x[3] * c2);
-                let u_bottom = x[2] * c2 + x[3] * s2;
+                let (n_bottom, u_bottom) = (dot(&n_l, x), dot(&u_l, x));
+                let l1 = waves.lambda_pipe;
                 let u_mid = x[0] * (l1 * 450.0).cos() + x[1] * (l1 * 450.0).sin();
                 let scale_u = u_top.norm().max(u_bottom.norm());
                 assert!((s.top.displacement - u_top).norm() < 1e-10 * scale_u, "ω = {omega}");

@@ -244,6 +244,8 @@ fn write_values(matrix: &mut SparseColMat<usize, f64>, diagonal: &[f64], off_dia
     }
 }
 
+/// A tridiagonal matrix the factorisations can take: at least one row, one
+/// off-diagonal entry fewer than diagonal ones, every entry finite.
 pub(crate) fn check_entries(diagonal: &[f64], off_diagonal: &[f64]) -> Result<(), FactorizationError> {
     let n = diagonal.len();
     if n == 0 {

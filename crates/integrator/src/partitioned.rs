@@ -77,14 +77,8 @@ impl PartitionedLdlt {
     /// (`A[i][i+1]`), refusing it as faer's factorisation does: a pivot that
     /// is not positive, or below [`SINGULAR_PIVOT`] of its diagonal entry.
     pub fn new(diagonal: &[f64], off_diagonal: &[f64]) -> Result<Self, FactorizationError> {
-        let n = diagonal.len();
-        if n == 0 {
-            return Err(FactorizationError::Empty);
-        }
-        if off_diagonal.len() != n - 1 {
-            return Err(FactorizationError::Shape { diagonal: n, off_diagonal: off_diagonal.len(), expected: n });
-        }
         check_entries(diagonal, off_diagonal)?;
+        let n = diagonal.len();
         // P blocks of `rows`, the last with at least one more (so no sweep runs past the end).
         let blocks = if n >= BLOCKS * MIN_BLOCK_ROWS { BLOCKS } else { 1 };
         let rows = (n - (blocks - 1) - 1) / blocks;

@@ -3,7 +3,7 @@
 //! (`cargo bench --bench implicit`), and an independent check of it in the
 //! tests. The steppers do not use it.
 
-use crate::cholesky::FactorizationError;
+use crate::cholesky::{check_entries, FactorizationError};
 
 /// `A = L D Lᵀ` of a symmetric positive definite tridiagonal matrix, with
 /// unit lower bidiagonal L (sub-diagonal `l`) and diagonal D (stored inverted).
@@ -20,13 +20,8 @@ impl Thomas {
     /// (`A[i][i+1]`, one entry fewer): `d_0 = a_0`,
     /// `d_i = a_i − A[i][i−1]² / d_{i−1}`.
     pub fn new(diagonal: &[f64], off_diagonal: &[f64]) -> Result<Self, FactorizationError> {
+        check_entries(diagonal, off_diagonal)?;
         let n = diagonal.len();
-        if n == 0 {
-            return Err(FactorizationError::Empty);
-        }
-        if off_diagonal.len() != n - 1 {
-            return Err(FactorizationError::Shape { diagonal: n, off_diagonal: off_diagonal.len(), expected: n });
-        }
         let mut lower = vec![0.0; n];
         let mut inverse_pivot = vec![0.0; n];
         let mut pivot = diagonal[0];
