@@ -62,6 +62,7 @@ const CASES: &[Case] = &[
     Case { name: "negative rock damping", spoil: Spoil::Args(&["--set", "bit.rock_damping=-1 N*s/m"]), expect: &["bit.rock_damping", "must not be negative"] },
     Case { name: "contact step below 1e-9 s", spoil: Spoil::Args(&["--set", "bit.contact=unilateral", "--set", "bit.rock_stiffness=1e21 N/m"]), expect: &["bit.rock_stiffness", "2√(m_b/k_r) = 6.3246e-10 s", "1e-9 s", "implicit scheme"] },
     Case { name: "ROP exponent missing", spoil: Spoil::Args(&["--set", "rop.law=bingham", "--set", "rop.bit_diameter=8.5 in", "--set", "rop.coefficient=1e-10", "--set", "rop.rpm_exponent=0.5"]), expect: &["missing key `rop.wob_exponent`"] },
+    Case { name: "unknown linear solver", spoil: Spoil::Args(&["--set", "simulation.linear_solver=lu"]), expect: &["simulation.linear_solver", "partitioned", "faer"] },
     Case { name: "negative feed rate", spoil: Spoil::Args(&["--set", "rop.law=detournay", "--set", "rop.bit_diameter=8.5 in", "--set", "rop.intrinsic_specific_energy=100 MPa", "--set", "rop.cutting_ratio=0.6", "--set", "rop.feed_rate=-10 m/h"]), expect: &["rop.feed_rate", "must not be negative"] },
     Case { name: "feed rate not a velocity", spoil: Spoil::Args(&["--set", "rop.law=detournay", "--set", "rop.bit_diameter=8.5 in", "--set", "rop.intrinsic_specific_energy=100 MPa", "--set", "rop.cutting_ratio=0.6", "--set", "rop.feed_rate=10 m"]), expect: &["rop.feed_rate", "velocity"] },
     Case { name: "ROP law missing", spoil: Spoil::Args(&["--set", "rop.bit_diameter=8.5 in"]), expect: &["missing key `rop.law`"] },
