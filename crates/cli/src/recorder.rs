@@ -183,7 +183,12 @@ impl Observer for Recorder<'_> {
                 forces.hook_load_scenario1,
                 forces.hook_load_scenario2,
                 contact,
-                self.rop.map_or(0.0, |r| r.total.depth),
+                // The surface's own drilled depth under unilateral contact (the stepper
+                // advances the rock with it), the reported one when bonded.
+                match (view.bit, &self.rop) {
+                    (Some(bit), Some(_)) => bit.drilled_depth,
+                    (_, rop) => rop.map_or(0.0, |r| r.total.depth),
+                },
             ];
             if let Some(writer) = &mut self.writer {
                 writer.push(&row[..SERIES - usize::from(self.rop.is_none())])?;

@@ -155,11 +155,12 @@ fn simulate_with<S: Stepper>(
     let mut outcome = run(stepper, plan.steps, &mut observers, until.stop);
     drop(observers);
     progress.finish();
-    let last_time = recorder.last_time;
     let (writer, written) = recorder.take_writer();
     if let (Ok(_), Err(error)) = (&outcome, written) {
-        // The writer thread's error, found when it was joined.
-        outcome = Err(RunError::Observer { step: stepper.step_index(), time: last_time, source: Box::new(error) });
+        // The writer thread's error, found when it was joined: reported at
+        // the last level observed (the run's last step, or where it stopped).
+        let step = stepper.step_index().min(plan.steps);
+        outcome = Err(RunError::Observer { step, time: step as f64 * plan.dt, source: Box::new(error) });
     }
     Simulated {
         outcome,

@@ -30,7 +30,9 @@ use crate::cholesky::{check_entries, FactorizationError, SINGULAR_PIVOT};
 const BLOCKS: usize = 8;
 
 /// Spike entries below this fraction of the spike's largest are left out
-/// of the correction: 2⁻⁶⁰, far below the rounding of the rows they touch.
+/// of the correction: 2⁻⁶⁰, far below the rounding of the solution's
+/// largest entries (a row whose own value is that small may lose relative
+/// digits; its absolute error stays below 2⁻⁶⁰ of the separator's value).
 const SPIKE_CUTOFF: f64 = 8.673617379884035e-19;
 
 /// Fewest rows a block is worth (below this the separators' work dominates).
@@ -277,10 +279,10 @@ impl PartitionedLdlt {
 /// `lower[i]` holds row i of every block.
 #[inline]
 fn forward_sweeps(x: &mut [f64], lower: &[[f64; BLOCKS]], stride: usize, rows: usize) {
-    assert!(BLOCKS * stride <= x.len() + 1 && rows < stride && lower.len() > rows);
+    assert!(BLOCKS * stride <= x.len() && rows < stride && lower.len() > rows);
     let base = x.as_mut_ptr();
-    // SAFETY (here and below): block k's rows k·stride + i, i < rows ≤ stride − 1,
-    // lie below BLOCKS·stride − 1 ≤ x.len() (asserted).
+    // SAFETY (here and below): block k's rows k·stride + i, i < stride,
+    // lie below BLOCKS·stride ≤ x.len() (asserted).
     let lanes: [*mut f64; BLOCKS] = std::array::from_fn(|k| unsafe { base.add(k * stride) });
     let mut previous: [f64; BLOCKS] = std::array::from_fn(|k| unsafe { *lanes[k] });
     for (i, l) in lower.iter().enumerate().take(rows).skip(1) {
@@ -367,7 +369,7 @@ mod tests {
     #[test]
     fn agrees_with_thomas() {
         for kappa in [1.0, 1e6] {
-            for n in [1, 2, 3, 31, 64, 65, 257, 300, 1000, 1001, 4099] {
+            for n in [1, 2, 3, 31, 64, 65, 255, 256, 257, 263, 300, 1000, 1001, 2047, 4099] {
                 let (diagonal, off) = matrix(n, kappa);
                 let b: Vec<f64> = (0..n).map(|i| (0.37 * i as f64).sin() + 0.1).collect();
                 let (mut x, mut reference) = (b.clone(), b.clone());
@@ -381,8 +383,9 @@ mod tests {
         }
     }
 
-    /// The residual `A x − b` is rounding-small (a check that does not lean
-    /// on another solver).
+    /// The residual `A x − b` is rounding-small, 1e-13 of `diag·max|x|` (a
+    /// backward-stable solve leaves a few ε of it; measured ~1e-16), a
+    /// check that does not lean on another solver.
     #[test]
     fn residual_is_rounding() {
         let n = 1000;
@@ -399,7 +402,7 @@ mod tests {
                 ax += off[i] * x[i + 1];
             }
             assert!(
-                (ax - b[i]).abs() < 1e-10 * diagonal[i] * x.iter().fold(0.0, |m: f64, v| m.max(v.abs())),
+                (ax - b[i]).abs() < 1e-13 * diagonal[i] * x.iter().fold(0.0, |m: f64, v| m.max(v.abs())),
                 "row {i}"
             );
         }

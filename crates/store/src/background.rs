@@ -36,11 +36,11 @@ enum Mode {
         spares: Receiver<Vec<f64>>,
         worker: JoinHandle<Outcome>,
     },
-    /// No thread (it could not be started, or it stopped on an error and
-    /// handed the writer back).
+    /// No thread could be started: the writer works on the caller's thread.
     Inline(RunWriter),
-    /// The thread panicked: the writer is gone.
-    Lost,
+    /// The thread stopped on an error (its writer back, if it did not
+    /// panic): nothing more is written.
+    Failed(Option<RunWriter>),
 }
 
 impl BackgroundWriter {
@@ -79,19 +79,24 @@ impl BackgroundWriter {
 
     /// Appends one sample (as [`RunWriter::push`]). An error of the writer
     /// thread comes back here, a block or two after it happened, or from
-    /// [`Self::finish`].
+    /// [`Self::finish`]; after it nothing more is written (later pushes fail
+    /// with [`StoreError::WriterStopped`]), but `finish` still gives the
+    /// writer back to close the file.
     pub fn push(&mut self, row: &[f64]) -> Result<(), StoreError> {
         if row.len() != self.width {
             return Err(StoreError::RowLength { path: self.path.clone(), expected: self.width, got: row.len() });
         }
-        if let Mode::Inline(writer) = &mut self.mode {
-            return writer.push(row);
+        match &mut self.mode {
+            Mode::Inline(writer) => writer.push(row),
+            Mode::Failed(_) => Err(StoreError::WriterStopped { path: self.path.clone() }),
+            Mode::Threaded { .. } => {
+                self.block.extend_from_slice(row);
+                if self.block.len() == self.rows_per_block * self.width {
+                    self.hand_over()?;
+                }
+                Ok(())
+            }
         }
-        self.block.extend_from_slice(row);
-        if self.block.len() == self.rows_per_block * self.width {
-            self.hand_over()?;
-        }
-        Ok(())
     }
 
     /// Sends the filled block to the writer thread and takes a spare one;
@@ -106,18 +111,16 @@ impl BackgroundWriter {
             return Ok(());
         }
         // The thread ended early: it met an error (its writer comes back) or panicked.
-        match std::mem::replace(&mut self.mode, Mode::Lost) {
-            Mode::Threaded { worker, .. } => match worker.join() {
-                Ok(Some((writer, result))) => {
-                    self.mode = Mode::Inline(writer);
-                    result.and(Err(StoreError::WriterStopped { path: self.path.clone() }))
-                }
-                _ => Err(StoreError::WriterStopped { path: self.path.clone() }),
-            },
-            other => {
-                self.mode = other;
-                Ok(())
+        let stopped = StoreError::WriterStopped { path: self.path.clone() };
+        let Mode::Threaded { worker, .. } = std::mem::replace(&mut self.mode, Mode::Failed(None)) else {
+            return Err(stopped);
+        };
+        match worker.join() {
+            Ok(Some((writer, result))) => {
+                self.mode = Mode::Failed(Some(writer));
+                result.and(Err(stopped))
             }
+            _ => Err(stopped),
         }
     }
 
@@ -126,16 +129,17 @@ impl BackgroundWriter {
     /// if the thread panicked).
     pub fn finish(mut self) -> (Option<RunWriter>, Result<(), StoreError>) {
         let handed = if self.block.is_empty() { Ok(()) } else { self.hand_over() };
+        let stopped = || StoreError::WriterStopped { path: self.path.clone() };
         match self.mode {
             Mode::Threaded { sender, worker, .. } => {
                 drop(sender);
                 match worker.join() {
                     Ok(Some((writer, result))) => (Some(writer), handed.and(result)),
-                    _ => (None, Err(StoreError::WriterStopped { path: self.path })),
+                    _ => (None, Err(stopped())),
                 }
             }
             Mode::Inline(writer) => (Some(writer), handed),
-            Mode::Lost => (None, handed.and(Err(StoreError::WriterStopped { path: self.path }))),
+            Mode::Failed(writer) => (writer, handed.and(Err(stopped()))),
         }
     }
 }

@@ -239,12 +239,12 @@ impl RunWriter {
         Ok(())
     }
 
-    /// Number of samples pushed so far (written or still buffered).
     /// Number of series, the length of a row.
     pub fn width(&self) -> usize {
         self.series.len()
     }
 
+    /// Number of samples pushed so far (written or still buffered).
     pub fn len(&self) -> usize {
         self.flushed + self.buffered
     }

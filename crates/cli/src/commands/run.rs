@@ -102,7 +102,13 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
     let Simulated { outcome, statistics, steady, simulated, bounce, rop, contact_residual, writer } =
         simulate(prepared, Some(writer), quiet, Until { stop: Some(stop), settled: false });
     let Some(mut writer) = writer else {
-        return Err(anyhow!("the run lost its output file")).runtime();
+        let cause = outcome.err().map_or(String::new(), |error| format!(": {error}"));
+        let partial = bitbounce_store::partial_path(output);
+        return Err(anyhow!(
+            "the output file's writer stopped{cause}; the samples so far are in {}",
+            partial.display()
+        ))
+        .runtime();
     };
     let mut summary = summary_attributes(&statistics, &prepared.statics, &plan);
     summary.push(("simulated_time".into(), AttrValue::F64(simulated)));

@@ -412,17 +412,19 @@ impl ImplicitStepper {
         let last = n - 1;
         let GeneralizedAlpha { alpha_m, alpha_f, gamma, .. } = self.params;
         let late = 1.0 - alpha_f;
-        if self.free < n {
-            self.late[last] = late * self.rock_next.displacement + alpha_f * self.rock_now.displacement;
-        }
         if !self.interior_ready {
+            // (After a step the update has done this, chunk by chunk.)
+            if self.free < n {
+                self.late[last] = late * self.rock_next.displacement + alpha_f * self.rock_now.displacement;
+            }
             self.interior_rhs(1, last);
         }
         // The chain's ends: node 0, the collar bottom and a bit body, when free.
         let lead = late * (1.0 - gamma) * self.dt;
         let force_now = self.contact.as_ref().map_or(0.0, |c| c.force);
-        for i in [0, last, self.chain.len() - 1] {
-            if i >= self.free {
+        let ends = [0, last, self.chain.len() - 1];
+        for (k, &i) in ends.iter().enumerate() {
+            if i >= self.free || ends[..k].contains(&i) {
                 continue;
             }
             let external_now = self.external_force(i, self.rock_now, force_now);
