@@ -46,19 +46,36 @@ impl Prepared {
             }
             (Scheme::Explicit, None) => {}
         }
-        let bit = &model.bit;
-        let undamped_contact = model.simulation.scheme == Scheme::Implicit
-            && model.simulation.rho_infinity == 1.0
-            && bit.contact == bitbounce_model::Contact::Unilateral
-            && bit.contact_stable_step() < 10.0 * self.plan.dt;
-        if undamped_contact {
-            warnings.push(format!(
-                "`simulation.rho_infinity` = 1 (the trapezoidal rule) does not damp the bit's unresolved contact oscillation (2√(m_b/k_r) = {:.3e} s against dt = {:.3e} s): the contact force rings and the bounce statistics are not to be trusted; use rho_infinity < 1 (e.g. 0.9) or a time step below a tenth of the contact step",
-                bit.contact_stable_step(),
-                self.plan.dt
-            ));
+        if let Some(advice) = self.unresolved_implicit_contact() {
+            let ringing = if model.simulation.rho_infinity == 1.0 {
+                "; with rho_infinity = 1 (the trapezoidal rule) the contact force also rings undamped"
+            } else {
+                ""
+            };
+            warnings.push(format!("{advice}{ringing}"));
         }
         warnings
+    }
+
+    /// The implicit scheme on a unilateral contact its step does not resolve
+    /// (dt above a tenth of `2√(m_b/k_r)`): what to say about it. A bit body
+    /// with momentum that lands within one step can gain energy at each
+    /// impact there (the explicit scheme's contact conserves it at any dt);
+    /// a near-massless bit is quasi-static and unaffected.
+    pub fn unresolved_implicit_contact(&self) -> Option<String> {
+        let model = self.model();
+        let bit = &model.bit;
+        let unresolved = model.simulation.scheme == Scheme::Implicit
+            && bit.contact == bitbounce_model::Contact::Unilateral
+            && bit.contact_stable_step() < 10.0 * self.plan.dt;
+        unresolved.then(|| {
+            format!(
+                "the implicit time step {:.3e} s does not resolve the bit–rock contact (2√(m_b/k_r) = {:.3e} s): impacts of the bit body within one step can gain energy, and a bouncing run may go unstable (it then stops with the step and time); use simulation.time_step ≤ {:.3e} s or the explicit scheme, whose contact conserves energy at any step",
+                self.plan.dt,
+                bit.contact_stable_step(),
+                0.1 * bit.contact_stable_step()
+            )
+        })
     }
 
     /// Time steps per excitation period `2π/(ω dt)`, if there is an excitation.

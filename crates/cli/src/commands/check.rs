@@ -216,7 +216,8 @@ fn print_report(p: &Prepared, resolution: &TimeResolution) {
             contact_treatment(model.simulation.scheme)
         );
         // Stable at any step, but resolved only with several steps per contact period π√(m_b/k_r)·2.
-        if bit.contact_stable_step() < 10.0 * p.plan.dt {
+        // (The implicit scheme's own warning on this is among the prepared ones.)
+        if bit.contact_stable_step() < 10.0 * p.plan.dt && model.simulation.scheme == Scheme::Explicit {
             println!(
                 "warning: dt = {:.4e} s is more than a tenth of 2√(m_b/k_r): the bit's contact oscillation is not resolved, so the count and timing of short bounces depend on dt (refine the mesh, raise bit.mass or soften the rock to resolve them)",
                 p.plan.dt

@@ -13,7 +13,7 @@ use anyhow::anyhow;
 use bitbounce_coupling::bounce::BounceTracker;
 use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{RunStatistics, SteadyState};
-use bitbounce_integrator::RunOutcome;
+use bitbounce_integrator::{RunError, RunOutcome};
 use bitbounce_store::{AttrValue, RunStatus, RunWriter};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -139,7 +139,12 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
             summary.push(("failure".into(), AttrValue::Str(error.to_string())));
             writer.write_group_attributes("/summary", &summary).runtime()?;
             let path = writer.finish(RunStatus::Interrupted).runtime()?;
-            Err(anyhow!("{error}; the samples before it are in {} (status = interrupted)", path.display())).runtime()
+            let advice = match (&error, prepared.unresolved_implicit_contact()) {
+                (RunError::Unstable { .. }, Some(advice)) => format!(" ({advice})"),
+                _ => String::new(),
+            };
+            Err(anyhow!("{error}{advice}; the samples before it are in {} (status = interrupted)", path.display()))
+                .runtime()
         }
     }
 }

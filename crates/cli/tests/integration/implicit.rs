@@ -166,3 +166,31 @@ fn force_lets_a_step_above_a_quarter_period_through_with_warnings() {
     assert_eq!(wob.len(), 201);
     assert!(wob.iter().all(|v| v.is_finite()));
 }
+
+/// The implicit scheme on a contact its step does not resolve (the feet
+/// config's default bit, 2√(m_b/k_r) = 0.63 ms, at dt = 1 ms) is warned
+/// about with the numbers and both remedies; a step a tenth of the contact
+/// step is not, and the explicit scheme has its own, different note.
+#[test]
+fn an_unresolved_implicit_contact_is_warned_about() {
+    let check = |extra: &[&str]| {
+        let mut cmd = bitbounce();
+        cmd.arg("check").arg(config("seed-table1-feet.toml"));
+        for set in ["bit.contact=unilateral"].iter().chain(extra) {
+            cmd.args(["--set", set]);
+        }
+        String::from_utf8_lossy(&cmd.assert().success().get_output().stdout).to_string()
+    };
+    let implicit = check(&["simulation.scheme=implicit", "simulation.time_step=1 ms"]);
+    for needle in [
+        "does not resolve the bit–rock contact",
+        "2√(m_b/k_r) = 6.325e-4 s",
+        "time_step ≤ 6.325e-5 s",
+        "explicit scheme",
+    ] {
+        assert!(implicit.contains(needle), "no {needle:?} in {implicit}");
+    }
+    let resolved = check(&["simulation.scheme=implicit", "simulation.time_step=0.05 ms"]);
+    assert!(!resolved.contains("does not resolve the bit–rock contact"), "{resolved}");
+    assert!(!check(&[]).contains("does not resolve the bit–rock contact"));
+}
