@@ -11,6 +11,7 @@ mod overrides;
 mod problem;
 mod reader;
 pub mod rop;
+pub mod schedule;
 pub mod units;
 pub mod well;
 
