@@ -6,6 +6,8 @@
 //! checks every value, naming the key in each error.
 
 mod error;
+#[cfg(test)]
+mod field_units;
 mod load;
 mod overrides;
 mod problem;

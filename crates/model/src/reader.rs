@@ -2,7 +2,7 @@
 //! remembers which keys it was asked for, so that whatever is left over is an
 //! unknown key, reported with its full dotted path and the nearest known key.
 
-use crate::units::{parse_quantity, Dimension};
+use crate::units::{parse_quantity, parse_quantity_as, Dimension};
 use crate::ConfigError;
 use toml::Value;
 
@@ -85,7 +85,7 @@ impl<'a> TableReader<'a> {
                 return Err(self.invalid(key, format!("expected a string with a unit, found {}", other.type_str())))
             }
         };
-        let quantity = parse_quantity(text).map_err(|e| self.invalid(key, e.to_string()))?;
+        let quantity = parse_quantity_as(text, dimension).map_err(|e| self.invalid(key, e.to_string()))?;
         if quantity.dimension != dimension {
             return Err(ConfigError::WrongDimension {
                 key: self.key_path(key),
@@ -151,6 +151,21 @@ impl<'a> TableReader<'a> {
             return Err(self.invalid(key, "must be a finite number"));
         }
         Ok(Some(number))
+    }
+
+    /// A rotary speed in rpm: a plain number (`120`) or a quantity in any
+    /// rotary-speed unit (`"120 rpm"`, `"2 Hz"`); `None` when absent.
+    pub fn optional_rpm(&mut self, key: &'static str) -> Result<Option<f64>, ConfigError> {
+        if let Some(Value::String(text)) = self.table.get(key) {
+            if let Ok(q) = parse_quantity(text) {
+                if q.dimension == Dimension::FREQUENCY {
+                    self.known.push(key);
+                    let rpm = q.value * 60.0;
+                    return Ok(Some(rpm));
+                }
+            }
+        }
+        self.optional_number(key)
     }
 
     /// A required plain number; `hint` says what is expected.

@@ -155,10 +155,19 @@ pub enum UnitError {
     NoNumber(String),
     #[error("{0:?} is not a finite number")]
     NotFinite(String),
-    #[error("unknown unit {unit:?} in {text:?} (known: m, cm, mm, ft, in, kg, lbm, s, ms, min, h, Hz, N, kN, lbf, klbf, Pa, kPa, MPa, GPa, bar, psi, sg, ppg, rpm)")]
+    #[error("unknown unit {unit:?} in {text:?} (known: m, cm, mm, ft, in, kg, lbm, lb, s, ms, min, h, Hz, N, kN, lbf, klbf, kip, Pa, kPa, MPa, GPa, bar, psi, sg, ppg, gal, rpm)")]
     UnknownUnit { unit: String, text: String },
     #[error("malformed unit expression {0:?}")]
     Malformed(String),
+}
+
+/// `lb` (and `lbs`) as the reading asks.
+fn pound_unit(name: &str, pound: Pound) -> Option<(f64, Dimension)> {
+    match (name, pound) {
+        ("lb" | "lbs", Pound::Force) => Some((POUND_FORCE, Dimension::FORCE)),
+        ("lb" | "lbs", Pound::Mass) => Some((POUND_MASS, Dimension::MASS)),
+        _ => None,
+    }
 }
 
 /// SI factor and dimension of one named unit.
@@ -185,7 +194,7 @@ fn named_unit(name: &str) -> Option<(f64, Dimension)> {
         "kN" => (1e3, D::FORCE),
         "MN" => (1e6, D::FORCE),
         "lbf" => (POUND_FORCE, D::FORCE),
-        "klbf" => (1e3 * POUND_FORCE, D::FORCE),
+        "klbf" | "kip" | "kips" | "klb" => (1e3 * POUND_FORCE, D::FORCE),
         "Pa" => (1.0, D::PRESSURE),
         "kPa" => (1e3, D::PRESSURE),
         "MPa" => (1e6, D::PRESSURE),
@@ -201,8 +210,14 @@ fn named_unit(name: &str) -> Option<(f64, Dimension)> {
     Some(unit)
 }
 
-/// Parses `"<number> <unit expression>"` (the space is optional).
+/// Parses `"<number> <unit expression>"` (the space is optional). A bare
+/// `lb` is read as lbf here; [`parse_quantity_as`] reads it by the dimension
+/// expected.
 pub fn parse_quantity(text: &str) -> Result<Quantity, UnitError> {
+    parse_with(text, Pound::Force)
+}
+
+fn parse_with(text: &str, pound: Pound) -> Result<Quantity, UnitError> {
     let trimmed = text.trim();
     let split = number_prefix_len(trimmed);
     if split == 0 {
@@ -212,12 +227,42 @@ pub fn parse_quantity(text: &str) -> Result<Quantity, UnitError> {
     if !value.is_finite() {
         return Err(UnitError::NotFinite(text.to_string()));
     }
-    let (factor, dimension) = parse_unit_expression(trimmed[split..].trim(), text)?;
+    let (factor, dimension) = unit_expression(trimmed[split..].trim(), text, pound)?;
     let value = value * factor;
     if !value.is_finite() {
         return Err(UnitError::NotFinite(text.to_string()));
     }
     Ok(Quantity { value, dimension })
+}
+
+/// How the pound `lb` is read: drillers write it for both the force (`30000
+/// lb` of WOB) and the mass (`10 lb/gal` of mud, `19.5 lb/ft` of pipe).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Pound {
+    Force,
+    Mass,
+}
+
+/// Parses like [`parse_quantity`], reading an ambiguous `lb` by the
+/// dimension the caller expects: as lbf where that gives `expected`,
+/// otherwise as lbm where that does (so `"30000 lb"` is a force for a WOB
+/// and a mass for a bit, `"10 lb/gal"` a density). Other units are not
+/// affected; a text that fits neither reading is returned as read with lbf,
+/// for the caller's wrong-dimension message.
+pub fn parse_quantity_as(text: &str, expected: Dimension) -> Result<Quantity, UnitError> {
+    let as_force = parse_with(text, Pound::Force)?;
+    if as_force.dimension == expected || !mentions_pound(text) {
+        return Ok(as_force);
+    }
+    match parse_with(text, Pound::Mass) {
+        Ok(as_mass) if as_mass.dimension == expected => Ok(as_mass),
+        _ => Ok(as_force),
+    }
+}
+
+/// Whether `lb` stands alone as a unit token in `text`.
+fn mentions_pound(text: &str) -> bool {
+    text.split(|c: char| !c.is_ascii_alphabetic()).any(|token| token == "lb" || token == "lbs")
 }
 
 /// Length of the leading floating-point literal (sign, digits, dot, exponent).
@@ -250,15 +295,39 @@ fn number_prefix_len(s: &str) -> usize {
     i
 }
 
-/// Parses `a*b^2/c^4` (also `a·b`, `b²`, `a b`) into an SI factor and a dimension.
+/// Parses `a*b^2/c^4` (also `a·b`, `a-b` between unit names, `b²`, `a b`)
+/// into an SI factor and a dimension; a bare `lb` is lbf.
 pub fn parse_unit_expression(expr: &str, text: &str) -> Result<(f64, Dimension), UnitError> {
+    unit_expression(expr, text, Pound::Force)
+}
+
+/// `ft-lbf`, `kN.m`: a hyphen or dot between two letters multiplies (never
+/// inside a number or an exponent such as `s^-2`).
+fn normalise_products(expr: &str) -> String {
+    let chars: Vec<char> = expr.chars().collect();
+    let letter = |i: Option<&char>| i.is_some_and(|c| c.is_alphabetic());
+    chars
+        .iter()
+        .enumerate()
+        .map(|(i, &c)| {
+            let joins = (c == '-' || c == '.') && i > 0 && letter(chars.get(i - 1)) && letter(chars.get(i + 1));
+            match c {
+                '·' | ' ' => '*',
+                _ if joins => '*',
+                _ => c,
+            }
+        })
+        .collect()
+}
+
+fn unit_expression(expr: &str, text: &str, pound: Pound) -> Result<(f64, Dimension), UnitError> {
     if expr.is_empty() {
         return Ok((1.0, Dimension::DIMENSIONLESS));
     }
     let mut factor = 1.0;
     let mut dimension = Dimension::DIMENSIONLESS;
     let mut sign: i8 = 1;
-    let normalised = expr.replace(['·', ' '], "*");
+    let normalised = normalise_products(expr);
     // Split on '*' and '/', remembering which operator precedes each factor.
     let mut rest = normalised.as_str();
     let mut first = true;
@@ -271,7 +340,8 @@ pub fn parse_unit_expression(expr: &str, text: &str) -> Result<(f64, Dimension),
             }
         } else {
             let (name, power) = split_power(token).ok_or_else(|| UnitError::Malformed(text.to_string()))?;
-            let (f, d) = named_unit(name)
+            let (f, d) = pound_unit(name, pound)
+                .or_else(|| named_unit(name))
                 .ok_or_else(|| UnitError::UnknownUnit { unit: name.to_string(), text: text.to_string() })?;
             let p = sign * power;
             factor *= f.powi(i32::from(p));
@@ -396,6 +466,43 @@ mod tests {
         assert!(matches!(parse_quantity("1e400 m"), Err(UnitError::NotFinite(_))));
         assert!(matches!(parse_quantity("3 lbf/"), Err(UnitError::Malformed(_))));
         assert!(matches!(parse_quantity("3 in^x"), Err(UnitError::Malformed(_))));
+    }
+
+    /// The driller's spellings, against their exact definitions: kip = klb =
+    /// 1000 lbf; lb by the dimension asked for; hyphenated products.
+    #[test]
+    fn field_spellings_match_their_definitions() {
+        use Dimension as D;
+        let lbf = POUND_FORCE;
+        let lbm = POUND_MASS;
+        let cases: &[(&str, Dimension, f64, Dimension)] = &[
+            ("30 kip", D::FORCE, 30e3 * lbf, D::FORCE),
+            ("30 kips", D::FORCE, 30e3 * lbf, D::FORCE),
+            ("30 klb", D::FORCE, 30e3 * lbf, D::FORCE),
+            ("30000 lb", D::FORCE, 30e3 * lbf, D::FORCE),
+            ("300 lb", D::MASS, 300.0 * lbm, D::MASS),
+            ("300 lbs", D::MASS, 300.0 * lbm, D::MASS),
+            ("10 lb/gal", D::DENSITY, 10.0 * lbm / US_GALLON, D::DENSITY),
+            ("19.5 lb/ft", D::new(-1, 1, 0), 19.5 * lbm / FOOT, D::new(-1, 1, 0)),
+            ("19.5 lb/ft", D::new(0, 1, -2), 19.5 * lbf / FOOT, D::new(0, 1, -2)),
+            ("65000 lb/in", D::STIFFNESS, 65e3 * lbf / INCH, D::STIFFNESS),
+            ("15 ft-lbf", D::TORQUE, 15.0 * FOOT * lbf, D::TORQUE),
+            ("15 lbf-ft", D::TORQUE, 15.0 * lbf * FOOT, D::TORQUE),
+            ("15 ft-lb", D::TORQUE, 15.0 * FOOT * lbf, D::TORQUE),
+            ("3 kN·m", D::TORQUE, 3e3, D::TORQUE),
+            ("3 kN.m", D::TORQUE, 3e3, D::TORQUE),
+            ("2 lbf*s^-1*in", D::new(2, 1, -3), 2.0 * lbf * INCH, D::new(2, 1, -3)),
+        ];
+        for (text, asked, expected, dimension) in cases {
+            let q = parse_quantity_as(text, *asked).unwrap_or_else(|e| panic!("{text}: {e}"));
+            assert_eq!(q.dimension, *dimension, "{text}");
+            assert_relative_eq!(q.value, *expected, max_relative = 1e-15);
+        }
+        // A text that fits neither reading comes back as lbf, so the caller
+        // says "a force, expected a length".
+        assert_eq!(parse_quantity_as("3 lb", D::LENGTH).unwrap().dimension, D::FORCE);
+        // lb inside another unit name is not the pound.
+        assert_eq!(parse_quantity_as("3 lbm", D::FORCE).unwrap().dimension, D::MASS);
     }
 
     #[test]
