@@ -97,6 +97,39 @@ enum Command {
         overrides: Vec<String>,
         #[arg(short, long)]
         quiet: bool,
+        /// Compute shard K of N of the cases (K from 0; auto/N: K from SLURM_ARRAY_TASK_ID); see `merge`.
+        #[arg(long, value_name = "K/N", conflicts_with = "slurm")]
+        shard: Option<String>,
+        /// Instead of running: write a Slurm job array of N shard tasks and a merge job next to -o.
+        #[arg(long, value_name = "N")]
+        slurm: Option<usize>,
+        /// Slurm partition of both jobs.
+        #[arg(long, requires = "slurm")]
+        partition: Option<String>,
+        /// Slurm wall-time limit of each job (MINUTES, HH:MM:SS, D-HH:MM…).
+        #[arg(long, requires = "slurm")]
+        time: Option<String>,
+        /// CPUs of each array task (its --threads).
+        #[arg(long, requires = "slurm")]
+        cpus_per_task: Option<usize>,
+        /// Memory of each job (4G, 500M).
+        #[arg(long, requires = "slurm")]
+        mem: Option<String>,
+        /// Submit both jobs with sbatch and print their ids.
+        #[arg(long, requires = "slurm")]
+        submit: bool,
+    },
+    /// Merges the shard files of one sweep (`sweep --shard K/N`) into the single-machine sweep file.
+    Merge {
+        /// The shard files, in any order.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// Output file.
+        #[arg(short, long, required_unless_present = "missing")]
+        output: Option<PathBuf>,
+        /// Print the shard indices still missing (as sbatch --array takes them) instead of merging.
+        #[arg(long, conflicts_with = "output")]
+        missing: bool,
     },
     /// Static torque & drag (soft-string, seed eq. 1): hook load per mode, torque, neutral point.
     TorqueDrag {
@@ -142,7 +175,32 @@ fn main() -> ExitCode {
         Command::Analytic { config, rpm, output, overrides, json } => {
             commands::analytic::analytic(&config, &overrides, &rpm, output, json)
         }
-        Command::Sweep { config, vary, output, analytic, threads, max_duration, tolerance, overrides, quiet } => {
+        Command::Sweep {
+            config,
+            vary,
+            output,
+            analytic,
+            threads,
+            max_duration,
+            tolerance,
+            overrides,
+            quiet,
+            shard,
+            slurm,
+            partition,
+            time,
+            cpus_per_task,
+            mem,
+            submit,
+        } => {
+            let slurm = slurm.map(|shards| bitbounce::sweep::slurm::SlurmRequest {
+                shards,
+                partition,
+                time,
+                cpus_per_task,
+                mem,
+                submit,
+            });
             commands::sweep::sweep(commands::sweep::SweepRequest {
                 config: &config,
                 overrides: &overrides,
@@ -153,8 +211,11 @@ fn main() -> ExitCode {
                 max_duration,
                 tolerance,
                 quiet,
+                shard,
+                slurm,
             })
         }
+        Command::Merge { shards, output, missing } => commands::merge::merge(&shards, output.as_deref(), missing),
         Command::Validate { quick, report } => commands::validate::validate(quick, report.as_deref()),
         Command::Modes { config, count, output, overrides, json } => {
             commands::modes::modes(&config, &overrides, count, output, json)

@@ -129,6 +129,48 @@ impl RunReader {
         Ok(names)
     }
 
+    /// The attribute names of any object at `path` (`/`, a group or a dataset), sorted.
+    pub fn attribute_names(&self, path: &str) -> Result<Vec<String>, StoreError> {
+        let object = self.object(path)?;
+        let mut names = object
+            .location()
+            .attr_names()
+            .map_err(|e| h5err(&self.path, format!("listing attributes of {path}"), e))?;
+        names.sort();
+        Ok(names)
+    }
+
+    /// Every group in the file below the root, found recursively, as sorted absolute paths.
+    pub fn group_paths(&self) -> Result<Vec<String>, StoreError> {
+        fn walk(reader: &RunReader, group: &Group, out: &mut Vec<String>) -> Result<(), StoreError> {
+            let ctx = || format!("listing the groups of {}", group.name());
+            for child in group.groups().map_err(|e| h5err(&reader.path, ctx(), e))? {
+                out.push(child.name());
+                walk(reader, &child, out)?;
+            }
+            Ok(())
+        }
+        let mut out = Vec::new();
+        let root = self.file.group("/").map_err(|e| h5err(&self.path, "opening the root group".into(), e))?;
+        walk(self, &root, &mut out)?;
+        out.sort();
+        Ok(out)
+    }
+
+    /// The element type of the dataset at `path` as HDF5 describes it
+    /// (`float64`, `uint8`, …) and its shape.
+    pub fn dataset_type(&self, path: &str) -> Result<(String, Vec<usize>), StoreError> {
+        let dataset = match self.object(path)? {
+            Object::Dataset(d) => d,
+            Object::Group(_) => return Err(self.not_a_dataset(path, "group".into())),
+        };
+        let descriptor = dataset
+            .dtype()
+            .and_then(|t| t.to_descriptor())
+            .map_err(|e| h5err(&self.path, format!("reading the type of dataset {path}"), e))?;
+        Ok((descriptor.to_string(), dataset.shape()))
+    }
+
     fn collect_datasets(&self, group: &Group, out: &mut Vec<String>) -> Result<(), StoreError> {
         let ctx = || format!("listing the members of group {}", group.name());
         let datasets = group.datasets().map_err(|e| h5err(&self.path, ctx(), e))?;

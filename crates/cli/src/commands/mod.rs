@@ -2,6 +2,7 @@
 
 pub mod analytic;
 pub mod check;
+pub mod merge;
 pub mod modes;
 pub mod plot;
 pub mod run;

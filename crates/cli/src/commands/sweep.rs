@@ -1,9 +1,14 @@
 //! `bitbounce sweep CONFIG --vary KEY=SPEC … [--analytic] [--threads N] -o OUT.h5`:
 //! runs the cartesian product of the varied values in parallel, each case to
 //! its steady state, and writes one HDF5 table (one row per case).
+//! `--shard K/N` computes one contiguous range of the cases (merged later by
+//! `bitbounce merge`); `--slurm N` writes (and submits) the job array that
+//! runs the N shards and the merge.
 
 use crate::failure::{Classify, Failure};
 use crate::sweep::onset::{onset_grid, onset_ratio, OnsetGrid, GRID_DOC, RATIO_DOC};
+use crate::sweep::shard::{self, fingerprint, Shard};
+use crate::sweep::slurm::{self, Layout, SlurmRequest, SweepCommand};
 use crate::sweep::spec::{case_count, case_indices, case_overrides, parse_vary, Varied};
 use crate::sweep::{load_cases, prepare_cases, run_case, CaseResult, SweepSettings, ANALYTIC_QUANTITIES, QUANTITIES};
 use anyhow::anyhow;
@@ -12,6 +17,7 @@ use bitbounce_store::{write_table_file, AttrValue, Column};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use std::io::IsTerminal;
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 /// What the command line asked for.
@@ -25,6 +31,10 @@ pub struct SweepRequest<'a> {
     pub max_duration: Option<String>,
     pub tolerance: Option<f64>,
     pub quiet: bool,
+    /// `--shard K/N` or `auto/N`.
+    pub shard: Option<String>,
+    /// `--slurm N …`: write (and submit) the job array instead of running.
+    pub slurm: Option<SlurmRequest>,
 }
 
 pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
@@ -50,12 +60,23 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
         return Err(anyhow!("--tolerance {tolerance}: must be a positive number")).bad_input();
     }
     let settings = SweepSettings { max_duration, tolerance, analytic: request.analytic };
-    let case_sets: Vec<Vec<String>> = (0..count).map(|i| case_overrides(&varied, i)).collect();
+    let identity = SweepIdentity { count, fingerprint: fingerprint(&base.resolved, &varied, &settings), shard: None };
+    if let Some(slurm) = &request.slurm {
+        return slurm_jobs(&request, slurm, &varied, count);
+    }
+    let task_id = std::env::var(shard::TASK_ID_VARIABLE).ok();
+    let shard = request.shard.as_deref().map(|text| Shard::parse(text, task_id.as_deref())).transpose()?;
+    let cases = match shard {
+        Some(s) => s.cases(count)?,
+        None => 0..count,
+    };
+    let identity = SweepIdentity { shard: shard.map(|s| (s, cases.clone())), ..identity };
+    let case_sets: Vec<Vec<String>> = cases.clone().map(|i| case_overrides(&varied, i)).collect();
     let prepared = prepare_cases(load_cases(request.config, request.overrides, &case_sets, &settings)?)?;
     // Refuse an unwritable output before hours of computing.
     check_writable(&request.output)?;
 
-    let bar = progress_bar(count as u64, request.quiet);
+    let bar = progress_bar(case_sets.len() as u64, request.quiet);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(request.threads.unwrap_or(0))
         .build()
@@ -73,31 +94,124 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
     });
     bar.finish_and_clear();
 
-    // The linear lift-off onset, for unilateral sweeps or on request.
-    let unilateral = prepared.iter().any(|p| p.model().bit.contact == Contact::Unilateral);
+    // The linear lift-off onset, for unilateral sweeps or on request —
+    // decided over the whole sweep, so every shard decides alike.
+    let unilateral = any_unilateral(&request, &varied, base.model.bit.contact)?;
     let onset = (request.analytic || unilateral).then(|| {
         let ratios: Vec<f64> = prepared.iter().map(|p| onset_ratio(p.model())).collect();
-        let text = std::fs::read_to_string(request.config).unwrap_or_default();
-        let base_dir = request.config.parent().unwrap_or(Path::new(""));
-        let origin = request.config.display().to_string();
-        let grid = pool.install(|| onset_grid(&text, &origin, base_dir, request.overrides, &varied));
-        Onset { ratios, grid }
+        // The fine grid is the whole sweep's: shard 0 alone computes it.
+        let grid = identity.shard.as_ref().is_none_or(|(s, _)| s.index == 0).then(|| {
+            let text = std::fs::read_to_string(request.config).unwrap_or_default();
+            let base_dir = request.config.parent().unwrap_or(Path::new(""));
+            let origin = request.config.display().to_string();
+            pool.install(|| onset_grid(&text, &origin, base_dir, request.overrides, &varied))
+        });
+        Onset { ratios, grid: grid.flatten() }
     });
 
-    write_sweep(&request.output, &base.resolved, &varied, &results, onset.as_ref())?;
+    write_sweep(&request.output, &base.resolved, &varied, &identity, &results, onset.as_ref())?;
     if !request.quiet {
-        print_table(&varied, &results, onset.as_ref());
-        println!("{count} cases → {}", request.output.display());
+        print_table(&varied, cases.start, &results, onset.as_ref());
+        println!("{} cases → {}", results.len(), request.output.display());
     }
     let failures: Vec<String> = results
         .iter()
         .enumerate()
-        .filter_map(|(i, r)| r.failure.as_ref().map(|f| format!("case {i} ({}): {f}", case_sets[i].join(" "))))
+        .filter_map(|(i, r)| {
+            r.failure.as_ref().map(|f| format!("case {} ({}): {f}", cases.start + i, case_sets[i].join(" ")))
+        })
         .collect();
     if !failures.is_empty() {
-        return Err(anyhow!("{} of {count} cases failed (NaN in the table):\n{}", failures.len(), failures.join("\n")))
-            .runtime();
+        return Err(anyhow!(
+            "{} of {} cases failed (NaN in the table):\n{}",
+            failures.len(),
+            results.len(),
+            failures.join("\n")
+        ))
+        .runtime();
     }
+    Ok(())
+}
+
+/// Whether any case of the whole sweep (not only this shard's) is
+/// unilateral: the base config's contact, or that of each value of a varied
+/// `bit.contact`, the one key that sets it.
+fn any_unilateral(request: &SweepRequest<'_>, varied: &[Varied], base: Contact) -> Result<bool, Failure> {
+    let contacts: Vec<&Varied> = varied.iter().filter(|v| v.key == "bit.contact").collect();
+    if contacts.is_empty() {
+        return Ok(base == Contact::Unilateral);
+    }
+    for v in contacts {
+        for value in &v.values {
+            let mut all = request.overrides.to_vec();
+            all.push(format!("bit.contact={value}"));
+            let loaded = load_file(request.config, &all).bad_input_with(format!("sweep case bit.contact={value}"))?;
+            if loaded.model.bit.contact == Contact::Unilateral {
+                return Ok(true);
+            }
+        }
+    }
+    Ok(false)
+}
+
+/// `--slurm N`: checks the sweep on its own values, writes the two sbatch
+/// scripts and, with `--submit`, submits them.
+fn slurm_jobs(
+    request: &SweepRequest<'_>,
+    slurm: &SlurmRequest,
+    varied: &[Varied],
+    count: usize,
+) -> Result<(), Failure> {
+    slurm::check_request(slurm, count)?;
+    // Every value of every key on its own (the sum of the value counts, not
+    // their product): the mistakes a whole-sweep check would find first.
+    for v in varied {
+        for value in &v.values {
+            let mut all = request.overrides.to_vec();
+            all.push(format!("{}={value}", v.key));
+            load_file(request.config, &all).bad_input_with(format!("sweep value {}={value}", v.key))?;
+        }
+    }
+    let layout = Layout::of(&request.output)?;
+    check_writable(&layout.output)?;
+    if layout.output.exists() {
+        return Err(anyhow!(
+            "{} exists; the merge job would not replace it: remove it or choose another -o",
+            layout.output.display()
+        ))
+        .bad_input();
+    }
+    let config = std::path::absolute(request.config).bad_input_with(format!("{}", request.config.display()))?;
+    let binary =
+        std::env::current_exe().map_err(|e| anyhow!("cannot find the bitbounce binary's path: {e}")).runtime()?;
+    let sweep = SweepCommand {
+        config: &config,
+        overrides: request.overrides,
+        vary: request.vary,
+        analytic: request.analytic,
+        max_duration: request.max_duration.as_deref(),
+        tolerance: request.tolerance,
+    };
+    std::fs::create_dir_all(&layout.logs).bad_input_with(format!("cannot create {}", layout.logs.display()))?;
+    slurm::write_script(&layout.array_script, &slurm::array_script(&binary, &sweep, &layout, slurm))?;
+    slurm::write_script(&layout.merge_script, &slurm::merge_script(&binary, &layout, slurm))?;
+    println!("array job ({} tasks, {count} cases): {}", slurm.shards, layout.array_script.display());
+    println!("merge job:  {}", layout.merge_script.display());
+    println!("shards:     {}", layout.shard_pattern());
+    println!("logs:       {}/", layout.logs.display());
+    if !slurm.submit {
+        println!(
+            "submit:     jid=$(sbatch --parsable {}) && sbatch --dependency=afterok:$jid {}",
+            layout.array_script.display(),
+            layout.merge_script.display()
+        );
+        if !slurm::sbatch_on_path() {
+            println!("note:       sbatch is not on this machine's PATH; submit where Slurm runs");
+        }
+        return Ok(());
+    }
+    let jobs = slurm::submit(&layout)?;
+    println!("submitted:  array job {} and merge job {} (afterok:{})", jobs.array, jobs.merge, jobs.array);
     Ok(())
 }
 
@@ -123,6 +237,36 @@ fn progress_bar(count: u64, quiet: bool) -> ProgressBar {
     bar
 }
 
+/// Which sweep a file belongs to, and which part of it it holds.
+struct SweepIdentity {
+    /// Cases of the whole sweep.
+    count: usize,
+    fingerprint: String,
+    /// A shard's index and count, and its cases.
+    shard: Option<(Shard, Range<usize>)>,
+}
+
+impl SweepIdentity {
+    /// The `/sweep` attributes: case count and fingerprint; a shard's index,
+    /// count and case range, and (shard 0) the groups it holds whole.
+    fn attributes(&self, whole_sweep_groups: &[&str]) -> Vec<(String, AttrValue)> {
+        let mut attrs = vec![
+            (shard::CASE_COUNT.to_string(), AttrValue::U64(self.count as u64)),
+            (shard::FINGERPRINT.to_string(), AttrValue::Str(self.fingerprint.clone())),
+        ];
+        if let Some((s, cases)) = &self.shard {
+            attrs.extend([
+                (shard::SHARD_INDEX.to_string(), AttrValue::U64(s.index as u64)),
+                (shard::SHARD_COUNT.to_string(), AttrValue::U64(s.count as u64)),
+                (shard::CASE_START.to_string(), AttrValue::U64(cases.start as u64)),
+                (shard::CASE_END.to_string(), AttrValue::U64(cases.end as u64)),
+                (shard::WHOLE_SWEEP_GROUPS.to_string(), AttrValue::Str(whole_sweep_groups.join(","))),
+            ]);
+        }
+        attrs
+    }
+}
+
 /// The linear lift-off onset of a sweep: every case's ratio and, over two
 /// parameters, the fine grid.
 struct Onset {
@@ -132,6 +276,9 @@ struct Onset {
 
 type Attrs = Vec<(String, Vec<(String, AttrValue)>)>;
 
+/// The onset grid's group: whole-sweep data, not a row per case.
+const GRID_GROUP: &str = "/sweep/analytic/onset_grid";
+
 /// `/sweep/analytic/liftoff_onset_ratio` and `/sweep/analytic/onset_grid/…`.
 fn onset_columns(onset: &Onset, columns: &mut Vec<Column>, attrs: &mut Attrs) {
     let doc = |text: &str| ("doc".to_string(), AttrValue::Str(text.to_string()));
@@ -139,7 +286,7 @@ fn onset_columns(onset: &Onset, columns: &mut Vec<Column>, attrs: &mut Attrs) {
     columns.push(Column { path: ratio_path.clone(), units: "1".into(), values: onset.ratios.clone() });
     attrs.push((ratio_path, vec![doc(RATIO_DOC)]));
     let Some(grid) = &onset.grid else { return };
-    let root = "/sweep/analytic/onset_grid";
+    let root = GRID_GROUP;
     let join = |f: fn(&crate::sweep::onset::GridAxis) -> String| grid.axes.iter().map(f).collect::<Vec<_>>().join(",");
     attrs.push((
         root.to_string(),
@@ -169,14 +316,15 @@ fn write_sweep(
     output: &Path,
     config: &str,
     varied: &[Varied],
+    identity: &SweepIdentity,
     results: &[CaseResult],
     onset: Option<&Onset>,
 ) -> Result<(), Failure> {
     let mut columns = Vec::new();
-    let count = results.len();
+    let first = identity.shard.as_ref().map_or(0, |(_, cases)| cases.start);
     for (k, v) in varied.iter().enumerate() {
         let (si, units) = v.si_values();
-        let values = (0..count).map(|i| si[case_indices(varied, i)[k]]).collect();
+        let values = (first..first + results.len()).map(|i| si[case_indices(varied, i)[k]]).collect();
         columns.push(Column { path: format!("/sweep/parameters/{}", v.key), units, values });
     }
     for (q, (name, units)) in QUANTITIES.iter().enumerate() {
@@ -189,16 +337,16 @@ fn write_sweep(
             columns.push(Column { path: format!("/sweep/analytic/{name}"), units: units.to_string(), values });
         }
     }
-    let mut group_attrs = vec![(
-        "/sweep".to_string(),
-        vec![
-            ("varied".to_string(), AttrValue::Str(varied.iter().map(|v| v.key.as_str()).collect::<Vec<_>>().join(","))),
-            (
-                "shape".to_string(),
-                AttrValue::Str(varied.iter().map(|v| v.values.len().to_string()).collect::<Vec<_>>().join(",")),
-            ),
-        ],
-    )];
+    let whole_sweep: &[&str] = if onset.is_some_and(|o| o.grid.is_some()) { &[GRID_GROUP] } else { &[] };
+    let mut sweep_attrs = vec![
+        ("varied".to_string(), AttrValue::Str(varied.iter().map(|v| v.key.as_str()).collect::<Vec<_>>().join(","))),
+        (
+            "shape".to_string(),
+            AttrValue::Str(varied.iter().map(|v| v.values.len().to_string()).collect::<Vec<_>>().join(",")),
+        ),
+    ];
+    sweep_attrs.extend(identity.attributes(whole_sweep));
+    let mut group_attrs = vec![("/sweep".to_string(), sweep_attrs)];
     for v in varied {
         group_attrs.push((
             format!("/sweep/parameters/{}", v.key),
@@ -218,7 +366,7 @@ fn write_sweep(
     Ok(())
 }
 
-fn print_table(varied: &[Varied], results: &[CaseResult], onset: Option<&Onset>) {
+fn print_table(varied: &[Varied], first: usize, results: &[CaseResult], onset: Option<&Onset>) {
     let keys: Vec<&str> = varied.iter().map(|v| v.key.as_str()).collect();
     println!(
         "{}  {:>12} {:>12} {:>12} {:>10} {:>12} {:>8} {:>8}{}",
@@ -233,7 +381,7 @@ fn print_table(varied: &[Varied], results: &[CaseResult], onset: Option<&Onset>)
         if onset.is_some() { format!(" {:>18}", "linear |ΔF|/WOB0") } else { String::new() }
     );
     for (i, r) in results.iter().enumerate() {
-        let picks = case_indices(varied, i);
+        let picks = case_indices(varied, first + i);
         let values: Vec<String> = varied.iter().zip(picks).map(|(v, p)| format!("{:>16}", v.values[p])).collect();
         let t = &r.time_domain;
         let ratio = onset.map_or(String::new(), |o| format!(" {:>18.4}", o.ratios[i]));

@@ -6,6 +6,8 @@
 //! Nothing touches HDF5 here: the command writes the table from one place.
 
 pub mod onset;
+pub mod shard;
+pub mod slurm;
 pub mod spec;
 
 use crate::failure::{Classify, Failure};
