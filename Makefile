@@ -3,7 +3,7 @@ CARGO ?= cargo
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 BIN := target/release/bitbounce
 
-.PHONY: run test deps lint bench validate figures clean
+.PHONY: run test deps slurm-deps slurm-test lint bench validate figures clean
 
 ## make run: build, run the shipped seed Table 1 config, print the summary.
 run: deps
@@ -12,12 +12,28 @@ run: deps
 	$(BIN) run configs/seed-table1.toml -o out/seed-table1.h5
 
 ## make test: every test (release build: the physics tests step millions of
-## nodes), formatting and lints.
-test: deps
+## nodes), formatting and lints, and the sweep on a real one-node Slurm.
+test: deps slurm-deps
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets --release -- -D warnings
 	$(CARGO) test --workspace --release
 	$(BIN) validate --quick
+	BIN=$(BIN) bash validation/slurm/sweep_test.sh </dev/null
+
+## make slurm-test: a 16-case sweep as a 4-task Slurm array and its merge job on
+## a one-node cluster started (and stopped) here, compared with the sweep run here.
+slurm-test: deps slurm-deps
+	$(CARGO) build --release -p bitbounce
+	BIN=$(BIN) bash validation/slurm/sweep_test.sh </dev/null
+
+## Slurm (controller, node daemon, client) and munge from Debian, for slurm-test.
+## Installed only when missing.
+slurm-deps:
+	@if ! (command -v slurmctld && command -v slurmd && command -v sbatch && command -v munged) >/dev/null; then \
+		echo "installing slurm-wlm and munge"; \
+		$(SUDO) apt-get update -qq && \
+		$(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends slurm-wlm munge; \
+	fi
 
 ## System packages: HDF5 (for the hdf5 crate) and h5py (tests read our files
 ## the way users do). Installed only when missing.
