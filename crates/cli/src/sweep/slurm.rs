@@ -183,31 +183,26 @@ pub fn array_script(binary: &Path, sweep: &SweepCommand<'_>, layout: &Layout, re
     if let Some(c) = request.cpus_per_task {
         lines.push(format!("#SBATCH --cpus-per-task={c}"));
     }
-    let mut words = vec![quote(&binary.to_string_lossy()), "sweep".into(), quote(&sweep.config.to_string_lossy())];
-    for o in sweep.overrides {
-        words.extend(["--set".into(), quote(o)]);
-    }
-    for v in sweep.vary {
-        words.extend(["--vary".into(), quote(v)]);
-    }
+    // One option and its value a line.
+    let mut words =
+        vec![format!("{} sweep {}", quote(&binary.to_string_lossy()), quote(&sweep.config.to_string_lossy()))];
+    words.extend(sweep.overrides.iter().map(|o| format!("--set {}", quote(o))));
+    words.extend(sweep.vary.iter().map(|v| format!("--vary {}", quote(v))));
     if sweep.analytic {
         words.push("--analytic".into());
     }
     if let Some(d) = sweep.max_duration {
-        words.extend(["--max-duration".into(), quote(d)]);
+        words.push(format!("--max-duration {}", quote(d)));
     }
     if let Some(t) = sweep.tolerance {
         // Rust's shortest round-trip form: the task parses the same f64.
-        words.extend(["--tolerance".into(), format!("{t:?}")]);
+        words.push(format!("--tolerance {t:?}"));
     }
     words.extend([
-        "--shard".into(),
-        format!("auto/{}", request.shards),
-        "--threads".into(),
-        "\"${SLURM_CPUS_PER_TASK:-1}\"".into(),
+        format!("--shard auto/{}", request.shards),
+        "--threads \"${SLURM_CPUS_PER_TASK:-1}\"".into(),
         "--quiet".into(),
-        "-o".into(),
-        layout.shard_word(),
+        format!("-o {}", layout.shard_word()),
     ]);
     lines.extend(["set -euo pipefail".into(), format!("exec {}", words.join(" \\\n    "))]);
     lines.join("\n") + "\n"

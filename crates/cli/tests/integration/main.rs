@@ -9,6 +9,7 @@ mod implicit;
 mod interrupt;
 mod plot;
 mod run;
+mod shard;
 mod sweep;
 mod torque_drag;
 
