@@ -21,9 +21,10 @@ use std::path::{Path, PathBuf};
 /// Root attributes the table writer sets itself.
 const WRITER_ROOT: [&str; 4] = ["software", "version", "config", "status"];
 
-/// One shard file, opened and identified.
+/// One shard file, identified. Not kept open: HDF5 searches its list of
+/// open files on every open, so 10⁴ open shards would cost O(N²).
 struct ShardFile {
-    reader: RunReader,
+    path: PathBuf,
     index: usize,
     count: usize,
     cases: Range<usize>,
@@ -33,7 +34,11 @@ struct ShardFile {
 
 impl ShardFile {
     fn path(&self) -> &Path {
-        self.reader.path()
+        &self.path
+    }
+
+    fn open(&self) -> Result<RunReader, Failure> {
+        RunReader::open(&self.path).bad_input_with(format!("shard {}", self.path.display()))
     }
 }
 
@@ -122,7 +127,7 @@ fn open_shard(path: &Path, lenient: bool) -> Result<Option<ShardFile>, Failure> 
     let fingerprint = reader
         .attribute_string("/sweep", shard::FINGERPRINT)
         .bad_input_with(format!("shard {name}: no sweep fingerprint"))?;
-    Ok(Some(ShardFile { reader, index, count, cases, case_count, fingerprint }))
+    Ok(Some(ShardFile { path: path.to_path_buf(), index, count, cases, case_count, fingerprint }))
 }
 
 /// One fingerprint, one shard count, each index once, each the cases its
@@ -179,7 +184,7 @@ fn merged_table(shards: &[&ShardFile]) -> Result<(RootAttributes, Vec<Column>, G
     let zero = shards[0];
     let zero_name = zero.path().display().to_string();
     let read = |what: String| move |e: bitbounce_store::StoreError| Failure::BadInput(anyhow!(e).context(what));
-    let reader = &zero.reader;
+    let reader = &zero.open()?;
     let whole: Vec<String> = reader
         .attribute_string("/sweep", shard::WHOLE_SWEEP_GROUPS)
         .map_err(read(format!("shard {zero_name}")))?
@@ -225,7 +230,8 @@ fn merged_table(shards: &[&ShardFile]) -> Result<(RootAttributes, Vec<Column>, G
     }
     for shard in &shards[1..] {
         let name = shard.path().display().to_string();
-        let theirs = shard.reader.dataset_paths().map_err(read(format!("shard {name}")))?;
+        let theirs_reader = shard.open()?;
+        let theirs = theirs_reader.dataset_paths().map_err(read(format!("shard {name}")))?;
         let theirs: Vec<&String> = theirs.iter().collect();
         if theirs != per_case {
             let extra = theirs.iter().find(|d| !per_case.contains(d));
@@ -238,7 +244,7 @@ fn merged_table(shards: &[&ShardFile]) -> Result<(RootAttributes, Vec<Column>, G
             .bad_input();
         }
         for column in &mut per_case_columns {
-            let values = shard.reader.series_f64(&column.path).map_err(read(format!("shard {name}")))?;
+            let values = theirs_reader.series_f64(&column.path).map_err(read(format!("shard {name}")))?;
             if values.len() != shard.cases.len() {
                 return Err(anyhow!(
                     "shard {name}: dataset {} has {} rows, not the shard's {} cases",
