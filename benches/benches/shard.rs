@@ -47,7 +47,8 @@ fn shard_startup(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("load_check_mesh_100_cases", |b| {
         b.iter(|| {
-            let loaded = load_cases(&config(), &overrides, &cases, &settings).unwrap_or_else(|e| panic!("{}", e.message()));
+            let loaded =
+                load_cases(&config(), &overrides, &cases, &settings).unwrap_or_else(|e| panic!("{}", e.message()));
             let prepared = prepare_cases(loaded).unwrap_or_else(|e| panic!("{}", e.message()));
             black_box(prepared.len())
         })
