@@ -73,6 +73,9 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
     let identity = SweepIdentity { shard: shard.map(|s| (s, cases.clone())), ..identity };
     let case_sets: Vec<Vec<String>> = cases.clone().map(|i| case_overrides(&varied, i)).collect();
     let prepared = prepare_cases(load_cases(request.config, request.overrides, &case_sets, &settings)?)?;
+    // The linear lift-off onset, for unilateral sweeps or on request —
+    // decided over the whole sweep, so every shard decides alike.
+    let unilateral = any_unilateral(&request, &varied, base.model.bit.contact);
     // Refuse an unwritable output before hours of computing.
     check_writable(&request.output)?;
 
@@ -94,9 +97,6 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
     });
     bar.finish_and_clear();
 
-    // The linear lift-off onset, for unilateral sweeps or on request —
-    // decided over the whole sweep, so every shard decides alike.
-    let unilateral = any_unilateral(&request, &varied, base.model.bit.contact)?;
     let onset = (request.analytic || unilateral).then(|| {
         let ratios: Vec<f64> = prepared.iter().map(|p| onset_ratio(p.model())).collect();
         // The fine grid is the whole sweep's: shard 0 alone computes it.
@@ -135,23 +135,22 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
 
 /// Whether any case of the whole sweep (not only this shard's) is
 /// unilateral: the base config's contact, or that of each value of a varied
-/// `bit.contact`, the one key that sets it.
-fn any_unilateral(request: &SweepRequest<'_>, varied: &[Varied], base: Contact) -> Result<bool, Failure> {
+/// `bit.contact`, the one key that sets it. A value the base config does
+/// not load with on its own (another varied key completes it) is read as
+/// written; its own shard reports what is wrong with it.
+fn any_unilateral(request: &SweepRequest<'_>, varied: &[Varied], base: Contact) -> bool {
     let contacts: Vec<&Varied> = varied.iter().filter(|v| v.key == "bit.contact").collect();
     if contacts.is_empty() {
-        return Ok(base == Contact::Unilateral);
+        return base == Contact::Unilateral;
     }
-    for v in contacts {
-        for value in &v.values {
-            let mut all = request.overrides.to_vec();
-            all.push(format!("bit.contact={value}"));
-            let loaded = load_file(request.config, &all).bad_input_with(format!("sweep case bit.contact={value}"))?;
-            if loaded.model.bit.contact == Contact::Unilateral {
-                return Ok(true);
-            }
+    contacts.iter().flat_map(|v| &v.values).any(|value| {
+        let mut all = request.overrides.to_vec();
+        all.push(format!("bit.contact={value}"));
+        match load_file(request.config, &all) {
+            Ok(loaded) => loaded.model.bit.contact == Contact::Unilateral,
+            Err(_) => value.trim() == "unilateral",
         }
-    }
-    Ok(false)
+    })
 }
 
 /// `--slurm N`: checks the sweep on its own values, writes the two sbatch
