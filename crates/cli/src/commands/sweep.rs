@@ -180,6 +180,14 @@ fn slurm_jobs(
         ))
         .bad_input();
     }
+    if let Some(first) = layout.existing_shards().first() {
+        return Err(anyhow!(
+            "{} (and maybe more shard files) exists: the array would overwrite it and the merge pick it up; \
+             remove the old shards or choose another -o",
+            first.display()
+        ))
+        .bad_input();
+    }
     let config = std::path::absolute(request.config).bad_input_with(format!("{}", request.config.display()))?;
     let binary =
         std::env::current_exe().map_err(|e| anyhow!("cannot find the bitbounce binary's path: {e}")).runtime()?;

@@ -75,6 +75,20 @@ impl Layout {
         self.dir.join(format!("{}.shard-{index}.h5", self.stem))
     }
 
+    /// Shard files already in the output's folder (`NAME.shard-*.h5`), which
+    /// the array would overwrite and the merge job would pick up.
+    pub fn existing_shards(&self) -> Vec<PathBuf> {
+        let prefix = format!("{}.shard-", self.stem);
+        let Ok(entries) = std::fs::read_dir(&self.dir) else { return Vec::new() };
+        let mut found: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_str().is_some_and(|n| n.starts_with(&prefix) && n.ends_with(".h5")))
+            .map(|e| e.path())
+            .collect();
+        found.sort();
+        found
+    }
+
     /// How the shard files are named, for messages: `DIR/NAME.shard-K.h5`.
     pub fn shard_pattern(&self) -> String {
         self.dir.join(format!("{}.shard-K.h5", self.stem)).display().to_string()

@@ -31,11 +31,15 @@ fn sweep_cmd(out: &Path, extra: &[&str]) -> assert_cmd::Command {
     cmd
 }
 
+/// Shards K of `count`, on 1 and 2 threads by turns (the thread count is
+/// not part of a sweep).
 fn shards(dir: &Path, count: usize, extra: &[&str]) -> Vec<PathBuf> {
     (0..count)
         .map(|k| {
             let out = dir.join(format!("shard-{k}.h5"));
-            sweep_cmd(&out, &[&["--shard", &format!("{k}/{count}")], extra].concat()).assert().success();
+            let threads = if k % 2 == 0 { "1" } else { "2" };
+            let shard = ["--shard", &format!("{k}/{count}"), "--threads", threads];
+            sweep_cmd(&out, &[&shard[..], extra].concat()).assert().success();
             out
         })
         .collect()
@@ -151,6 +155,18 @@ fn bad_shards_and_merges_exit_2_naming_it() {
     assert!(stderr_of(&run).contains("single.h5 is not a shard"), "{}", stderr_of(&run));
     assert!(!merged.exists() && !dir.path().join("merged.h5.partial").exists(), "nothing half written");
 
+    // A shard file a crash left unfinished (status "running", as a killed
+    // writer leaves it) is refused by merge and counted missing by --missing.
+    let crashed = dir.path().join("crashed.h5");
+    let root =
+        bitbounce_store::RootAttributes { software: "bitbounce".into(), version: "0".into(), config: String::new() };
+    drop(bitbounce_store::RunWriter::create(&crashed, &root, &[], 1).unwrap());
+    std::fs::rename(bitbounce_store::partial_path(&crashed), &crashed).unwrap();
+    let run = merge(&[&parts[0], &crashed, &parts[2]]);
+    assert!(stderr_of(&run).contains("crashed.h5 is not complete (status \"running\")"), "{}", stderr_of(&run));
+    let listed = bitbounce().args(["merge", "--missing"]).args([&parts[0], &crashed, &parts[2]]).assert().success();
+    assert_eq!(String::from_utf8_lossy(&listed.get_output().stdout).trim(), "1");
+
     // An existing output is never replaced.
     std::fs::write(&merged, b"keep me").unwrap();
     let run = merge(&[&parts[0], &parts[1], &parts[2]]);
@@ -181,6 +197,12 @@ fn slurm_scripts_without_slurm() {
     sweep_cmd(&out, &slurm).assert().success();
     let run = sweep_cmd(&out, &[&slurm[..], &["--analytic"]].concat()).assert().code(2);
     assert!(stderr_of(&run).contains("map.array.sbatch exists and is not the script"), "{}", stderr_of(&run));
+    // Shard files of an earlier run would be overwritten: refused.
+    std::fs::write(dir.path().join("map.shard-1.h5"), b"earlier").unwrap();
+    std::fs::remove_file(dir.path().join("map.array.sbatch")).unwrap();
+    let run = sweep_cmd(&out, &slurm).assert().code(2);
+    assert!(stderr_of(&run).contains("map.shard-1.h5 (and maybe more shard files) exists"), "{}", stderr_of(&run));
+    assert!(!dir.path().join("map.array.sbatch").exists());
     // Bad Slurm options and bad values are named before anything is written.
     for (extra, says) in [
         (&["--slurm", "7"][..], "7 array tasks for a sweep of 6 cases"),
