@@ -215,3 +215,45 @@ fn slurm_scripts_without_slurm() {
         assert!(!dir.path().join("other.array.sbatch").exists());
     }
 }
+
+/// A shard task killed (SIGKILL) at moments spread over its run leaves
+/// either no shard file (at most a `.partial`, which the shard glob does not
+/// match) or the complete one; `merge --missing` lists it until it is rerun,
+/// and the merge then equals the single-machine sweep.
+#[test]
+fn killed_shards_are_missing_until_rerun() {
+    let dir = tempfile::tempdir().unwrap();
+    let single = dir.path().join("single.h5");
+    sweep_cmd(&single, &[]).assert().success();
+    let parts = shards(dir.path(), 3, &[]);
+    let binary = assert_cmd::cargo::cargo_bin("bitbounce");
+    for delay_ms in [0, 5, 10, 20, 40, 80, 160] {
+        std::fs::remove_file(&parts[1]).unwrap();
+        let mut child = std::process::Command::new(&binary)
+            .args(["sweep", "--quiet", "-o"])
+            .arg(&parts[1])
+            .arg(config("seed-table1-feet.toml"))
+            .args(SWEEP)
+            .args(["--shard", "1/3"])
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(delay_ms));
+        child.kill().ok(); // SIGKILL; the task may have finished already
+        child.wait().unwrap();
+        if parts[1].exists() {
+            // Finished before the kill: a complete shard.
+            let file = RunReader::open(&parts[1]).unwrap();
+            assert_eq!(file.root_attribute("status").unwrap(), "complete", "killed after {delay_ms} ms");
+        } else {
+            let listed = bitbounce().args(["merge", "--missing"]).args([&parts[0], &parts[2]]).assert().success();
+            assert_eq!(String::from_utf8_lossy(&listed.get_output().stdout).trim(), "1");
+            sweep_cmd(&parts[1], &["--shard", "1/3"]).assert().success();
+        }
+        let merged = dir.path().join("merged.h5");
+        std::fs::remove_file(&merged).ok();
+        bitbounce().arg("merge").args(&parts).arg("-o").arg(&merged).assert().success();
+        assert_same_file(&single, &merged);
+    }
+}
