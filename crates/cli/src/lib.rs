@@ -3,8 +3,10 @@
 //! coupling → store). The binary in `main.rs` only parses arguments and maps
 //! failures to exit codes; benches and tests call the same code.
 
+pub mod checkpoint;
 pub mod commands;
 pub mod failure;
+pub mod output;
 pub mod prepare;
 pub mod progress;
 pub mod recorder;
@@ -21,4 +23,13 @@ pub fn root_attributes(config: &str) -> bitbounce_store::RootAttributes {
         version: env!("CARGO_PKG_VERSION").into(),
         config: config.into(),
     }
+}
+
+/// [`root_attributes`] as attribute pairs (for checkpoint files).
+pub fn root_attribute_list(config: &str) -> Vec<(String, bitbounce_store::AttrValue)> {
+    let root = root_attributes(config);
+    [("software", root.software), ("version", root.version), ("config", root.config)]
+        .into_iter()
+        .map(|(name, value)| (name.to_string(), bitbounce_store::AttrValue::Str(value)))
+        .collect()
 }

@@ -32,6 +32,20 @@ enum Command {
         /// Accept an implicit time step above a quarter of the excitation period.
         #[arg(long)]
         force: bool,
+        /// Replace an existing output file (never an input, a link or a directory).
+        #[arg(long)]
+        overwrite: bool,
+        /// Continue OUT.h5 from its newest checkpoint (after a crash, kill or full disk), or a finished or
+        /// interrupted OUT.h5 from its end (with a longer --set simulation.duration=…).
+        #[arg(long)]
+        resume: bool,
+        /// Save the run's state every T of simulated time ("30 s"), or "off"
+        /// (default: simulation.checkpoint_interval, else once a minute of wall time).
+        #[arg(long, value_name = "T")]
+        checkpoint_interval: Option<String>,
+        /// Start from the end state of another run (same string, mesh, scheme and step), continuing its clock.
+        #[arg(long, value_name = "OLD.h5")]
+        initial_state: Option<PathBuf>,
     },
     /// Frequency-domain steady state over a range of RPM.
     Analytic {
@@ -135,9 +149,29 @@ fn main() -> ExitCode {
     }
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run { config, output, overrides, quiet, force } => {
-            commands::run::run(&config, output, &overrides, quiet, force)
-        }
+        Command::Run {
+            config,
+            output,
+            overrides,
+            quiet,
+            force,
+            overwrite,
+            resume,
+            checkpoint_interval,
+            initial_state,
+        } => commands::run::run(
+            &config,
+            commands::run::RunOptions {
+                output,
+                overrides,
+                quiet,
+                force,
+                overwrite,
+                resume,
+                checkpoint_interval,
+                initial_state,
+            },
+        ),
         Command::Check { config, overrides, json, force } => commands::check::check(&config, &overrides, json, force),
         Command::Analytic { config, rpm, output, overrides, json } => {
             commands::analytic::analytic(&config, &overrides, &rpm, output, json)

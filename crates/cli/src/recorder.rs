@@ -7,6 +7,7 @@ use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{CoupledForces, ForceInputs, RunStatistics, StaticState, SteadyStateTracker};
 use bitbounce_integrator::{BitContact, Observer, ObserverError, StateView};
 use bitbounce_mesh::Mesh;
+use bitbounce_state::{scoped, Persist, StateError, StateVisitor, VisitorExt};
 use bitbounce_store::{AttrValue, BackgroundWriter, RunWriter, SeriesSpec, SeriesType, StoreError};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -70,6 +71,8 @@ pub struct Recorder<'a> {
     statics: StaticState,
     output_stride: u64,
     next_sample: u64,
+    /// Samples stored so far.
+    stored: u64,
     pub statistics: RunStatistics,
     pub steady: SteadyStateTracker,
     /// Time of the last stored sample, s.
@@ -97,6 +100,7 @@ impl<'a> Recorder<'a> {
             statics,
             output_stride,
             next_sample: 0,
+            stored: 0,
             statistics: RunStatistics::default(),
             steady,
             last_time: 0.0,
@@ -119,6 +123,35 @@ impl<'a> Recorder<'a> {
     /// has settled; checked once per excitation period.
     pub fn stop_when_settled(&mut self, flag: Option<&'a AtomicBool>) {
         self.settled_flag = flag;
+    }
+
+    /// Starts the sampling at level `step` (a run from another run's end
+    /// state): the first sample is that level's.
+    pub fn start_at(&mut self, step: u64) {
+        self.next_sample = step;
+    }
+
+    /// Makes the file durable for a checkpoint: the samples in it and the
+    /// rows not yet in it (row-major), which the checkpoint keeps (nothing
+    /// without a writer).
+    pub fn sync_writer(&mut self) -> Result<(usize, Vec<f64>), StoreError> {
+        self.writer.as_mut().map_or(Ok((0, Vec::new())), BackgroundWriter::sync)
+    }
+
+    /// Samples stored so far (pushed to the writer, if any).
+    pub fn samples(&self) -> usize {
+        self.stored as usize
+    }
+
+    /// Pushes rows a checkpoint kept back to the writer (a resumed run).
+    pub fn push_rows(&mut self, rows: &[f64]) -> Result<(), StoreError> {
+        if let Some(writer) = self.writer.as_mut() {
+            let width = writer.width();
+            for row in rows.chunks_exact(width.max(1)) {
+                writer.push(row)?;
+            }
+        }
+        Ok(())
     }
 
     /// The writer back, every sample written, with the first error its
@@ -167,6 +200,7 @@ impl Observer for Recorder<'_> {
 
         if view.step == self.next_sample {
             self.next_sample += self.output_stride;
+            self.stored += 1;
             let row: [f64; SERIES] = [
                 view.time,
                 view.displacement(0),
@@ -216,6 +250,30 @@ impl Observer for Recorder<'_> {
                 }
             }
             self.last_time = view.time;
+        }
+        Ok(())
+    }
+}
+
+// ---- state persistence (checkpoints): the sampling position and every accumulator ----
+
+impl Persist for Recorder<'_> {
+    /// The output stride's position, the statistics, the steady-state
+    /// tracker, the settledness check and the bounce and ROP trackers. The
+    /// writer's position is saved beside it (the samples in the file).
+    fn persist(&mut self, state: &mut dyn StateVisitor) -> Result<(), StateError> {
+        state.constant("output_stride", self.output_stride as f64)?;
+        state.u64("next_sample", &mut self.next_sample)?;
+        state.u64("stored", &mut self.stored)?;
+        state.f64("last_time", &mut self.last_time)?;
+        state.usize("periods_checked", &mut self.periods_checked)?;
+        scoped(state, "statistics", &mut self.statistics)?;
+        scoped(state, "steady", &mut self.steady)?;
+        if let Some(bounce) = self.bounce.as_mut() {
+            scoped(state, "bounce", bounce)?;
+        }
+        if let Some(rop) = self.rop.as_mut() {
+            scoped(state, "rop", rop)?;
         }
         Ok(())
     }

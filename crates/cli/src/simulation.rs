@@ -3,6 +3,7 @@
 //! state, optional HDF5 samples) and progress bar, run to the end or until
 //! stopped. Commands decide what to do with it.
 
+use crate::checkpoint::{Checkpointer, Start};
 use crate::prepare::Prepared;
 use crate::progress::Progress;
 use crate::recorder::{Recorder, STEADY_SERIES};
@@ -10,10 +11,11 @@ use bitbounce_coupling::bounce::BounceTracker;
 use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{RunStatistics, SteadyState, SteadyStateTracker};
 use bitbounce_integrator::{
-    run, BitContact, Bottom, Drilling, ExplicitStepper, ImplicitError, ImplicitStepper, RockSurface, RunError,
+    run_span, BitContact, Bottom, Drilling, ExplicitStepper, ImplicitError, ImplicitStepper, RockSurface, RunError,
     RunOutcome, Scheduled, Stepper, Top,
 };
 use bitbounce_model::{Contact, Scheme};
+use bitbounce_state::{restore, scoped, Save, StateRecord};
 use bitbounce_store::RunWriter;
 use std::sync::atomic::AtomicBool;
 
@@ -35,6 +37,12 @@ pub struct Simulated {
     pub contact_residual: Option<f64>,
     /// The writer it was given, with every sample pushed, not yet finished.
     pub writer: Option<RunWriter>,
+    /// The state where it stopped (stepper, recorder, samples written), to
+    /// continue it or start another run from; `None` after a failure.
+    pub end_state: Option<StateRecord>,
+    /// Whether a continued run's steady part (second half) could not be
+    /// moved to its new duration's half: it stays the first run's.
+    pub kept_steady_part: bool,
 }
 
 impl Simulated {
@@ -61,6 +69,18 @@ pub struct Until<'a> {
 /// Runs `prepared` from rest, storing samples in `writer` when given.
 pub fn simulate(prepared: &Prepared, writer: Option<RunWriter>, quiet: bool, until: Until<'_>) -> Simulated {
     simulate_observed(prepared, writer, quiet, until, &mut [])
+}
+
+/// How a run persists itself: where it starts and its checkpoints.
+pub struct Persistence<'a> {
+    pub start: Start<'a>,
+    pub checkpoints: Option<&'a mut Checkpointer>,
+}
+
+impl Default for Persistence<'_> {
+    fn default() -> Self {
+        Persistence { start: Start::Rest, checkpoints: None }
+    }
 }
 
 /// The implicit stepper of a prepared model (`simulation.time_step`,
@@ -90,6 +110,18 @@ pub fn simulate_observed(
     until: Until<'_>,
     extra: &mut [Scheduled<'_>],
 ) -> Simulated {
+    simulate_persisted(prepared, writer, quiet, until, extra, Persistence::default())
+}
+
+/// [`simulate_observed`] from a saved state and with checkpoints.
+pub fn simulate_persisted(
+    prepared: &Prepared,
+    writer: Option<RunWriter>,
+    quiet: bool,
+    until: Until<'_>,
+    extra: &mut [Scheduled<'_>],
+    persistence: Persistence<'_>,
+) -> Simulated {
     let (model, mesh, plan) = (prepared.model(), &prepared.mesh, prepared.plan);
     match model.simulation.scheme {
         Scheme::Explicit => {
@@ -102,10 +134,10 @@ pub fn simulate_observed(
                 BitContact::from_model(model),
             )
             .with_drilling(Drilling::from_model(model));
-            simulate_with(&mut stepper, prepared, writer, quiet, until, extra)
+            simulate_with(&mut stepper, prepared, writer, quiet, until, extra, persistence)
         }
         Scheme::Implicit => match implicit_stepper(prepared) {
-            Ok(mut stepper) => simulate_with(&mut stepper, prepared, writer, quiet, until, extra),
+            Ok(mut stepper) => simulate_with(&mut stepper, prepared, writer, quiet, until, extra, persistence),
             // Unreachable through `prepare`, which refuses such systems as bad
             // input; a hand-built `Prepared` gets the reason at step 0.
             Err(error) => Simulated {
@@ -117,12 +149,21 @@ pub fn simulate_observed(
                 rop: None,
                 contact_residual: None,
                 writer,
+                end_state: None,
+                kept_steady_part: false,
             },
         },
     }
 }
 
-/// The run of one stepper with the recorder, the progress bar and `extra`.
+/// Steps between looks at the wall clock for a checkpoint: about 2²⁴
+/// node-updates, some 10–50 ms of stepping.
+fn wall_check_steps(nodes: usize) -> u64 {
+    ((1u64 << 24) / nodes.max(1) as u64).max(1)
+}
+
+/// The run of one stepper with the recorder, the progress bar and `extra`,
+/// from `persistence.start`, in spans between checkpoints.
 fn simulate_with<S: Stepper>(
     stepper: &mut S,
     prepared: &Prepared,
@@ -130,6 +171,7 @@ fn simulate_with<S: Stepper>(
     quiet: bool,
     until: Until<'_>,
     extra: &mut [Scheduled<'_>],
+    persistence: Persistence<'_>,
 ) -> Simulated {
     let (model, mesh, plan) = (prepared.model(), &prepared.mesh, prepared.plan);
     let steady = SteadyStateTracker::new(
@@ -142,24 +184,98 @@ fn simulate_with<S: Stepper>(
     if until.settled {
         recorder.stop_when_settled(until.stop);
     }
-    if model.bit.contact == Contact::Unilateral {
-        recorder.track_bounces(BitContact::from_model(model), 0.5 * model.simulation.duration);
+    let mut outcome = Ok(RunOutcome::Complete { steps: plan.steps });
+    let restored = match persistence.start {
+        Start::Rest => Ok(()),
+        Start::Resume(record) | Start::Initial(record) => restore(stepper, &record.subset("stepper")),
+    };
+    if let Err(error) = restored {
+        outcome = Err(RunError::Observer { step: 0, time: 0.0, source: Box::new(error) });
     }
-    recorder.rop = model.rop.as_ref().map(|r| RopTracker::new(*r, model.bit.rpm, 0.5 * model.simulation.duration));
+    // A run from another run's end state keeps that run's clock: its own
+    // duration and second half count from there.
+    let (first_level, t0) = match persistence.start {
+        Start::Initial(_) => (stepper.step_index(), stepper.time()),
+        _ => (0, 0.0),
+    };
+    let half = t0 + 0.5 * model.simulation.duration;
+    if model.bit.contact == Contact::Unilateral {
+        recorder.track_bounces(BitContact::from_model(model), half);
+    }
+    recorder.rop = model.rop.as_ref().map(|r| RopTracker::new(*r, model.bit.rpm, half));
+    recorder.start_at(first_level);
+    let mut kept_steady_part = false;
+    if let (Start::Resume(record), Ok(_)) = (persistence.start, &outcome) {
+        if let Err(error) = restore(&mut recorder, &record.subset("recorder")) {
+            outcome = Err(RunError::Observer { step: 0, time: 0.0, source: Box::new(error) });
+        }
+        // A continuation to a longer duration: its second half, if still ahead, is the new one's.
+        let reached = recorder.last_time;
+        let moved_bounce = recorder.bounce.as_mut().is_none_or(|b| b.restart_steady_part(half));
+        let moved_rop = recorder.rop.as_mut().is_none_or(|r| r.restart_steady_part(half, reached));
+        kept_steady_part = !(moved_bounce && moved_rop);
+    }
+    if let (Start::Resume(record), Ok(_)) = (persistence.start, &outcome) {
+        // The rows the checkpoint kept rather than the file.
+        if let Some(bitbounce_state::StateArray::F64(rows)) = record.entries.get("writer/rows") {
+            if let Err(error) = recorder.push_rows(rows) {
+                outcome = Err(RunError::Observer { step: 0, time: 0.0, source: Box::new(error) });
+            }
+        }
+    }
+    let end = first_level + plan.steps + 1;
     let mut progress = Progress::new(plan.steps, mesh.nodes(), quiet);
-    let mut observers = vec![
-        Scheduled { every: 1, observer: &mut recorder },
-        Scheduled { every: Progress::every(plan.steps), observer: &mut progress },
-    ];
-    observers.extend(extra.iter_mut().map(|o| Scheduled { every: o.every, observer: &mut *o.observer }));
-    let mut outcome = run(stepper, plan.steps, &mut observers, until.stop);
-    drop(observers);
+    let mut checkpoints = persistence.checkpoints;
+    let wall_steps = wall_check_steps(mesh.nodes());
+    while outcome.is_ok() && stepper.step_index() < end {
+        let level = stepper.step_index();
+        let next_checkpoint = checkpoints.as_ref().map_or(u64::MAX, |c| c.next_level(level));
+        let span_end = match &checkpoints {
+            Some(_) => end.min(next_checkpoint).min(level + wall_steps),
+            None => end,
+        };
+        let mut observers = vec![
+            Scheduled { every: 1, observer: &mut recorder as &mut dyn bitbounce_integrator::Observer },
+            Scheduled { every: Progress::every(plan.steps), observer: &mut progress },
+        ];
+        observers.extend(extra.iter_mut().map(|o| Scheduled { every: o.every, observer: &mut *o.observer }));
+        outcome = run_span(stepper, span_end, &mut observers, until.stop);
+        drop(observers);
+        let reached = stepper.step_index();
+        let due = match (&outcome, &checkpoints) {
+            // Interrupted (Ctrl-C, a signal): always saved, so it can be resumed.
+            (Ok(RunOutcome::Interrupted { .. }), Some(_)) => !until.settled,
+            (Ok(RunOutcome::Complete { .. }), Some(c)) => reached < end && (reached == next_checkpoint || c.wall_due()),
+            _ => false,
+        };
+        if due {
+            if let Some(checkpointer) = checkpoints.as_deref_mut() {
+                if let Err(error) = write_checkpoint(stepper, &mut recorder, checkpointer) {
+                    outcome = Err(RunError::Observer { step: reached, time: stepper.time(), source: error.into() });
+                }
+            }
+        }
+        if matches!(outcome, Ok(RunOutcome::Interrupted { .. })) {
+            break;
+        }
+    }
+    if let Ok(RunOutcome::Complete { .. }) = outcome {
+        outcome = Ok(RunOutcome::Complete { steps: plan.steps });
+    }
     progress.finish();
+    // The end state counts every sample as in the file (it is, once finished).
+    let end_state = match &outcome {
+        Ok(_) => {
+            let samples = recorder.samples();
+            save_state(stepper, &mut recorder, (samples, Vec::new())).ok()
+        }
+        Err(_) => None,
+    };
     let (writer, written) = recorder.take_writer();
     if let (Ok(_), Err(error)) = (&outcome, written) {
         // The writer thread's error, found when it was joined: reported at
         // the last level observed (the run's last step, or where it stopped).
-        let step = stepper.step_index().min(plan.steps);
+        let step = stepper.step_index().min(end).saturating_sub(1);
         outcome = Err(RunError::Observer { step, time: step as f64 * plan.dt, source: Box::new(error) });
     }
     Simulated {
@@ -171,5 +287,36 @@ fn simulate_with<S: Stepper>(
         rop: recorder.rop,
         contact_residual: stepper.contact_residual(),
         writer,
+        end_state,
+        kept_steady_part,
     }
+}
+
+/// The whole state between two steps: the stepper's, the recorder's and
+/// the number of samples in the file.
+fn save_state<S: Stepper>(
+    stepper: &mut S,
+    recorder: &mut Recorder<'_>,
+    (samples, rows): (usize, Vec<f64>),
+) -> Result<StateRecord, bitbounce_state::StateError> {
+    let mut save = Save::default();
+    scoped(&mut save, "stepper", stepper)?;
+    scoped(&mut save, "recorder", recorder)?;
+    save.record.entries.insert("writer/samples".into(), bitbounce_state::StateArray::U64(vec![samples as u64]));
+    save.record.entries.insert("writer/rows".into(), bitbounce_state::StateArray::F64(rows));
+    Ok(save.record)
+}
+
+/// One checkpoint: the samples so far made durable in the file first, then
+/// the state written atomically beside it (so the checkpoint never names
+/// samples the file may have lost).
+fn write_checkpoint<S: Stepper>(
+    stepper: &mut S,
+    recorder: &mut Recorder<'_>,
+    checkpointer: &mut Checkpointer,
+) -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
+    let samples = recorder.sync_writer()?;
+    let record = save_state(stepper, recorder, samples)?;
+    checkpointer.save(&record, stepper.step_index(), stepper.time())?;
+    Ok(())
 }

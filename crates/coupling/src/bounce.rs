@@ -4,6 +4,7 @@
 //! landing velocities, impact forces, and the WOB it leaves.
 
 use crate::statistics::SeriesStatistics;
+use bitbounce_state::{scoped, Persist, StateError, StateVisitor, VisitorExt};
 
 /// One flight of the bit: from lift-off to landing, and the impact after it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -126,6 +127,55 @@ impl BounceTracker {
     pub fn steady_bounces(&self) -> impl Iterator<Item = &Bounce> {
         let from = self.first_steady_time.unwrap_or(f64::INFINITY);
         self.bounces.iter().filter(move |b| b.lift_off_time >= from)
+    }
+}
+
+// ---- state persistence (checkpoints): every bounce so far and the steady counts ----
+
+impl BounceTracker {
+    /// Moves the start of the steady part to `steady_from` (s) when no
+    /// sample has reached it yet (a run continued to a longer duration
+    /// whose second half is still ahead): then the steady statistics are
+    /// exactly those of a run of that duration. Returns whether it could.
+    pub fn restart_steady_part(&mut self, steady_from: f64) -> bool {
+        if steady_from == self.steady_from {
+            return true;
+        }
+        if self.last_time >= steady_from {
+            return false;
+        }
+        self.steady_from = steady_from;
+        (self.steady_steps, self.steady_flight_steps, self.first_steady_time) = (0, 0, None);
+        self.steady_wob = SeriesStatistics::default();
+        true
+    }
+}
+
+impl Persist for BounceTracker {
+    fn persist(&mut self, state: &mut dyn StateVisitor) -> Result<(), StateError> {
+        let mut flat: Vec<f64> = self
+            .bounces
+            .iter()
+            .flat_map(|b| [b.lift_off_time, b.landing_time, b.max_gap, b.landing_velocity, b.peak_impact_force])
+            .collect();
+        state.f64_vec("bounces", &mut flat)?;
+        self.bounces = flat
+            .chunks_exact(5)
+            .map(|b| Bounce {
+                lift_off_time: b[0],
+                landing_time: b[1],
+                max_gap: b[2],
+                landing_velocity: b[3],
+                peak_impact_force: b[4],
+            })
+            .collect();
+        state.f64("steady_from", &mut self.steady_from)?;
+        state.bool("in_contact", &mut self.in_contact)?;
+        state.u64("steady_steps", &mut self.steady_steps)?;
+        state.u64("steady_flight_steps", &mut self.steady_flight_steps)?;
+        state.option_f64("first_steady_time", &mut self.first_steady_time)?;
+        state.f64("last_time", &mut self.last_time)?;
+        scoped(state, "steady_wob", &mut self.steady_wob)
     }
 }
 

@@ -3,6 +3,8 @@
 //! integrated to the drilled depth and reported against the static ROP.
 
 /// How the bit drills: the config's `[rop]` law (see [`bitbounce_model::RopModel`]).
+use bitbounce_state::{Persist, StateError, StateVisitor, VisitorExt};
+
 pub use bitbounce_model::RopModel as RopLaw;
 
 pub use bitbounce_model::rop::{bingham_rop, detournay_rop};
@@ -74,6 +76,34 @@ impl DrilledDepth {
         } else {
             0.0
         }
+    }
+}
+
+// ---- state persistence (checkpoints): the drilled depths ----
+
+impl RopTracker {
+    /// As [`crate::bounce::BounceTracker::restart_steady_part`]: moves the
+    /// steady part's start when no step has reached it yet.
+    pub fn restart_steady_part(&mut self, steady_from: f64, time_reached: f64) -> bool {
+        if steady_from == self.steady_from {
+            return true;
+        }
+        if time_reached >= steady_from {
+            return false;
+        }
+        self.steady_from = steady_from;
+        self.steady = DrilledDepth::default();
+        true
+    }
+}
+
+impl Persist for RopTracker {
+    fn persist(&mut self, state: &mut dyn StateVisitor) -> Result<(), StateError> {
+        state.f64("steady_from", &mut self.steady_from)?;
+        let mut depths = [self.total.depth, self.total.time, self.steady.depth, self.steady.time];
+        state.f64s("total_and_steady_depth_time", &mut depths)?;
+        [self.total.depth, self.total.time, self.steady.depth, self.steady.time] = depths;
+        Ok(())
     }
 }
 

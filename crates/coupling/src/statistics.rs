@@ -3,6 +3,8 @@
 //! down because the WOB would go tensile (the bit would lift off).
 
 /// Min, max, mean and RMS of one series, accumulated without storing it.
+use bitbounce_state::{scoped, Persist, StateError, StateVisitor, VisitorExt};
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SeriesStatistics {
     pub min: f64,
@@ -81,6 +83,37 @@ impl RunStatistics {
         } else {
             self.in_spell = false;
         }
+    }
+}
+
+// ---- state persistence (checkpoints): every accumulator, bit for bit ----
+
+impl Persist for SeriesStatistics {
+    fn persist(&mut self, state: &mut dyn StateVisitor) -> Result<(), StateError> {
+        let mut sums = [self.min, self.max, self.sum, self.sum_sq];
+        state.f64s("min_max_sum_sum_sq", &mut sums)?;
+        [self.min, self.max, self.sum, self.sum_sq] = sums;
+        state.u64("count", &mut self.count)
+    }
+}
+
+impl Persist for RunStatistics {
+    fn persist(&mut self, state: &mut dyn StateVisitor) -> Result<(), StateError> {
+        for (name, series) in [
+            ("wob", &mut self.wob),
+            ("hook_load", &mut self.hook_load),
+            ("hook_load_scenario1", &mut self.hook_load_scenario1),
+            ("hook_load_scenario2", &mut self.hook_load_scenario2),
+            ("acceleration_top", &mut self.acceleration_top),
+            ("acceleration_collar_bottom", &mut self.acceleration_collar_bottom),
+            ("acceleration_bit", &mut self.acceleration_bit),
+        ] {
+            scoped(state, name, series)?;
+        }
+        state.u64("tensile_wob_steps", &mut self.tensile_wob_steps)?;
+        state.u64("tensile_wob_spells", &mut self.tensile_wob_spells)?;
+        state.option_f64("first_tensile_wob_time", &mut self.first_tensile_wob_time)?;
+        state.bool("in_spell", &mut self.in_spell)
     }
 }
 

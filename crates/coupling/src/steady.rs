@@ -9,6 +9,7 @@
 //! running sums are kept — one set per period — so memory does not grow with
 //! the run.
 
+use bitbounce_state::{Persist, StateError, StateVisitor, VisitorExt};
 use std::collections::VecDeque;
 use std::f64::consts::TAU;
 
@@ -211,6 +212,60 @@ impl SteadyStateTracker {
             periods: self.finished.len(),
             settled: self.finished.len() >= 2 && period_change <= self.tolerance,
         }
+    }
+}
+
+// ---- state persistence (checkpoints): the open period and the window ----
+
+impl HarmonicSums {
+    const FIELDS: usize = 11;
+
+    fn to_array(self) -> [f64; Self::FIELDS] {
+        [self.n, self.s, self.c, self.ss, self.sc, self.cc, self.x, self.xs, self.xc, self.min, self.max]
+    }
+
+    fn from_array(a: &[f64]) -> Self {
+        HarmonicSums {
+            n: a[0],
+            s: a[1],
+            c: a[2],
+            ss: a[3],
+            sc: a[4],
+            cc: a[5],
+            x: a[6],
+            xs: a[7],
+            xc: a[8],
+            min: a[9],
+            max: a[10],
+        }
+    }
+}
+
+/// Sums of several series, flattened `FIELDS` values each.
+fn flatten(sums: &[HarmonicSums]) -> Vec<f64> {
+    sums.iter().flat_map(|s| s.to_array()).collect()
+}
+
+impl Persist for SteadyStateTracker {
+    fn persist(&mut self, state: &mut dyn StateVisitor) -> Result<(), StateError> {
+        state.constant("omega", self.omega)?;
+        state.i64("current_period", &mut self.current_period)?;
+        state.usize("completed", &mut self.completed)?;
+        let series = self.current.len();
+        let mut current = flatten(&self.current);
+        state.f64s("current", &mut current)?;
+        self.current = current.chunks_exact(HarmonicSums::FIELDS).map(HarmonicSums::from_array).collect();
+        let mut finished: Vec<f64> = self.finished.iter().flat_map(|period| flatten(period)).collect();
+        state.f64_vec("finished", &mut finished)?;
+        let per_period = series * HarmonicSums::FIELDS;
+        if per_period > 0 && finished.len() % per_period != 0 {
+            return Err(StateError::Length { name: "finished".into(), expected: per_period, found: finished.len() });
+        }
+        self.finished = finished
+            .chunks_exact(per_period.max(1))
+            .map(|period| period.chunks_exact(HarmonicSums::FIELDS).map(HarmonicSums::from_array).collect())
+            .collect();
+        Ok(())
     }
 }
 

@@ -2,6 +2,7 @@
 //! surface's prescribed motion.
 
 use bitbounce_model::{Model, RopModel};
+use bitbounce_state::{Persist, StateError, StateVisitor};
 use std::f64::consts::PI;
 
 /// The travelling block etc. on the cable/derrick spring, attached to node 0:
@@ -207,6 +208,29 @@ impl DrilledSurface {
     /// The rock's motion with the surface's advance added.
     pub fn shift(&self, rock: RockMotion) -> RockMotion {
         RockMotion { displacement: rock.displacement + self.offset(), velocity: rock.velocity + self.rate, ..rock }
+    }
+}
+
+impl Persist for DrilledSurface {
+    /// The drilled and fed lengths and the last rate; the law and the feed
+    /// come from the config.
+    fn persist(&mut self, state: &mut dyn StateVisitor) -> Result<(), StateError> {
+        let mut lengths = [self.drilled, self.fed, self.rate];
+        state.f64s("drilled_fed_rate", &mut lengths)?;
+        [self.drilled, self.fed, self.rate] = lengths;
+        Ok(())
+    }
+}
+
+/// Visits an optional drilled surface: present in the state exactly when
+/// the stepper drills.
+pub(crate) fn persist_surface(
+    state: &mut dyn StateVisitor,
+    surface: &mut Option<DrilledSurface>,
+) -> Result<(), StateError> {
+    match surface {
+        Some(surface) => bitbounce_state::scoped(state, "surface", surface),
+        None => Ok(()),
     }
 }
 

@@ -23,10 +23,13 @@
 //! position solved exactly (the contact branch first, flight when that
 //! branch's force would be tensile), so k_r does not limit the step either.
 
-use crate::boundary::{shifted, BitContact, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top};
+use crate::boundary::{
+    persist_surface, shifted, BitContact, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top,
+};
 use crate::run::Stepper;
 use crate::state::{Rates, StateView};
 use bitbounce_mesh::Mesh;
+use bitbounce_state::{Persist, StateError, StateVisitor, VisitorExt};
 
 /// The explicit stepper: per-node update coefficients and three time levels.
 #[derive(Debug, Clone)]
@@ -392,6 +395,40 @@ impl Stepper for ExplicitStepper {
 
     fn complete(&mut self) {
         self.rotate();
+    }
+}
+
+// ---- state persistence (checkpoints): one function, every time level ----
+
+impl Persist for ExplicitStepper {
+    /// The state between two steps (level n current, before
+    /// [`Stepper::prepare`]): the step index, the levels uⁿ⁻¹ and uⁿ, the
+    /// bit body's levels, force and contact flag, and the drilled surface.
+    /// uⁿ⁺¹ and the bit's next level are recomputed by the next `prepare`;
+    /// the rock motion at n−1, n, n+1 is recomputed from the config's rock
+    /// surface (the same expressions as the run, so the same bits).
+    fn persist(&mut self, state: &mut dyn StateVisitor) -> Result<(), StateError> {
+        state.constant("dt", self.dt)?;
+        state.u64("step", &mut self.step)?;
+        state.f64s("u_prev", &mut self.u_prev)?;
+        state.f64s("u", &mut self.u)?;
+        if let Some(bit) = self.bit.as_mut() {
+            let mut levels = [bit.prev, bit.now, bit.next, bit.force];
+            state.f64s("bit/prev_now_next_force", &mut levels)?;
+            [bit.prev, bit.now, bit.next, bit.force] = levels;
+            state.bool("bit/in_contact", &mut bit.in_contact)?;
+            persist_surface(state, &mut bit.surface)?;
+        }
+        let dt = self.dt;
+        let at = |step: u64| step as f64 * dt;
+        self.rock_prev = if self.step == 0 {
+            RockMotion::of(&self.rock, -dt)
+        } else {
+            RockMotion::of(&self.rock, at(self.step - 1))
+        };
+        self.rock_now = RockMotion::of(&self.rock, at(self.step));
+        self.rock_next = RockMotion::of(&self.rock, at(self.step + 1));
+        Ok(())
     }
 }
 

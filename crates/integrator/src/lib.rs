@@ -24,6 +24,6 @@ pub use explicit::ExplicitStepper;
 pub use implicit::{ImplicitError, ImplicitStepper};
 pub use partitioned::PartitionedLdlt;
 pub use plan::{PlanError, StepPlan};
-pub use run::{run, Observer, ObserverError, RunError, RunOutcome, Scheduled, Stepper};
+pub use run::{run, run_span, Observer, ObserverError, RunError, RunOutcome, Scheduled, Stepper};
 pub use state::{EndForces, Rates, StateView};
 pub use thomas::Thomas;

@@ -4,16 +4,21 @@
 //! blows up.
 
 use crate::state::StateView;
+use bitbounce_state::Persist;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// A time stepper the run loop can drive. Each step goes
 /// [`prepare`](Stepper::prepare) → [`view`](Stepper::view) (level n, for the
 /// observers) → [`complete`](Stepper::complete) (level n+1 becomes current).
-pub trait Stepper {
+pub trait Stepper: Persist {
     /// Index n of the current level.
     fn step_index(&self) -> u64;
     /// s
     fn dt(&self) -> f64;
+    /// Time of the current level, s.
+    fn time(&self) -> f64 {
+        self.step_index() as f64 * self.dt()
+    }
     /// Makes level n observable and starts the step to n+1 (explicit: computes
     /// `uⁿ⁺¹` for the central differences; implicit: the step's right-hand
     /// side).
@@ -81,13 +86,40 @@ pub fn run<S: Stepper>(
     observers: &mut [Scheduled<'_>],
     stop: Option<&AtomicBool>,
 ) -> Result<RunOutcome, RunError> {
+    let end = stepper.step_index() + steps + 1;
+    run_span(stepper, end, observers, stop).map(|outcome| match outcome {
+        RunOutcome::Complete { .. } => RunOutcome::Complete { steps },
+        interrupted => interrupted,
+    })
+}
+
+/// The first multiple of `every` at or after `level`.
+fn next_multiple(level: u64, every: u64) -> u64 {
+    level.div_ceil(every) * every
+}
+
+/// Observes and completes the levels from the stepper's current one up to
+/// `end − 1`, leaving it between two steps at level `end` (nothing of it
+/// prepared: the state a checkpoint saves). Observers are due at the
+/// multiples of their `every` (absolute levels, so a run resumed from a
+/// checkpoint sees the same schedule). When `stop` is raised (polled at
+/// each observed level) the observed level's step is still completed, so
+/// the stepper again stands between steps, just after the last observed
+/// level, and `Interrupted` names that level.
+pub fn run_span<S: Stepper>(
+    stepper: &mut S,
+    end: u64,
+    observers: &mut [Scheduled<'_>],
+    stop: Option<&AtomicBool>,
+) -> Result<RunOutcome, RunError> {
+    let start = stepper.step_index();
     let poll_every = observers.iter().map(|o| o.every.max(1)).min().unwrap_or(1024);
-    // Next step at which each observer is due; counting avoids a division per step.
-    let mut due = vec![0u64; observers.len()];
-    let mut next_poll = 0;
-    let mut next_full_check = 0;
+    // Next level at which each observer is due; counting avoids a division per step.
+    let mut due: Vec<u64> = observers.iter().map(|o| next_multiple(start, o.every.max(1))).collect();
+    let mut next_poll = next_multiple(start, poll_every);
+    let mut next_full_check = next_multiple(start, FULL_CHECK_EVERY);
     let dt = stepper.dt();
-    for n in 0..=steps {
+    for n in start..end {
         stepper.prepare();
         let (level, newest) = stepper.newest();
         let full_check = n == next_full_check;
@@ -113,10 +145,12 @@ pub fn run<S: Stepper>(
         if n == next_poll {
             next_poll += poll_every;
             if stop.is_some_and(|flag| flag.load(Ordering::Relaxed)) {
-                return Ok(RunOutcome::Interrupted { step: view.step, time: view.time });
+                let (step, time) = (view.step, view.time);
+                stepper.complete();
+                return Ok(RunOutcome::Interrupted { step, time });
             }
         }
         stepper.complete();
     }
-    Ok(RunOutcome::Complete { steps })
+    Ok(RunOutcome::Complete { steps: end })
 }

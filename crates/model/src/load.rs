@@ -313,6 +313,7 @@ fn read_simulation(t: &mut TableReader) -> Result<Simulation, ConfigError> {
         .map_err(|_| ConfigError::Invalid { key: "simulation.steady_periods".into(), reason: "too large".into() })?;
     let steady_tolerance = t.optional_number("steady_tolerance")?.unwrap_or(1e-3);
     t.require("steady_tolerance", steady_tolerance > 0.0, "must be positive")?;
+    let checkpoints = read_checkpoints(t)?;
     Ok(Simulation {
         duration,
         scheme,
@@ -324,7 +325,26 @@ fn read_simulation(t: &mut TableReader) -> Result<Simulation, ConfigError> {
         output_interval,
         steady_periods,
         steady_tolerance,
+        checkpoints,
     })
+}
+
+/// `simulation.checkpoint_interval`: a positive simulated time, or `"off"`.
+fn read_checkpoints(t: &mut TableReader) -> Result<Checkpoints, ConfigError> {
+    if matches!(t.raw("checkpoint_interval"), Some(Value::String(s)) if s.trim() == "off") {
+        return Ok(Checkpoints::Off);
+    }
+    match t.optional_quantity("checkpoint_interval", D::TIME)? {
+        None => Ok(Checkpoints::Auto),
+        Some(interval) => {
+            t.require(
+                "checkpoint_interval",
+                interval > 0.0 && interval.is_finite(),
+                "must be a positive time (or \"off\")",
+            )?;
+            Ok(Checkpoints::Every(interval))
+        }
+    }
 }
 
 /// `simulation.time_step` (s; required by the implicit scheme) and

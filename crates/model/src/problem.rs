@@ -245,6 +245,20 @@ pub struct Simulation {
     /// Period-to-period change of the harmonic amplitudes below which the run
     /// counts as settled.
     pub steady_tolerance: f64,
+    /// When `run` writes checkpoints (`simulation.checkpoint_interval`).
+    pub checkpoints: Checkpoints,
+}
+
+/// `simulation.checkpoint_interval`: when a run saves its state to resume from.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Checkpoints {
+    /// Not given: one a minute of wall time (runs under a minute write none).
+    #[default]
+    Auto,
+    /// `"off"`: none (an interrupted run still saves its end state).
+    Off,
+    /// Every so much simulated time, s.
+    Every(f64),
 }
 
 impl Simulation {
@@ -267,6 +281,7 @@ impl Default for Simulation {
             output_interval: 1e-3,
             steady_periods: 5,
             steady_tolerance: 1e-3,
+            checkpoints: Checkpoints::Auto,
         }
     }
 }

@@ -19,6 +19,13 @@ const BLOCKS_IN_FLIGHT: usize = 2;
 /// (`None`: it never received the writer).
 type Outcome = Option<(RunWriter, Result<(), StoreError>)>;
 
+/// What goes to the writer thread: rows, or a request to make them durable.
+enum Message {
+    Block(Vec<f64>),
+    /// [`RunWriter::sync`], answered with the samples written so far.
+    Sync(SyncSender<Result<(usize, Vec<f64>), StoreError>>),
+}
+
 /// A run writer fed from the simulation thread, writing on its own.
 pub struct BackgroundWriter {
     path: PathBuf,
@@ -31,7 +38,7 @@ pub struct BackgroundWriter {
 
 enum Mode {
     Threaded {
-        sender: SyncSender<Vec<f64>>,
+        sender: SyncSender<Message>,
         /// Emptied blocks coming back for reuse: no allocation once running.
         spares: Receiver<Vec<f64>>,
         worker: JoinHandle<Outcome>,
@@ -49,13 +56,26 @@ impl BackgroundWriter {
     pub fn spawn(writer: RunWriter, rows_per_block: usize) -> Self {
         let (path, width, rows_per_block) =
             (writer.partial_path().to_path_buf(), writer.width(), rows_per_block.max(1));
-        let (sender, blocks) = sync_channel::<Vec<f64>>(BLOCKS_IN_FLIGHT);
+        let (sender, blocks) = sync_channel::<Message>(BLOCKS_IN_FLIGHT);
         let (spare_sender, spares) = sync_channel::<Vec<f64>>(BLOCKS_IN_FLIGHT + 1);
         // The writer goes over once the thread exists, so a failed spawn keeps it here.
         let (handoff, arrival) = sync_channel::<RunWriter>(1);
         let spawned = std::thread::Builder::new().name("bitbounce-writer".into()).spawn(move || {
             let mut writer = arrival.recv().ok()?;
-            for mut block in blocks {
+            for message in blocks {
+                let mut block = match message {
+                    Message::Block(block) => block,
+                    Message::Sync(reply) => {
+                        let synced = writer.sync();
+                        let failed = synced.is_err();
+                        let _ = reply.send(synced);
+                        if failed {
+                            let path = writer.partial_path().to_path_buf();
+                            return Some((writer, Err(StoreError::WriterStopped { path })));
+                        }
+                        continue;
+                    }
+                };
                 for row in block.chunks_exact(writer.width()) {
                     if let Err(error) = writer.push(row) {
                         return Some((writer, Err(error)));
@@ -75,6 +95,11 @@ impl BackgroundWriter {
             Err(_) => Mode::Inline(writer),
         };
         BackgroundWriter { path, width, rows_per_block, block: Vec::with_capacity(rows_per_block * width), mode }
+    }
+
+    /// Number of series, the length of a row.
+    pub fn width(&self) -> usize {
+        self.width
     }
 
     /// Appends one sample (as [`RunWriter::push`]). An error of the writer
@@ -107,10 +132,48 @@ impl BackgroundWriter {
         };
         let spare = spares.try_recv().unwrap_or_else(|_| Vec::with_capacity(self.rows_per_block * self.width));
         let block = std::mem::replace(&mut self.block, spare);
-        if sender.send(block).is_ok() {
+        if sender.send(Message::Block(block)).is_ok() {
             return Ok(());
         }
         // The thread ended early: it met an error (its writer comes back) or panicked.
+        let stopped = StoreError::WriterStopped { path: self.path.clone() };
+        let Mode::Threaded { worker, .. } = std::mem::replace(&mut self.mode, Mode::Failed(None)) else {
+            return Err(stopped);
+        };
+        match worker.join() {
+            Ok(Some((writer, result))) => {
+                self.mode = Mode::Failed(Some(writer));
+                result.and(Err(stopped))
+            }
+            _ => Err(stopped),
+        }
+    }
+
+    /// [`RunWriter::sync`] once every row pushed so far has reached the
+    /// writer (waits for the thread): the samples durable in the file and
+    /// the rows still buffered. For a checkpoint.
+    pub fn sync(&mut self) -> Result<(usize, Vec<f64>), StoreError> {
+        if !self.block.is_empty() {
+            self.hand_over()?;
+        }
+        match &mut self.mode {
+            Mode::Inline(writer) => writer.sync(),
+            Mode::Failed(_) => Err(StoreError::WriterStopped { path: self.path.clone() }),
+            Mode::Threaded { sender, .. } => {
+                let (reply, answer) = sync_channel(1);
+                if sender.send(Message::Sync(reply)).is_err() {
+                    return self.stopped_thread();
+                }
+                match answer.recv() {
+                    Ok(result) => result,
+                    Err(_) => self.stopped_thread(),
+                }
+            }
+        }
+    }
+
+    /// The thread ended early: takes its writer back and reports why.
+    fn stopped_thread<T>(&mut self) -> Result<T, StoreError> {
         let stopped = StoreError::WriterStopped { path: self.path.clone() };
         let Mode::Threaded { worker, .. } = std::mem::replace(&mut self.mode, Mode::Failed(None)) else {
             return Err(stopped);

@@ -78,6 +78,29 @@ pub enum StoreError {
         path: PathBuf,
     },
 
+    /// A file that must not exist does (it is never replaced or deleted).
+    #[error("{} already exists", path.display())]
+    Exists {
+        /// The existing file.
+        path: PathBuf,
+    },
+
+    /// A file another process has locked (a run writing it).
+    #[error("{} is in use by another process (a run writing it, or a program reading it)", path.display())]
+    Busy {
+        /// The locked file.
+        path: PathBuf,
+    },
+
+    /// A path that is not a regular file where one is written.
+    #[error("{} is {what}; bitbounce writes regular files only", path.display())]
+    NotRegular {
+        /// The path.
+        path: PathBuf,
+        /// What it is instead.
+        what: &'static str,
+    },
+
     /// A dataset or group that was asked for does not exist.
     #[error("{} has no object {object}", path.display())]
     MissingObject {

@@ -19,7 +19,9 @@
 mod attrs;
 mod background;
 mod error;
+pub mod files;
 mod reader;
+mod state;
 mod table;
 mod writer;
 
@@ -32,8 +34,16 @@ pub use attrs::AttrValue;
 pub use background::BackgroundWriter;
 pub use error::StoreError;
 pub use reader::RunReader;
+pub use state::{checkpoint_path, read_state, write_checkpoint, Checkpoint};
 pub use table::{write_table_file, Column};
 pub use writer::{RootAttributes, RunStatus, RunWriter, SeriesSpec, SeriesType, STATUS_RUNNING};
+
+/// `final_path` with `suffix` appended to its name.
+pub fn with_suffix(final_path: &Path, suffix: &str) -> PathBuf {
+    let mut name = final_path.as_os_str().to_owned();
+    name.push(suffix);
+    PathBuf::from(name)
+}
 
 /// The path a file is written to before it is complete: `final_path` with `.partial`
 /// appended (`run.h5` → `run.h5.partial`).

@@ -13,6 +13,7 @@ use hdf5::filters::deflate_available;
 use hdf5::{Dataset, Extent, File, Group, H5Type};
 
 use crate::attrs::{components, ensure_group, h5err, invalid, write_attr};
+use crate::files::{rename_into_place, unlocked_access, LockedFile};
 use crate::{partial_path, AttrValue, StoreError};
 
 /// Deflate (zlib) level used for the time-series datasets.
@@ -95,6 +96,10 @@ struct Series {
 /// can still be finished (typically as [`RunStatus::Interrupted`]) or dropped.
 pub struct RunWriter {
     file: File,
+    /// Our descriptor of the `.partial`, locked while it is written.
+    lock: LockedFile,
+    /// Whether [`Self::finish`] may replace an existing final file.
+    replace: bool,
     final_path: PathBuf,
     partial_path: PathBuf,
     series: Vec<Series>,
@@ -113,7 +118,9 @@ impl RunWriter {
     /// `units` plus the spec's attributes. Deflate is used when the HDF5 library offers
     /// it (Debian's libhdf5 always does); otherwise the datasets are stored uncompressed.
     ///
-    /// An existing `.partial` file is overwritten. Fails with [`StoreError::Io`] naming
+    /// The `.partial` is created exclusively and never through a link: if it exists
+    /// (another run's, live or crashed) this fails with [`StoreError::Exists`] and
+    /// leaves it alone. Fails with [`StoreError::Io`] naming
     /// the path if the file cannot be created (missing or unwritable directory), and
     /// with [`StoreError::Invalid`] for a bad series path, a duplicate series path or a
     /// duplicate or reserved (`units`) attribute name. On failure no `.partial` file is
@@ -128,15 +135,13 @@ impl RunWriter {
         let partial = partial_path(final_path);
         validate_specs(&partial, series)?;
 
-        // Create the file through the OS first: its error message is the clear one.
-        std::fs::File::create(&partial).map_err(|source| StoreError::Io {
-            path: partial.clone(),
-            action: "create run file",
-            source,
-        })?;
-        let file = match File::create(&partial) {
+        // Exclusively, never through a link: an existing `.partial` is another
+        // run's (live or crashed) and is neither truncated nor deleted.
+        let lock = LockedFile::create_new(&partial)?;
+        let file = match unlocked_access(&mut File::with_options()).create(&partial) {
             Ok(file) => file,
             Err(e) => {
+                drop(lock);
                 let _ = std::fs::remove_file(&partial);
                 return Err(h5err(&partial, "creating the HDF5 file".into(), e));
             }
@@ -144,6 +149,8 @@ impl RunWriter {
         match init_file(&file, &partial, root, series, chunk_len) {
             Ok(series) => Ok(Self {
                 file,
+                lock,
+                replace: false,
                 final_path: final_path.to_path_buf(),
                 partial_path: partial,
                 series,
@@ -153,10 +160,118 @@ impl RunWriter {
             }),
             Err(e) => {
                 drop(file);
+                drop(lock);
                 let _ = std::fs::remove_file(&partial);
                 Err(e)
             }
         }
+    }
+
+    /// Opens the `<final_path>.partial` of an interrupted run to go on
+    /// writing it: locks it (another process writing it is
+    /// [`StoreError::Busy`]), opens each series, which must exist with at
+    /// least `samples` values, and cuts them to `samples` (what came after
+    /// the checkpoint is written again). Nothing is removed on failure.
+    pub fn reopen(
+        final_path: &Path,
+        series: &[SeriesSpec],
+        chunk_len: usize,
+        samples: usize,
+    ) -> Result<Self, StoreError> {
+        let chunk_len = chunk_len.max(1);
+        let partial = partial_path(final_path);
+        validate_specs(&partial, series)?;
+        let lock = LockedFile::open_existing(&partial)?;
+        let file = unlocked_access(&mut File::with_options())
+            .open_rw(&partial)
+            .map_err(|e| h5err(&partial, "opening the HDF5 file to resume it".into(), e))?;
+        let mut opened = Vec::with_capacity(series.len());
+        for spec in series {
+            let dataset = file
+                .dataset(&spec.path)
+                .map_err(|_| StoreError::MissingObject { path: partial.clone(), object: spec.path.clone() })?;
+            let found = dataset.shape().first().copied().unwrap_or(0);
+            if found < samples {
+                return Err(invalid(
+                    &partial,
+                    &spec.path,
+                    format!("holds {found} samples, fewer than the checkpoint's {samples}"),
+                ));
+            }
+            dataset
+                .resize((samples,))
+                .map_err(|e| h5err(&partial, format!("cutting {} to {samples}", spec.path), e))?;
+            let buffer = match spec.dtype {
+                SeriesType::F64 => Buffer::F64(Vec::with_capacity(chunk_len)),
+                SeriesType::U8 => Buffer::U8(Vec::with_capacity(chunk_len)),
+            };
+            opened.push(Series { path: spec.path.clone(), dataset, buffer });
+        }
+        write_attr(&partial, "/", &file, "status", &AttrValue::Str(STATUS_RUNNING.into()))?;
+        Ok(Self {
+            file,
+            lock,
+            replace: false,
+            final_path: final_path.to_path_buf(),
+            partial_path: partial,
+            series: opened,
+            chunk_len,
+            buffered: 0,
+            flushed: samples,
+        })
+    }
+
+    /// Whether [`Self::finish`] may replace an existing final file
+    /// (`--overwrite`, or a resumed run's own file); by default it refuses.
+    pub fn replacing(mut self, replace: bool) -> Self {
+        self.replace = replace;
+        self
+    }
+
+    /// Makes the file durable as it stands for a checkpoint: flushes the
+    /// HDF5 file (every whole chunk written so far) and `fsync`s it, and
+    /// returns the samples in it and the rows still buffered (row-major,
+    /// fewer than a chunk), which the checkpoint keeps instead: a chunk is
+    /// never written partly and then rewritten, so a crash after this point
+    /// cannot damage what the checkpoint relies on.
+    pub fn sync(&mut self) -> Result<(usize, Vec<f64>), StoreError> {
+        if self.buffered == self.chunk_len {
+            self.write_buffers()?;
+        }
+        self.file.flush().map_err(|e| h5err(&self.partial_path, "flushing the file".into(), e))?;
+        self.lock.sync()?;
+        let mut rows = Vec::with_capacity(self.buffered * self.series.len());
+        for row in 0..self.buffered {
+            for series in &self.series {
+                rows.push(match &series.buffer {
+                    Buffer::F64(buf) => buf[row],
+                    Buffer::U8(buf) => f64::from(buf[row]),
+                });
+            }
+        }
+        Ok((self.flushed, rows))
+    }
+
+    /// Removes the object at `path` (a group or dataset) if it exists: a
+    /// finished run's summary, events and end state before it is continued.
+    pub fn remove_object(&mut self, path: &str) -> Result<(), StoreError> {
+        let file = self.partial_path.clone();
+        let (parent, name) = self.parent_of(path)?;
+        if parent.link_exists(name) {
+            parent.unlink(name).map_err(|e| h5err(&file, format!("removing {path}"), e))?;
+        }
+        Ok(())
+    }
+
+    /// Writes a saved state as one 1-D dataset per entry under the group
+    /// `path` (replacing the group if it exists): `f64` and `u64` arrays,
+    /// exact bits.
+    pub fn write_state(&mut self, path: &str, record: &bitbounce_state::StateRecord) -> Result<(), StoreError> {
+        self.remove_object(path)?;
+        let file = self.partial_path.clone();
+        let parts = components(&file, path)?;
+        let group = ensure_group(&file, &self.file, &parts)?;
+        crate::state::write_record(&file, &group, path, record)
     }
 
     /// Appends one sample: one value per series, in the order the series were declared.
@@ -267,23 +382,24 @@ impl RunWriter {
     pub fn finish(mut self, status: RunStatus) -> Result<PathBuf, StoreError> {
         self.write_buffers()?;
         write_attr(&self.partial_path, "/", &self.file, "status", &AttrValue::Str(status.as_str().to_owned()))?;
-        let RunWriter { file, final_path, partial_path, series, .. } = self;
+        let RunWriter { file, lock, replace, final_path, partial_path, series, .. } = self;
         drop(series);
         file.flush().and_then(|()| file.close()).map_err(|e| h5err(&partial_path, "closing the file".into(), e))?;
-        std::fs::rename(&partial_path, &final_path).map_err(|source| StoreError::Rename {
-            from: partial_path.clone(),
-            to: final_path.clone(),
-            source,
-        })?;
+        // Durable before it takes the final name: a closed-looking file is never short.
+        lock.sync()?;
+        rename_into_place(&partial_path, &final_path, replace)?;
+        drop(lock);
         Ok(final_path)
     }
 
     /// Closes the file and removes it (used when building a file failed half-way).
     pub(crate) fn abandon(self) {
-        let RunWriter { file, partial_path, series, .. } = self;
+        let RunWriter { file, lock, partial_path, series, .. } = self;
         drop(series);
         drop(file);
+        // Ours (created exclusively), so ours to remove.
         let _ = std::fs::remove_file(partial_path);
+        drop(lock);
     }
 
     /// The parent group of `path` (created if needed) and the last path component.

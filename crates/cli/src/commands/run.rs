@@ -1,10 +1,14 @@
 //! `bitbounce run CONFIG [-o OUT.h5] [--set K=V]… [--quiet]`: a time-domain
-//! run, written to HDF5 as it goes, with a summary at the end.
+//! run, written to HDF5 as it goes, with a summary at the end; checkpointed
+//! (`--checkpoint-interval`), resumed or continued (`--resume`), or started
+//! from another run's end state (`--initial-state`).
 
+use crate::checkpoint::{check_initial_state, check_resumable, Checkpointer, Start};
 use crate::failure::{Classify, Failure};
+use crate::output::{check_no_partial, check_resume_target, check_run_output, config_inputs, store_failure};
 use crate::prepare::{prepare_with, PrepareOptions, Prepared};
 use crate::recorder::run_series;
-use crate::simulation::{simulate, Simulated, Until};
+use crate::simulation::{simulate_persisted, Persistence, Simulated, Until};
 use crate::summary::{
     bounce_attributes, print_bounce, print_rop, print_steady_state, print_summary, print_tensile_wob, rop_attributes,
     steady_attributes, summary_attributes, write_events,
@@ -14,7 +18,8 @@ use bitbounce_coupling::bounce::BounceTracker;
 use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{RunStatistics, SteadyState};
 use bitbounce_integrator::{RunError, RunOutcome};
-use bitbounce_store::{AttrValue, RunStatus, RunWriter};
+use bitbounce_state::{StateArray, StateRecord};
+use bitbounce_store::{checkpoint_path, partial_path, read_state, AttrValue, Checkpoint, RunStatus, RunWriter};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -44,16 +49,66 @@ pub struct RunReport {
     pub contact_residual: Option<f64>,
 }
 
-/// `force`: accept an implicit time step above a quarter of the excitation period.
-pub fn run(
-    config: &Path,
-    output: Option<PathBuf>,
-    overrides: &[String],
-    quiet: bool,
-    force: bool,
-) -> Result<(), Failure> {
-    let prepared = prepare_with(config, overrides, PrepareOptions { force })?;
-    let output = output.unwrap_or_else(|| default_output(config));
+/// What `bitbounce run` was asked besides the config.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    pub output: Option<PathBuf>,
+    pub overrides: Vec<String>,
+    /// No progress bar and no summary.
+    pub quiet: bool,
+    /// Accept an implicit time step above a quarter of the excitation period.
+    pub force: bool,
+    /// Replace an existing output file.
+    pub overwrite: bool,
+    /// Continue from the newest checkpoint, or a finished or interrupted run's end.
+    pub resume: bool,
+    /// `--checkpoint-interval T|off`: `simulation.checkpoint_interval`.
+    pub checkpoint_interval: Option<String>,
+    /// Start from the end state of this run file (or checkpoint).
+    pub initial_state: Option<PathBuf>,
+}
+
+/// `bitbounce run`.
+pub fn run(config: &Path, options: RunOptions) -> Result<(), Failure> {
+    let mut overrides = options.overrides.clone();
+    if let Some(interval) = &options.checkpoint_interval {
+        overrides.push(format!("simulation.checkpoint_interval={interval}"));
+    }
+    let prepared = prepare_with(config, &overrides, PrepareOptions { force: options.force })?;
+    let output = options.output.clone().unwrap_or_else(|| default_output(config));
+    let mut inputs = config_inputs(config);
+    inputs.extend(options.initial_state.iter().cloned());
+    let start = if options.resume {
+        if options.initial_state.is_some() {
+            return Err(anyhow!(
+                "--resume continues OUT.h5 itself; --initial-state starts a new run from another: give one"
+            ))
+            .bad_input();
+        }
+        check_resume_target(&output, &inputs)?;
+        StartFrom::Resume(find_resume(&output, &prepared)?)
+    } else {
+        let hint = format!("bitbounce run {} -o {}", config.display(), output.display());
+        check_run_output(&output, &inputs, options.overwrite, &hint)?;
+        let checkpoint = checkpoint_path(&output);
+        if std::fs::symlink_metadata(&checkpoint).is_ok() {
+            return Err(anyhow!(
+                "{} exists: the checkpoint of an unfinished run of {}; `{hint} --resume` continues it, or remove it to start again",
+                checkpoint.display(),
+                output.display()
+            ))
+            .bad_input();
+        }
+        match &options.initial_state {
+            Some(old) => {
+                let saved =
+                    read_state(old).bad_input_with(format!("cannot read the initial state from {}", old.display()))?;
+                check_initial_state(&saved, &prepared).bad_input()?;
+                StartFrom::Initial(saved)
+            }
+            None => StartFrom::Rest,
+        }
+    };
     for warning in prepared.warnings() {
         eprintln!("warning: {warning}");
     }
@@ -61,8 +116,8 @@ pub fn run(
     let handler_flag = Arc::clone(&stop);
     // A second run in the same process (tests) finds the handler already set; that is fine.
     let _ = ctrlc::set_handler(move || handler_flag.store(true, Ordering::Relaxed));
-    let report = execute(&prepared, &output, quiet, &stop)?;
-    if !quiet {
+    let report = execute_from(&prepared, &output, options.quiet, &stop, &start, options.overwrite)?;
+    if !options.quiet {
         let (mesh, plan) = (&prepared.mesh, prepared.plan);
         println!("bitbounce run: {}", prepared.model().title);
         println!(
@@ -89,56 +144,236 @@ pub fn run(
     Ok(())
 }
 
-/// Runs a prepared model into an HDF5 file at `output` (written as
-/// `.partial`, renamed when closed). Stops cleanly when `stop` is raised.
-pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBool) -> Result<RunReport, Failure> {
-    let (mesh, plan) = (&prepared.mesh, prepared.plan);
-    let root = crate::root_attributes(&prepared.config.resolved);
-    let mut writer = RunWriter::create(output, &root, &run_series(mesh, prepared.model().rop.is_some()), CHUNK_SAMPLES)
-        .bad_input_with(format!("cannot write the output file {}", output.display()))?;
-    writer.write_array("/mesh/x", "m", &mesh.x).runtime()?;
-    writer.write_group_attributes("/", &[("kind".into(), AttrValue::Str("run".into()))]).runtime()?;
+/// Where a run starts, with what it was read from.
+pub enum StartFrom {
+    Rest,
+    /// The newest saved state of OUT.h5 itself.
+    Resume(Resumed),
+    /// Another run's end state.
+    Initial(Checkpoint),
+}
 
-    let Simulated { outcome, statistics, steady, simulated, bounce, rop, contact_residual, writer } =
-        simulate(prepared, Some(writer), quiet, Until { stop: Some(stop), settled: false });
+/// The state `--resume` continues, and where it came from.
+pub struct Resumed {
+    pub saved: Checkpoint,
+    /// From `OUT.h5.checkpoint` (the `.partial` goes on), or from a
+    /// finished or interrupted `OUT.h5`'s end state (copied to a new `.partial`).
+    pub from_checkpoint: bool,
+}
+
+/// The newest saved state of `output`: its checkpoint if there is one
+/// (newer than any finished file, which removes it), else the end state
+/// of a finished or interrupted `OUT.h5`. Checks the config against it.
+fn find_resume(output: &Path, prepared: &Prepared) -> Result<Resumed, Failure> {
+    let checkpoint = checkpoint_path(output);
+    let (saved, from_checkpoint) = if std::fs::symlink_metadata(&checkpoint).is_ok() {
+        let saved =
+            read_state(&checkpoint).bad_input_with(format!("cannot read the checkpoint {}", checkpoint.display()))?;
+        if std::fs::symlink_metadata(partial_path(output)).is_err() {
+            return Err(anyhow!(
+                "{} is there but the run's samples, {}, are gone: it cannot be resumed; remove the checkpoint to start again",
+                checkpoint.display(),
+                partial_path(output).display()
+            ))
+            .bad_input();
+        }
+        (saved, true)
+    } else if output.is_file() {
+        let saved = read_state(output).bad_input_with(format!(
+            "nothing to resume: no checkpoint {} and no end state in {}",
+            checkpoint.display(),
+            output.display()
+        ))?;
+        check_no_partial(output, None)?;
+        (saved, false)
+    } else {
+        return Err(anyhow!(
+            "nothing to resume: no checkpoint {} and no {} (run without --resume to start)",
+            checkpoint.display(),
+            output.display()
+        ))
+        .bad_input();
+    };
+    check_resumable(&saved, prepared).bad_input()?;
+    let reached = saved.record.entries.get("stepper/step").and_then(|a| match a {
+        StateArray::U64(v) => v.first().copied(),
+        StateArray::F64(_) => None,
+    });
+    if let Some(reached) = reached {
+        if reached > prepared.plan.steps + 1 {
+            return Err(anyhow!(
+                "{} already reached step {reached}, past this run's {} steps (`simulation.duration` = {} s): a run is continued to a longer duration only",
+                saved.path.display(),
+                prepared.plan.steps,
+                prepared.model().simulation.duration
+            ))
+            .bad_input();
+        }
+    }
+    Ok(Resumed { saved, from_checkpoint })
+}
+
+/// The samples a saved state's file holds.
+fn saved_samples(record: &StateRecord) -> usize {
+    match record.entries.get("writer/samples") {
+        Some(StateArray::U64(v)) => v.first().copied().unwrap_or(0) as usize,
+        _ => 0,
+    }
+}
+
+/// Runs a prepared model from rest into an HDF5 file at `output` (written
+/// as `.partial`, renamed when closed, replacing an existing file). Stops
+/// cleanly when `stop` is raised.
+pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBool) -> Result<RunReport, Failure> {
+    execute_from(prepared, output, quiet, stop, &StartFrom::Rest, true)
+}
+
+/// The output file of a run: a new `.partial`, the checkpointed one going
+/// on, or a copy of a finished file to continue.
+fn open_writer(prepared: &Prepared, output: &Path, start: &StartFrom, overwrite: bool) -> Result<RunWriter, Failure> {
+    let (mesh, model) = (&prepared.mesh, prepared.model());
+    let series = run_series(mesh, model.rop.is_some());
+    let fresh = || -> Result<RunWriter, Failure> {
+        let root = crate::root_attributes(&prepared.config.resolved);
+        let mut writer =
+            RunWriter::create(output, &root, &series, CHUNK_SAMPLES).map_err(|e| store_failure(e, output))?;
+        writer.write_array("/mesh/x", "m", &mesh.x).runtime()?;
+        writer.write_group_attributes("/", &[("kind".into(), AttrValue::Str("run".into()))]).runtime()?;
+        Ok(writer.replacing(overwrite))
+    };
+    match start {
+        StartFrom::Rest | StartFrom::Initial(_) => fresh(),
+        StartFrom::Resume(Resumed { saved, from_checkpoint: true }) => {
+            RunWriter::reopen(output, &series, CHUNK_SAMPLES, saved_samples(&saved.record))
+                .map(|w| w.replacing(true))
+                .map_err(|e| resume_failure(e, output))
+        }
+        StartFrom::Resume(Resumed { saved, from_checkpoint: false }) => {
+            let partial = partial_path(output);
+            bitbounce_store::files::copy_to_new(output, &partial).map_err(|e| store_failure(e, output))?;
+            let mut writer = RunWriter::reopen(output, &series, CHUNK_SAMPLES, saved_samples(&saved.record))
+                .map_err(|e| resume_failure(e, output))?;
+            for object in ["/summary", "/events", "/restart"] {
+                writer.remove_object(object).runtime()?;
+            }
+            // The resumed run's config (its new duration) is the file's.
+            let root = crate::root_attributes(&prepared.config.resolved);
+            writer.write_group_attributes("/", &[("config".into(), AttrValue::Str(root.config))]).runtime()?;
+            Ok(writer.replacing(true))
+        }
+    }
+}
+
+fn resume_failure(error: bitbounce_store::StoreError, output: &Path) -> Failure {
+    let partial = partial_path(output);
+    Failure::BadInput(anyhow::Error::new(error).context(format!("cannot resume {}", partial.display())))
+}
+
+/// [`execute`] from a start (rest, a checkpoint, another run's end state);
+/// `overwrite`: a new file may replace an existing one.
+pub fn execute_from(
+    prepared: &Prepared,
+    output: &Path,
+    quiet: bool,
+    stop: &AtomicBool,
+    start: &StartFrom,
+    overwrite: bool,
+) -> Result<RunReport, Failure> {
+    let plan = prepared.plan;
+    let writer = open_writer(prepared, output, start, overwrite)?;
+    let mut checkpointer = Checkpointer::of(prepared, output);
+    let persistence = Persistence {
+        start: match start {
+            StartFrom::Rest => Start::Rest,
+            StartFrom::Resume(resumed) => Start::Resume(&resumed.saved.record),
+            StartFrom::Initial(saved) => Start::Initial(&saved.record),
+        },
+        checkpoints: checkpointer.as_mut(),
+    };
+    let Simulated {
+        outcome,
+        statistics,
+        steady,
+        simulated,
+        bounce,
+        rop,
+        contact_residual,
+        writer,
+        end_state,
+        kept_steady_part,
+    } = simulate_persisted(
+        prepared,
+        Some(writer),
+        quiet,
+        Until { stop: Some(stop), settled: false },
+        &mut [],
+        persistence,
+    );
+    if kept_steady_part {
+        eprintln!(
+            "warning: the continued run's second half begins before the time its first part reached; its bounce and ROP steady statistics stay over the first run's second half"
+        );
+    }
+    let newest = checkpointer.as_ref().and_then(|c| c.written);
     let Some(mut writer) = writer else {
         let cause = outcome.err().map_or(String::new(), |error| format!(": {error}"));
-        let partial = bitbounce_store::partial_path(output);
-        return Err(anyhow!(
-            "the output file's writer stopped{cause}; the samples so far are in {}",
-            partial.display()
-        ))
-        .runtime();
+        return Err(anyhow!("the output file's writer stopped{cause}; {}", keep_advice(output, newest))).runtime();
     };
+    // A failed write (a full disk) with a checkpoint on disk: keep the
+    // `.partial` and the checkpoint as they are for `--resume`.
+    if let Err(error @ RunError::Observer { .. }) = &outcome {
+        if checkpoint_path(output).is_file() {
+            drop(writer);
+            return Err(anyhow!("{error}; {}", keep_advice(output, newest))).runtime();
+        }
+    }
     let mut summary = summary_attributes(&statistics, &prepared.statics, &plan);
     summary.push(("simulated_time".into(), AttrValue::F64(simulated)));
     summary.extend(steady_attributes(&steady));
-    if let Some(bounce) = &bounce {
-        summary.extend(bounce_attributes(bounce, contact_residual));
-        write_events(&mut writer, bounce).runtime()?;
-    }
-    if let Some(rop) = &rop {
-        summary.extend(rop_attributes(rop, prepared.statics.wob, feed_rate(prepared.model())));
-    }
-    match outcome {
-        Ok(RunOutcome::Complete { .. }) => {
-            writer.write_group_attributes("/summary", &summary).runtime()?;
-            let path = writer.finish(RunStatus::Complete).runtime()?;
-            Ok(RunReport { path, statistics, steady, simulated, bounce, rop, contact_residual })
+    let closing = (|| -> Result<(), bitbounce_store::StoreError> {
+        if let Some(bounce) = &bounce {
+            summary.extend(bounce_attributes(bounce, contact_residual));
+            write_events(&mut writer, bounce)?;
         }
-        Ok(RunOutcome::Interrupted { time, .. }) => {
-            writer.write_group_attributes("/summary", &summary).runtime()?;
-            let path = writer.finish(RunStatus::Interrupted).runtime()?;
-            Err(anyhow!(
-                "interrupted at t = {time:.4} s; the samples so far are in {} (status = interrupted)",
-                path.display()
-            ))
-            .runtime()
+        if let Some(rop) = &rop {
+            summary.extend(rop_attributes(rop, prepared.statics.wob, feed_rate(prepared.model())));
         }
-        Err(error) => {
+        if let Err(error) = &outcome {
             summary.push(("failure".into(), AttrValue::Str(error.to_string())));
-            writer.write_group_attributes("/summary", &summary).runtime()?;
-            let path = writer.finish(RunStatus::Interrupted).runtime()?;
+        }
+        writer.write_group_attributes("/summary", &summary)?;
+        if let Some(state) = &end_state {
+            // The end state, to continue this run (`--resume`) or start another from it (`--initial-state`).
+            writer.write_state("/restart", state)?;
+            writer.write_group_attributes(
+                "/",
+                &[("state_format".into(), AttrValue::U64(crate::checkpoint::STATE_FORMAT))],
+            )?;
+        }
+        Ok(())
+    })();
+    if let Err(error) = closing {
+        drop(writer);
+        return Err(anyhow!("{error}; {}", unclosed(output, newest))).runtime();
+    }
+    let status = match outcome {
+        Ok(RunOutcome::Complete { .. }) => RunStatus::Complete,
+        _ => RunStatus::Interrupted,
+    };
+    let path = match writer.finish(status) {
+        Ok(path) => path,
+        Err(error) => return Err(anyhow!("{error}; {}", unclosed(output, newest))).runtime(),
+    };
+    // The closed file holds the end state now: its checkpoint has served.
+    let _ = std::fs::remove_file(checkpoint_path(output));
+    match outcome {
+        Ok(RunOutcome::Complete { .. }) => Ok(RunReport { path, statistics, steady, simulated, bounce, rop, contact_residual }),
+        Ok(RunOutcome::Interrupted { time, .. }) => Err(anyhow!(
+            "interrupted at t = {time:.4} s; the samples so far are in {} (status = interrupted); `--resume` continues it",
+            path.display()
+        ))
+        .runtime(),
+        Err(error) => {
             let advice = match (&error, prepared.unresolved_implicit_contact()) {
                 (RunError::Unstable { .. }, Some(advice)) => format!(" ({advice})"),
                 _ => String::new(),
@@ -146,6 +381,39 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
             Err(anyhow!("{error}{advice}; the samples before it are in {} (status = interrupted)", path.display()))
                 .runtime()
         }
+    }
+}
+
+/// What is left after the output could not be written on, and what to do.
+fn keep_advice(output: &Path, newest: Option<(u64, f64)>) -> String {
+    let partial = partial_path(output);
+    let checkpoint = checkpoint_path(output);
+    let when = newest.map_or(String::new(), |(_, time)| format!(" (t = {time:.4} s)"));
+    if checkpoint.is_file() {
+        format!(
+            "the samples are in {} and the checkpoint {}{when} is intact: once the cause is fixed (space freed), the same command with --resume completes the run",
+            partial.display(),
+            checkpoint.display()
+        )
+    } else {
+        format!("the samples so far are in {} (no checkpoint was written, so it cannot be resumed)", partial.display())
+    }
+}
+
+/// The output could not be closed: with a checkpoint the `.partial` stays
+/// for `--resume`; without one it cannot be resumed and may not be a
+/// readable file, so this run's own `.partial` is removed.
+fn unclosed(output: &Path, newest: Option<(u64, f64)>) -> String {
+    if checkpoint_path(output).is_file() {
+        return keep_advice(output, newest);
+    }
+    let partial = partial_path(output);
+    match std::fs::remove_file(&partial) {
+        Ok(()) => format!(
+            "the unfinished {} could not be closed and there is no checkpoint to resume it from, so it was removed",
+            partial.display()
+        ),
+        Err(_) => keep_advice(output, newest),
     }
 }
 

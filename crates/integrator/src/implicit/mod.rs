@@ -36,12 +36,15 @@ mod chain;
 mod linear;
 
 use crate::alpha::{AlphaError, GeneralizedAlpha};
-use crate::boundary::{shifted, BitContact, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top};
+use crate::boundary::{
+    persist_surface, shifted, BitContact, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top,
+};
 use crate::cholesky::FactorizationError;
 use crate::run::Stepper;
 use crate::state::{Rates, StateView};
 use bitbounce_mesh::Mesh;
 use bitbounce_model::LinearSolver;
+use bitbounce_state::{Persist, StateError, StateVisitor, VisitorExt};
 use chain::Chain;
 use linear::Factorization;
 
@@ -546,6 +549,40 @@ impl ImplicitStepper {
     }
 }
 
+// ---- state persistence (checkpoints): one function, every time level ----
+
+impl Persist for ImplicitStepper {
+    /// The state between two steps (level n current, before
+    /// [`Stepper::prepare`]): the step index and time origin, dⁿ, vⁿ, aⁿ,
+    /// the predictor wⁿ, the right-hand side rows the last update already
+    /// computed (and whether it did), the bit's contact force, its worst
+    /// residual and the drilled surface. The factorisation, the influence
+    /// column and the inertia weights depend on dt only (checked equal);
+    /// the rock motion at n and n+1 is recomputed from the config's rock
+    /// surface at the same times (the same bits).
+    fn persist(&mut self, state: &mut dyn StateVisitor) -> Result<(), StateError> {
+        state.constant("dt", self.dt)?;
+        state.u64("step", &mut self.step)?;
+        state.u64("origin_step", &mut self.origin_step)?;
+        state.f64("time_origin", &mut self.time_origin)?;
+        state.f64s("d", &mut self.d)?;
+        state.f64s("v", &mut self.v)?;
+        state.f64s("a", &mut self.a)?;
+        state.f64s("late", &mut self.late)?;
+        state.f64s("rhs", &mut self.rhs)?;
+        state.bool("interior_ready", &mut self.interior_ready)?;
+        if let Some(contact) = self.contact.as_mut() {
+            let mut values = [contact.force, contact.worst_residual];
+            state.f64s("bit/force_worst_residual", &mut values)?;
+            [contact.force, contact.worst_residual] = values;
+            persist_surface(state, &mut contact.surface)?;
+        }
+        self.rock_now = RockMotion::of(&self.rock, self.time_of(self.step));
+        self.rock_next = RockMotion::of(&self.rock, self.time_of(self.step + 1));
+        Ok(())
+    }
+}
+
 /// Rows `start..end` (interior string nodes, clipped to `1..nodes−1`, of a
 /// string of `nodes`) of the step's right-hand side
 /// `−(αm M + (1−αf)(1−γ) dt C) a − C v − K w` into `rhs`, from the accelerations `a`: element springs and dashpots to
@@ -585,6 +622,10 @@ impl Stepper for ImplicitStepper {
 
     fn dt(&self) -> f64 {
         self.dt
+    }
+
+    fn time(&self) -> f64 {
+        ImplicitStepper::time(self)
     }
 
     /// The step's right-hand side (level n's rates need nothing more).
