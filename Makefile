@@ -9,7 +9,7 @@ BIN := target/release/bitbounce
 run: deps
 	$(CARGO) build --release -p bitbounce
 	mkdir -p out
-	$(BIN) run configs/seed-table1.toml -o out/seed-table1.h5
+	$(BIN) run configs/seed-table1.toml -o out/seed-table1.h5 --overwrite
 
 ## make test: every test (release build: the physics tests step millions of
 ## nodes), formatting and lints.
@@ -33,7 +33,7 @@ deps:
 
 ## make validate: the full validation set (4000-element runs too); writes validation/REPORT.md.
 validate: deps
-	$(CARGO) run --release -q -p bitbounce -- validate --report validation/REPORT.md
+	$(CARGO) run --release -q -p bitbounce -- validate --report validation/REPORT.md --overwrite
 
 ## make figures: the seed paper's figures 3a-5b for both readings of Table 1,
 ## and validation/paper/README.md with its claims beside ours.

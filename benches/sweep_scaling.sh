@@ -13,7 +13,7 @@ median_wall() {
     local start end
     start=$(date +%s.%N)
     "$BIN" sweep configs/seed-table1.toml --quiet --threads "$threads" --vary "bit.rpm=60:186:2" \
-      --set simulation.elements=400 --max-duration "40 s" --tolerance 1e-5 -o "$OUT/s$threads-$i.h5"
+      --set simulation.elements=400 --max-duration "40 s" --tolerance 1e-5 -o "$OUT/s$threads-$i.h5" --overwrite
     end=$(date +%s.%N)
     times+=("$(python3 -c "print($end - $start)")")
   done

@@ -20,9 +20,9 @@ for reading in inches feet; do
   for sub in "40000 lbf/in" rigid; do
     tag=$( [ "$sub" = rigid ] && echo rigid || echo k40000 )
     "$BIN" sweep "$config" --quiet --analytic --set "shock_sub.stiffness=$sub" --set simulation.elements=400 --set "simulation.output_interval=5 ms" \
-      --vary "string.sections.0.length=$depth" --max-duration "120 s" --tolerance 1e-5 -o "$WORK/$reading-depth-$tag.h5"
+      --vary "string.sections.0.length=$depth" --max-duration "120 s" --tolerance 1e-5 -o "$WORK/$reading-depth-$tag.h5" --overwrite
     "$BIN" sweep "$config" --quiet --analytic --set "shock_sub.stiffness=$sub" --set simulation.elements=400 --set "simulation.output_interval=5 ms" \
-      --vary "bit.rpm=60:200:2" --max-duration "120 s" --tolerance 1e-5 -o "$WORK/$reading-rpm-$tag.h5"
+      --vary "bit.rpm=60:200:2" --max-duration "120 s" --tolerance 1e-5 -o "$WORK/$reading-rpm-$tag.h5" --overwrite
   done
   "$BIN" plot "$WORK/$reading-depth-k40000.h5" "$WORK/$reading-depth-rigid.h5" --what amplitude_top \
     --units field -o "$OUT/fig3a-$reading.png"
@@ -34,7 +34,7 @@ for reading in inches feet; do
   for sub in "40000 lbf/in" "20000 lbf/in" rigid; do
     tag=$( [ "$sub" = rigid ] && echo rigid || echo "k${sub%% *}" )
     "$BIN" run "$config" --quiet --set "shock_sub.stiffness=$sub" --set "simulation.duration=40 s" \
-      --set bit.rpm=126 -o "$WORK/$reading-run-$tag.h5"
+      --set bit.rpm=126 -o "$WORK/$reading-run-$tag.h5" --overwrite
   done
   for k in 40000 20000; do
     letter=$( [ $k = 40000 ] && echo a || echo b )

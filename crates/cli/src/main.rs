@@ -56,6 +56,9 @@ enum Command {
         /// Write the table to HDF5 (/frequency_response/…).
         #[arg(short, long)]
         output: Option<PathBuf>,
+        /// Replace an existing output file (never an input, a link or a directory).
+        #[arg(long)]
+        overwrite: bool,
         #[arg(long = "set", value_name = "KEY=VALUE")]
         overrides: Vec<String>,
         /// Machine-readable output.
@@ -71,6 +74,9 @@ enum Command {
         /// Write the modes to HDF5 (/modes/…), e.g. for a critical-speed chart.
         #[arg(short, long)]
         output: Option<PathBuf>,
+        /// Replace an existing output file (never an input, a link or a directory).
+        #[arg(long)]
+        overwrite: bool,
         #[arg(long = "set", value_name = "KEY=VALUE")]
         overrides: Vec<String>,
         /// Machine-readable output.
@@ -85,6 +91,9 @@ enum Command {
         /// Write the tables as Markdown to this file.
         #[arg(long)]
         report: Option<PathBuf>,
+        /// Replace an existing output file (never an input, a link or a directory).
+        #[arg(long)]
+        overwrite: bool,
     },
     /// Parallel time-domain sweep over config values, each case to steady state.
     Sweep {
@@ -95,6 +104,9 @@ enum Command {
         /// Output file (one HDF5 table, a row per case).
         #[arg(short, long)]
         output: PathBuf,
+        /// Replace an existing output file (never an input, a link or a directory).
+        #[arg(long)]
+        overwrite: bool,
         /// The analytic values beside the time-domain ones.
         #[arg(long)]
         analytic: bool,
@@ -118,6 +130,9 @@ enum Command {
         /// Write the profiles along the string to HDF5 (/torque_drag/…).
         #[arg(short, long)]
         output: Option<PathBuf>,
+        /// Replace an existing output file (never an input, a link or a directory).
+        #[arg(long)]
+        overwrite: bool,
         #[arg(long = "set", value_name = "KEY=VALUE")]
         overrides: Vec<String>,
         /// Machine-readable output.
@@ -173,29 +188,41 @@ fn main() -> ExitCode {
             },
         ),
         Command::Check { config, overrides, json, force } => commands::check::check(&config, &overrides, json, force),
-        Command::Analytic { config, rpm, output, overrides, json } => {
-            commands::analytic::analytic(&config, &overrides, &rpm, output, json)
+        Command::Analytic { config, rpm, output, overwrite, overrides, json } => {
+            commands::analytic::analytic(&config, &overrides, &rpm, output, json, overwrite)
         }
-        Command::Sweep { config, vary, output, analytic, threads, max_duration, tolerance, overrides, quiet } => {
-            commands::sweep::sweep(commands::sweep::SweepRequest {
-                config: &config,
-                overrides: &overrides,
-                vary: &vary,
-                output,
-                analytic,
-                threads,
-                max_duration,
-                tolerance,
-                quiet,
-            })
+        Command::Sweep {
+            config,
+            vary,
+            output,
+            overwrite,
+            analytic,
+            threads,
+            max_duration,
+            tolerance,
+            overrides,
+            quiet,
+        } => commands::sweep::sweep(commands::sweep::SweepRequest {
+            config: &config,
+            overrides: &overrides,
+            vary: &vary,
+            output,
+            overwrite,
+            analytic,
+            threads,
+            max_duration,
+            tolerance,
+            quiet,
+        }),
+        Command::Validate { quick, report, overwrite } => {
+            commands::validate::validate(quick, report.as_deref(), overwrite)
         }
-        Command::Validate { quick, report } => commands::validate::validate(quick, report.as_deref()),
-        Command::Modes { config, count, output, overrides, json } => {
-            commands::modes::modes(&config, &overrides, count, output, json)
+        Command::Modes { config, count, output, overwrite, overrides, json } => {
+            commands::modes::modes(&config, &overrides, count, output, json, overwrite)
         }
         Command::Plot(args) => commands::plot::plot(args),
-        Command::TorqueDrag { config, output, overrides, json } => {
-            commands::torque_drag::torque_drag(&config, &overrides, output, json)
+        Command::TorqueDrag { config, output, overwrite, overrides, json } => {
+            commands::torque_drag::torque_drag(&config, &overrides, output, json, overwrite)
         }
     };
     match result {

@@ -137,3 +137,26 @@ pub fn store_failure(error: StoreError, output: &Path) -> Failure {
         Failure::Runtime(error)
     }
 }
+
+/// Writes a text file the way run files are written: to `PATH.partial`
+/// (created exclusively), `fsync`, renamed onto `path` (replacing it only
+/// when `overwrite`). A failed write removes the `.partial` (ours) and is
+/// exit 1.
+pub fn write_text_file(path: &Path, text: &str, overwrite: bool) -> Result<(), Failure> {
+    use std::io::Write;
+    let partial = partial_path(path);
+    let file = LockedFile::create_new(&partial).map_err(|e| store_failure(e, path))?;
+    let written = std::fs::OpenOptions::new()
+        .write(true)
+        .open(file.path())
+        .and_then(|mut out| out.write_all(text.as_bytes()))
+        .map_err(|source| StoreError::Io { path: partial.clone(), action: "write", source })
+        .and_then(|()| file.sync())
+        .and_then(|()| bitbounce_store::files::rename_into_place(&partial, path, overwrite));
+    drop(file);
+    if let Err(error) = written {
+        let _ = std::fs::remove_file(&partial);
+        return Err(store_failure(error, path));
+    }
+    Ok(())
+}

@@ -35,7 +35,7 @@ pub use background::BackgroundWriter;
 pub use error::StoreError;
 pub use reader::RunReader;
 pub use state::{checkpoint_path, read_state, write_checkpoint, Checkpoint};
-pub use table::{write_table_file, Column};
+pub use table::{write_table, write_table_file, Column};
 pub use writer::{RootAttributes, RunStatus, RunWriter, SeriesSpec, SeriesType, STATUS_RUNNING};
 
 /// `final_path` with `suffix` appended to its name.

@@ -64,7 +64,9 @@ pub(crate) fn write_record(file: &Path, group: &Group, object: &str, record: &St
                 group.new_dataset_builder().with_data(values.as_slice()).create(dataset_name.as_str())
             }
         };
-        created.map_err(|e| h5err(file, format!("writing {object}/{dataset_name}"), e))?;
+        let dataset = created.map_err(|e| h5err(file, format!("writing {object}/{dataset_name}"), e))?;
+        // Every dataset carries `units`; a saved state's arrays hold whatever their component keeps.
+        write_attr(file, object, &dataset, "units", &AttrValue::Str("state".into()))?;
     }
     Ok(())
 }

@@ -28,7 +28,19 @@ pub fn write_table_file(
     columns: &[Column],
     group_attrs: &[(String, Vec<(String, AttrValue)>)],
 ) -> Result<PathBuf, StoreError> {
-    let mut writer = RunWriter::create(final_path, root, &[], 1)?;
+    write_table(final_path, root, columns, group_attrs, true)
+}
+
+/// [`write_table_file`] that replaces an existing `final_path` only when
+/// `replace` (otherwise [`StoreError::Exists`], the `.partial` removed).
+pub fn write_table(
+    final_path: &Path,
+    root: &RootAttributes,
+    columns: &[Column],
+    group_attrs: &[(String, Vec<(String, AttrValue)>)],
+    replace: bool,
+) -> Result<PathBuf, StoreError> {
+    let mut writer = RunWriter::create(final_path, root, &[], 1)?.replacing(replace);
     let filled = (|| {
         for column in columns {
             writer.write_array(&column.path, &column.units, &column.values)?;
@@ -39,7 +51,15 @@ pub fn write_table_file(
         Ok(())
     })();
     match filled {
-        Ok(()) => writer.finish(RunStatus::Complete),
+        Ok(()) => {
+            let partial = writer.partial_path().to_path_buf();
+            let finished = writer.finish(RunStatus::Complete);
+            if finished.is_err() {
+                // Ours, and not a file anyone can use: a full disk leaves nothing half written.
+                let _ = std::fs::remove_file(partial);
+            }
+            finished
+        }
         Err(e) => {
             writer.abandon();
             Err(e)

@@ -5,7 +5,7 @@ use crate::failure::{Classify, Failure};
 use anyhow::anyhow;
 use bitbounce_analytic::{frequency_response, ResponsePoint};
 use bitbounce_model::load_file;
-use bitbounce_store::{write_table_file, AttrValue, Column};
+use bitbounce_store::{write_table, AttrValue, Column};
 use std::path::{Path, PathBuf};
 
 /// Most RPM values one command takes.
@@ -49,8 +49,12 @@ pub fn analytic(
     rpm: &str,
     output: Option<PathBuf>,
     json: bool,
+    overwrite: bool,
 ) -> Result<(), Failure> {
     let rpms = parse_rpm_range(rpm)?;
+    if let Some(output) = &output {
+        crate::output::check_output(output, &crate::output::config_inputs(config), overwrite)?;
+    }
     let loaded = load_file(config, overrides).bad_input()?;
     let points = frequency_response(&loaded.model, &rpms).bad_input()?;
     if let Some(output) = output {
@@ -65,8 +69,8 @@ pub fn analytic(
             .collect();
         let root = crate::root_attributes(&loaded.resolved);
         let kind = [("/".to_string(), vec![("kind".to_string(), AttrValue::Str("frequency_response".into()))])];
-        write_table_file(&output, &root, &columns, &kind)
-            .bad_input_with(format!("cannot write the output file {}", output.display()))?;
+        write_table(&output, &root, &columns, &kind, overwrite)
+            .map_err(|e| crate::output::store_failure(e, &output))?;
     }
     if json {
         println!("{}", serde_json::to_string_pretty(&points).runtime()?);

@@ -5,7 +5,7 @@
 use crate::failure::{Classify, Failure};
 use bitbounce_analytic::{discrete_natural_frequencies, natural_frequencies, EigenSolver, NaturalMode};
 use bitbounce_model::{load_file, Model};
-use bitbounce_store::{write_table_file, AttrValue, Column};
+use bitbounce_store::{write_table, AttrValue, Column};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -23,12 +23,16 @@ pub fn modes(
     count: usize,
     output: Option<PathBuf>,
     json: bool,
+    overwrite: bool,
 ) -> Result<(), Failure> {
+    if let Some(output) = &output {
+        crate::output::check_output(output, &crate::output::config_inputs(config), overwrite)?;
+    }
     let loaded = load_file(config, overrides).bad_input()?;
     let model = &loaded.model;
     let (continuum, discrete) = modes_of(model, count)?;
     if let Some(output) = output {
-        write_modes(&output, &loaded.resolved, model.bit.lobes, &continuum, &discrete)?;
+        write_modes(&output, &loaded.resolved, model.bit.lobes, &continuum, &discrete, overwrite)?;
     }
     if json {
         let list: Vec<_> = continuum
@@ -58,6 +62,7 @@ fn write_modes(
     lobes: u32,
     continuum: &[NaturalMode],
     discrete: &[NaturalMode],
+    overwrite: bool,
 ) -> Result<(), Failure> {
     let column = |name: &str, units: &str, values: Vec<f64>| Column {
         path: format!("/modes/{name}"),
@@ -74,8 +79,8 @@ fn write_modes(
         ("/".to_string(), vec![("kind".to_string(), AttrValue::Str("modes".into()))]),
     ];
     let root = crate::root_attributes(config);
-    write_table_file(output, &root, &columns, &group_attrs)
-        .bad_input_with(format!("cannot write the output file {}", output.display()))?;
+    write_table(output, &root, &columns, &group_attrs, overwrite)
+        .map_err(|e| crate::output::store_failure(e, output))?;
     Ok(())
 }
 

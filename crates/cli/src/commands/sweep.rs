@@ -8,7 +8,7 @@ use crate::sweep::spec::{case_count, case_indices, case_overrides, parse_vary, V
 use crate::sweep::{load_cases, prepare_cases, run_case, CaseResult, SweepSettings, ANALYTIC_QUANTITIES, QUANTITIES};
 use anyhow::anyhow;
 use bitbounce_model::{load_file, Contact};
-use bitbounce_store::{write_table_file, AttrValue, Column};
+use bitbounce_store::{write_table, AttrValue, Column};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use std::io::IsTerminal;
@@ -20,6 +20,8 @@ pub struct SweepRequest<'a> {
     pub overrides: &'a [String],
     pub vary: &'a [String],
     pub output: PathBuf,
+    /// Replace an existing output file.
+    pub overwrite: bool,
     pub analytic: bool,
     pub threads: Option<usize>,
     pub max_duration: Option<String>,
@@ -53,7 +55,7 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
     let case_sets: Vec<Vec<String>> = (0..count).map(|i| case_overrides(&varied, i)).collect();
     let prepared = prepare_cases(load_cases(request.config, request.overrides, &case_sets, &settings)?)?;
     // Refuse an unwritable output before hours of computing.
-    check_writable(&request.output)?;
+    crate::output::check_output(&request.output, &crate::output::config_inputs(request.config), request.overwrite)?;
 
     let bar = progress_bar(count as u64, request.quiet);
     let pool = rayon::ThreadPoolBuilder::new()
@@ -84,7 +86,7 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
         Onset { ratios, grid }
     });
 
-    write_sweep(&request.output, &base.resolved, &varied, &results, onset.as_ref())?;
+    write_sweep(&request.output, &base.resolved, &varied, &results, onset.as_ref(), request.overwrite)?;
     if !request.quiet {
         print_table(&varied, &results, onset.as_ref());
         println!("{count} cases → {}", request.output.display());
@@ -97,15 +99,6 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
     if !failures.is_empty() {
         return Err(anyhow!("{} of {count} cases failed (NaN in the table):\n{}", failures.len(), failures.join("\n")))
             .runtime();
-    }
-    Ok(())
-}
-
-fn check_writable(output: &Path) -> Result<(), Failure> {
-    let dir = output.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    if !dir.is_dir() {
-        return Err(anyhow!("cannot write the output file {}: {} is not a directory", output.display(), dir.display()))
-            .bad_input();
     }
     Ok(())
 }
@@ -171,6 +164,7 @@ fn write_sweep(
     varied: &[Varied],
     results: &[CaseResult],
     onset: Option<&Onset>,
+    overwrite: bool,
 ) -> Result<(), Failure> {
     let mut columns = Vec::new();
     let count = results.len();
@@ -213,8 +207,8 @@ fn write_sweep(
     }
     group_attrs.push(("/".to_string(), vec![("kind".to_string(), AttrValue::Str("sweep".into()))]));
     let root = crate::root_attributes(config);
-    write_table_file(output, &root, &columns, &group_attrs)
-        .bad_input_with(format!("cannot write the output file {}", output.display()))?;
+    write_table(output, &root, &columns, &group_attrs, overwrite)
+        .map_err(|e| crate::output::store_failure(e, output))?;
     Ok(())
 }
 

@@ -7,19 +7,27 @@ use crate::failure::{Classify, Failure};
 use bitbounce_coupling::torque_drag::ELEMENT_LENGTH;
 use bitbounce_coupling::{Mode, TorqueDrag};
 use bitbounce_model::{load_file, LoadedConfig, Model};
-use bitbounce_store::{write_table_file, AttrValue, Column};
+use bitbounce_store::{write_table, AttrValue, Column};
 use serde_json::{json, Map, Value};
 use std::path::{Path, PathBuf};
 
 /// rad/m → °/30 m, the dogleg severity drillers read.
 const DEG_PER_30M: f64 = 180.0 / std::f64::consts::PI * 30.0;
 
-pub fn torque_drag(config: &Path, overrides: &[String], output: Option<PathBuf>, json: bool) -> Result<(), Failure> {
+pub fn torque_drag(
+    config: &Path,
+    overrides: &[String],
+    output: Option<PathBuf>,
+    json: bool,
+    overwrite: bool,
+) -> Result<(), Failure> {
+    if let Some(output) = &output {
+        crate::output::check_output(output, &crate::output::config_inputs(config), overwrite)?;
+    }
     let loaded = load_file(config, overrides).bad_input()?;
     let result = TorqueDrag::new(&loaded.model);
     if let Some(output) = output {
-        write_file(&output, &loaded, &result)
-            .bad_input_with(format!("cannot write the output file {}", output.display()))?;
+        write_file(&output, &loaded, &result, overwrite).map_err(|e| crate::output::store_failure(e, &output))?;
     }
     if json {
         println!("{}", serde_json::to_string_pretty(&report_json(&loaded.model, &result)).runtime()?);
@@ -141,7 +149,12 @@ fn print_report(model: &Model, td: &TorqueDrag) {
     }
 }
 
-fn write_file(output: &Path, loaded: &LoadedConfig, td: &TorqueDrag) -> Result<PathBuf, bitbounce_store::StoreError> {
+fn write_file(
+    output: &Path,
+    loaded: &LoadedConfig,
+    td: &TorqueDrag,
+    overwrite: bool,
+) -> Result<PathBuf, bitbounce_store::StoreError> {
     let nodes = &td.profile.nodes;
     let column = |name: &str, units: &str, value: &dyn Fn(usize) -> f64| Column {
         path: format!("/torque_drag/{name}"),
@@ -182,5 +195,5 @@ fn write_file(output: &Path, loaded: &LoadedConfig, td: &TorqueDrag) -> Result<P
     }
     groups.push(("/torque_drag".to_string(), summary));
     let root = crate::root_attributes(&loaded.resolved);
-    write_table_file(output, &root, &columns, &groups)
+    write_table(output, &root, &columns, &groups, overwrite)
 }

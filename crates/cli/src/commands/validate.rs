@@ -17,7 +17,10 @@ use std::path::Path;
 /// What the seed paper claims for Table 1's resonance (Figure 3b).
 const SEED_CLAIMED_PEAK_RPM: f64 = 126.0;
 
-pub fn validate(quick: bool, report: Option<&Path>) -> Result<(), Failure> {
+pub fn validate(quick: bool, report: Option<&Path>, overwrite: bool) -> Result<(), Failure> {
+    if let Some(path) = report {
+        crate::output::check_output(path, &[], overwrite)?;
+    }
     let started = std::time::Instant::now();
     let cases = if quick { quick_cases() } else { all_cases() };
     let refinement = refinement_cases(quick);
@@ -185,7 +188,7 @@ pub fn validate(quick: bool, report: Option<&Path>) -> Result<(), Failure> {
         println!("{}", table.to_text());
     }
     if let Some(path) = report {
-        write_report(path, quick, &tables, passed, failed, started.elapsed().as_secs_f64())?;
+        write_report(path, quick, &tables, passed, failed, started.elapsed().as_secs_f64(), overwrite)?;
         println!("report written to {}", path.display());
     }
     println!("validate: {passed} passed, {failed} failed");
@@ -202,6 +205,7 @@ fn write_report(
     passed: usize,
     failed: usize,
     seconds: f64,
+    overwrite: bool,
 ) -> Result<(), Failure> {
     let mut text = String::from("# bitbounce validation report\n\n");
     text.push_str(&format!(
@@ -229,5 +233,5 @@ fn write_report(
         text.push_str(&table.to_markdown());
         text.push('\n');
     }
-    std::fs::write(path, text).bad_input_with(format!("cannot write the report {}", path.display()))
+    crate::output::write_text_file(path, &text, overwrite)
 }

@@ -36,8 +36,12 @@ fn implicit_run_writes_the_same_layout_as_explicit() {
     let (explicit, implicit) = (RunReader::open(&explicit).unwrap(), RunReader::open(&implicit).unwrap());
     assert_eq!(implicit.root_attribute("status").unwrap(), "complete");
     assert!(implicit.root_attribute("config").unwrap().contains("scheme = \"implicit\""));
-    let paths = explicit.dataset_paths().unwrap();
-    assert_eq!(implicit.dataset_paths().unwrap(), paths);
+    // The saved end state (/restart) is each stepper's own.
+    let series = |file: &RunReader| -> Vec<String> {
+        file.dataset_paths().unwrap().into_iter().filter(|p| !p.starts_with("/restart/")).collect()
+    };
+    let paths = series(&explicit);
+    assert_eq!(series(&implicit), paths);
     for path in &paths {
         assert_eq!(implicit.units(path).unwrap(), explicit.units(path).unwrap(), "{path}");
     }
