@@ -251,7 +251,7 @@ fn simulate_with<S: Stepper>(
         if due {
             if let Some(checkpointer) = checkpoints.as_deref_mut() {
                 if let Err(error) = write_checkpoint(stepper, &mut recorder, checkpointer) {
-                    outcome = Err(RunError::Observer { step: reached, time: stepper.time(), source: error.into() });
+                    outcome = Err(RunError::Observer { step: reached, time: stepper.time(), source: error });
                 }
             }
         }

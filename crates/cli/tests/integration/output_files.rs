@@ -228,6 +228,11 @@ fn a_full_disk_is_exit_1_and_resume_completes_once_space_is_freed() {
     let saved = bitbounce_store::read_state(&checkpoint).expect("the checkpoint is intact and readable");
     assert!(saved.u64("step").unwrap() > 0);
     assert!(!out.exists(), "a closed-looking o.h5 after a failed run");
+    // The .partial kept for --resume is a readable file (the samples of its whole chunks).
+    let partial = bitbounce_store::RunReader::open(&disk.path().join("o.h5.partial")).expect("a readable .partial");
+    assert_eq!(partial.root_attribute("status").unwrap(), "running");
+    assert!(!partial.series_f64("/time").unwrap().is_empty());
+    drop(partial);
 
     disk.grow();
     let (code, stderr) = output(run(&out, "500 s", &[&args[..], &["--resume"]].concat()));
