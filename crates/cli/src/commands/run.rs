@@ -187,8 +187,17 @@ fn find_resume(output: &Path, prepared: &Prepared) -> Result<Resumed, Failure> {
         check_no_partial(output, None)?;
         (saved, false)
     } else {
+        let partial = partial_path(output);
+        let leftover = if std::fs::symlink_metadata(&partial).is_ok() {
+            format!(
+                "; {} holds the samples of a run stopped before its first checkpoint: remove it and run without --resume to start again",
+                partial.display()
+            )
+        } else {
+            " (run without --resume to start)".to_string()
+        };
         return Err(anyhow!(
-            "nothing to resume: no checkpoint {} and no {} (run without --resume to start)",
+            "nothing to resume: no checkpoint {} and no {}{leftover}",
             checkpoint.display(),
             output.display()
         ))
@@ -364,8 +373,10 @@ pub fn execute_from(
         Ok(path) => path,
         Err(error) => return Err(anyhow!("{error}; {}", unclosed(output, newest))).runtime(),
     };
-    // The closed file holds the end state now: its checkpoint has served.
+    // The closed file holds the end state now: its checkpoint has served
+    // (and a `.tmp` a kill left mid-checkpoint with it).
     let _ = std::fs::remove_file(checkpoint_path(output));
+    let _ = std::fs::remove_file(bitbounce_store::with_suffix(&checkpoint_path(output), ".tmp"));
     match outcome {
         Ok(RunOutcome::Complete { .. }) => Ok(RunReport { path, statistics, steady, simulated, bounce, rop, contact_residual }),
         Ok(RunOutcome::Interrupted { time, .. }) => Err(anyhow!(

@@ -1,0 +1,107 @@
+//! Saving and restoring a stepper's state ([`bitbounce_state::Persist`]):
+//! a stepper restored from a state saved between two steps and advanced
+//! alongside the original gives the same levels bit for bit, for both
+//! schemes, bonded and with a bouncing, drilling unilateral bit. A field
+//! left out of a stepper's `persist` makes this fail.
+
+use bitbounce_integrator::{BitContact, Bottom, Drilling, ExplicitStepper, ImplicitStepper, RockSurface, Stepper, Top};
+use bitbounce_mesh::Mesh;
+use bitbounce_model::{RopModel, Section};
+use bitbounce_state::{restore, save};
+
+fn mesh() -> Mesh {
+    let steel = |length: f64, area: f64| Section {
+        name: "steel".into(),
+        length,
+        area,
+        youngs_modulus: 2.07e11,
+        density: 7850.0,
+        damping: 0.05,
+    };
+    Mesh::new(&[steel(600.0, 3.8e-3), steel(150.0, 1.9e-2)], 60).unwrap()
+}
+
+const RIG: Top = Top { mass: 6800.0, stiffness: 1.14e7, damping: 2.0e4 };
+const SHOCK_SUB: Bottom = Bottom::ShockSub { stiffness: 7.0e6, damping: 1.0e4 };
+/// 5 Hz, 30 mm: the shock sub alone swings the bit force by ±210 kN about WOB0 = 100 kN, so it bounces.
+const ROCK: RockSurface =
+    RockSurface { amplitude: 3e-2, angular_frequency: std::f64::consts::TAU * 5.0, ramp: 0.1, offset: 0.0 };
+const BIT: BitContact = BitContact { mass: 50.0, rock_stiffness: 1e8, rock_damping: 2.0e4, static_wob: 1.0e5 };
+
+fn drilling() -> Option<Drilling> {
+    let law = RopModel::Detournay {
+        intrinsic_specific_energy: 1e9,
+        cutting_ratio: 0.6,
+        friction_wob: 0.0,
+        bit_diameter: 0.2159,
+    };
+    Some(Drilling { law, rpm: 100.0, feed_rate: 5e-3 })
+}
+
+/// Bits of every node's displacement and velocity and the bit at the current level.
+fn levels<S: Stepper>(stepper: &mut S) -> Vec<u64> {
+    stepper.prepare();
+    let view = stepper.view();
+    let mut bits: Vec<u64> =
+        (0..view.u.len()).flat_map(|i| [view.displacement(i), view.velocity(i)]).map(f64::to_bits).collect();
+    if let Some(bit) = view.bit {
+        bits.extend([bit.displacement, bit.velocity, bit.contact_force, bit.drilled_depth].map(f64::to_bits));
+    }
+    bits
+}
+
+/// Advances `original` `before` steps, saves it, restores into `fresh`,
+/// then advances both `after` steps comparing every level; returns the
+/// levels after the restore at which the bit was in flight.
+fn round_trip<S: Stepper>(original: &mut S, fresh: &mut S, before: u64, after: u64) -> usize {
+    for _ in 0..before {
+        original.prepare();
+        original.complete();
+    }
+    let record = save(original).unwrap();
+    restore(fresh, &record).unwrap();
+    assert_eq!(fresh.step_index(), before);
+    let mut flight = 0;
+    for step in 0..after {
+        assert_eq!(levels(original), levels(fresh), "level {} after the restore", before + step);
+        flight += usize::from(original.view().bit.is_some_and(|b| !b.in_contact));
+        original.complete();
+        fresh.complete();
+    }
+    flight
+}
+
+#[test]
+fn explicit_steppers_continue_bit_for_bit_after_a_restore() {
+    let mesh = mesh();
+    let dt = 0.9 * 750.0 / 60.0 / (2.07e11f64 / 7850.0).sqrt();
+    for (bottom, bit) in [(Bottom::Rigid, None), (SHOCK_SUB, None), (SHOCK_SUB, Some(BIT)), (Bottom::Rigid, Some(BIT))]
+    {
+        let make = || ExplicitStepper::with_bit(&mesh, RIG, bottom, ROCK, dt, bit).with_drilling(drilling());
+        let flight = round_trip(&mut make(), &mut make(), 3001, 3000);
+        // The unilateral cases bounce across the restore, so flight and landing states are covered.
+        assert!(bit.is_none() || flight > 0, "{bottom:?}: the bit never left the rock");
+    }
+}
+
+#[test]
+fn implicit_steppers_continue_bit_for_bit_after_a_restore() {
+    let mesh = mesh();
+    for (bottom, bit) in [(Bottom::Rigid, None), (SHOCK_SUB, None), (SHOCK_SUB, Some(BIT)), (Bottom::Rigid, Some(BIT))]
+    {
+        let make =
+            || ImplicitStepper::with_bit(&mesh, RIG, bottom, ROCK, 2e-4, 0.9, bit).unwrap().with_drilling(drilling());
+        let flight = round_trip(&mut make(), &mut make(), 2001, 2000);
+        assert!(bit.is_none() || flight > 0, "{bottom:?}: the bit never left the rock");
+    }
+}
+
+#[test]
+fn a_state_of_another_step_is_refused() {
+    let mesh = mesh();
+    let mut saved = ImplicitStepper::new(&mesh, RIG, SHOCK_SUB, ROCK, 2e-4, 0.9).unwrap();
+    let record = save(&mut saved).unwrap();
+    let mut other = ImplicitStepper::new(&mesh, RIG, SHOCK_SUB, ROCK, 1e-4, 0.9).unwrap();
+    let error = restore(&mut other, &record).unwrap_err();
+    assert!(error.to_string().contains("dt"), "{error}");
+}
