@@ -290,3 +290,37 @@ fn resume_refuses_what_it_cannot_continue() {
     let out = finished(run_command(&out_path, &sets, &["--resume"]));
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+/// Ctrl-C closes the file as interrupted with its end state; `--resume`
+/// continues it to the uninterrupted run's file, bit for bit.
+#[test]
+fn an_interrupted_run_resumes_to_the_uninterrupted_file() {
+    if !have_h5py() {
+        eprintln!("h5py not available; skipping");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let sets: Vec<&str> = EXPLICIT.iter().copied().chain(UNILATERAL_ROP.iter().copied()).collect();
+    let reference = dir.path().join("reference.h5");
+    let out = finished(run_command(&reference, &sets, &[]));
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let interrupted = dir.path().join("interrupted.h5");
+    let child = run_command(&interrupted, &sets, &[]).spawn().unwrap();
+    let partial = dir.path().join("interrupted.h5.partial");
+    let since = Instant::now();
+    while !partial.exists() && since.elapsed() < Duration::from_secs(30) {
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    std::thread::sleep(Duration::from_millis(150));
+    assert!(Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
+    let stopped = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&stopped.stderr);
+    assert_eq!(stopped.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("--resume"), "{stderr}");
+    let reader = bitbounce_store::RunReader::open(&interrupted).unwrap();
+    assert_eq!(reader.root_attribute("status").unwrap(), "interrupted");
+    drop(reader);
+    let out = finished(run_command(&interrupted, &sets, &["--resume"]));
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_same_files(&reference, &interrupted, "interrupted by SIGINT, resumed");
+}
