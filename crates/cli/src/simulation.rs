@@ -263,14 +263,6 @@ fn simulate_with<S: Stepper>(
         outcome = Ok(RunOutcome::Complete { steps: plan.steps });
     }
     progress.finish();
-    // The end state counts every sample as in the file (it is, once finished).
-    let end_state = match &outcome {
-        Ok(_) => {
-            let samples = recorder.samples();
-            save_state(stepper, &mut recorder, (samples, Vec::new())).ok()
-        }
-        Err(_) => None,
-    };
     let (writer, written) = recorder.take_writer();
     if let (Ok(_), Err(error)) = (&outcome, written) {
         // The writer thread's error, found when it was joined: reported at
@@ -278,6 +270,15 @@ fn simulate_with<S: Stepper>(
         let step = stepper.step_index().min(end).saturating_sub(1);
         outcome = Err(RunError::Observer { step, time: step as f64 * plan.dt, source: Box::new(error) });
     }
+    // The end state, for a run that has a file to keep it in; it counts every
+    // sample as in the file (it is, once finished).
+    let end_state = match (&outcome, &writer) {
+        (Ok(_), Some(_)) => {
+            let samples = recorder.samples();
+            save_state(stepper, &mut recorder, (samples, Vec::new())).ok()
+        }
+        _ => None,
+    };
     Simulated {
         outcome,
         statistics: recorder.statistics.clone(),
