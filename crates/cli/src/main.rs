@@ -32,6 +32,20 @@ enum Command {
         /// Accept an implicit time step above a quarter of the excitation period.
         #[arg(long)]
         force: bool,
+        /// Replace an existing output file (never an input, a link or a directory).
+        #[arg(long)]
+        overwrite: bool,
+        /// Continue OUT.h5 from its newest checkpoint (after a crash, kill or full disk), or a finished or
+        /// interrupted OUT.h5 from its end (with a longer --set simulation.duration=…).
+        #[arg(long)]
+        resume: bool,
+        /// Save the run's state every T of simulated time ("30 s"), or "off"
+        /// (default: simulation.checkpoint_interval, else once a minute of wall time).
+        #[arg(long, value_name = "T")]
+        checkpoint_interval: Option<String>,
+        /// Start from the end state of another run (same string, mesh, scheme and step), continuing its clock.
+        #[arg(long, value_name = "OLD.h5")]
+        initial_state: Option<PathBuf>,
     },
     /// Frequency-domain steady state over a range of RPM.
     Analytic {
@@ -42,6 +56,9 @@ enum Command {
         /// Write the table to HDF5 (/frequency_response/…).
         #[arg(short, long)]
         output: Option<PathBuf>,
+        /// Replace an existing output file (never an input, a link or a directory).
+        #[arg(long)]
+        overwrite: bool,
         #[arg(long = "set", value_name = "KEY=VALUE")]
         overrides: Vec<String>,
         /// Machine-readable output.
@@ -57,6 +74,9 @@ enum Command {
         /// Write the modes to HDF5 (/modes/…), e.g. for a critical-speed chart.
         #[arg(short, long)]
         output: Option<PathBuf>,
+        /// Replace an existing output file (never an input, a link or a directory).
+        #[arg(long)]
+        overwrite: bool,
         #[arg(long = "set", value_name = "KEY=VALUE")]
         overrides: Vec<String>,
         /// Machine-readable output.
@@ -71,6 +91,9 @@ enum Command {
         /// Write the tables as Markdown to this file.
         #[arg(long)]
         report: Option<PathBuf>,
+        /// Replace an existing output file (never an input, a link or a directory).
+        #[arg(long)]
+        overwrite: bool,
     },
     /// Parallel time-domain sweep over config values, each case to steady state.
     Sweep {
@@ -81,6 +104,9 @@ enum Command {
         /// Output file (one HDF5 table, a row per case).
         #[arg(short, long)]
         output: PathBuf,
+        /// Replace an existing output file (never an input, a link or a directory).
+        #[arg(long)]
+        overwrite: bool,
         /// The analytic values beside the time-domain ones.
         #[arg(long)]
         analytic: bool,
@@ -137,6 +163,9 @@ enum Command {
         /// Write the profiles along the string to HDF5 (/torque_drag/…).
         #[arg(short, long)]
         output: Option<PathBuf>,
+        /// Replace an existing output file (never an input, a link or a directory).
+        #[arg(long)]
+        overwrite: bool,
         #[arg(long = "set", value_name = "KEY=VALUE")]
         overrides: Vec<String>,
         /// Machine-readable output.
@@ -168,17 +197,38 @@ fn main() -> ExitCode {
     }
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run { config, output, overrides, quiet, force } => {
-            commands::run::run(&config, output, &overrides, quiet, force)
-        }
+        Command::Run {
+            config,
+            output,
+            overrides,
+            quiet,
+            force,
+            overwrite,
+            resume,
+            checkpoint_interval,
+            initial_state,
+        } => commands::run::run(
+            &config,
+            commands::run::RunOptions {
+                output,
+                overrides,
+                quiet,
+                force,
+                overwrite,
+                resume,
+                checkpoint_interval,
+                initial_state,
+            },
+        ),
         Command::Check { config, overrides, json, force } => commands::check::check(&config, &overrides, json, force),
-        Command::Analytic { config, rpm, output, overrides, json } => {
-            commands::analytic::analytic(&config, &overrides, &rpm, output, json)
+        Command::Analytic { config, rpm, output, overwrite, overrides, json } => {
+            commands::analytic::analytic(&config, &overrides, &rpm, output, json, overwrite)
         }
         Command::Sweep {
             config,
             vary,
             output,
+            overwrite,
             analytic,
             threads,
             max_duration,
@@ -206,6 +256,7 @@ fn main() -> ExitCode {
                 overrides: &overrides,
                 vary: &vary,
                 output,
+                overwrite,
                 analytic,
                 threads,
                 max_duration,
@@ -216,13 +267,15 @@ fn main() -> ExitCode {
             })
         }
         Command::Merge { shards, output, missing } => commands::merge::merge(&shards, output.as_deref(), missing),
-        Command::Validate { quick, report } => commands::validate::validate(quick, report.as_deref()),
-        Command::Modes { config, count, output, overrides, json } => {
-            commands::modes::modes(&config, &overrides, count, output, json)
+        Command::Validate { quick, report, overwrite } => {
+            commands::validate::validate(quick, report.as_deref(), overwrite)
+        }
+        Command::Modes { config, count, output, overwrite, overrides, json } => {
+            commands::modes::modes(&config, &overrides, count, output, json, overwrite)
         }
         Command::Plot(args) => commands::plot::plot(args),
-        Command::TorqueDrag { config, output, overrides, json } => {
-            commands::torque_drag::torque_drag(&config, &overrides, output, json)
+        Command::TorqueDrag { config, output, overwrite, overrides, json } => {
+            commands::torque_drag::torque_drag(&config, &overrides, output, json, overwrite)
         }
     };
     match result {

@@ -13,7 +13,7 @@ use crate::sweep::spec::{case_count, case_indices, case_overrides, parse_vary, V
 use crate::sweep::{load_cases, prepare_cases, run_case, CaseResult, SweepSettings, ANALYTIC_QUANTITIES, QUANTITIES};
 use anyhow::anyhow;
 use bitbounce_model::{load_file, Contact};
-use bitbounce_store::{write_table_file, AttrValue, Column};
+use bitbounce_store::{write_table, AttrValue, Column};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use std::io::IsTerminal;
@@ -26,6 +26,8 @@ pub struct SweepRequest<'a> {
     pub overrides: &'a [String],
     pub vary: &'a [String],
     pub output: PathBuf,
+    /// Replace an existing output file.
+    pub overwrite: bool,
     pub analytic: bool,
     pub threads: Option<usize>,
     pub max_duration: Option<String>,
@@ -77,7 +79,7 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
     // decided over the whole sweep, so every shard decides alike.
     let unilateral = any_unilateral(&request, &varied, base.model.bit.contact);
     // Refuse an unwritable output before hours of computing.
-    check_writable(&request.output)?;
+    crate::output::check_output(&request.output, &crate::output::config_inputs(request.config), request.overwrite)?;
 
     let bar = progress_bar(case_sets.len() as u64, request.quiet);
     let pool = rayon::ThreadPoolBuilder::new()
@@ -109,7 +111,7 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
         Onset { ratios, grid: grid.flatten() }
     });
 
-    write_sweep(&request.output, &base.resolved, &varied, &identity, &results, onset.as_ref())?;
+    write_sweep(&request.output, &base.resolved, &varied, &identity, &results, onset.as_ref(), request.overwrite)?;
     if !request.quiet {
         print_table(&varied, cases.start, &results, onset.as_ref());
         println!("{} cases → {}", results.len(), request.output.display());
@@ -326,6 +328,7 @@ fn write_sweep(
     identity: &SweepIdentity,
     results: &[CaseResult],
     onset: Option<&Onset>,
+    overwrite: bool,
 ) -> Result<(), Failure> {
     let mut columns = Vec::new();
     let first = identity.shard.as_ref().map_or(0, |(_, cases)| cases.start);
@@ -368,8 +371,8 @@ fn write_sweep(
     }
     group_attrs.push(("/".to_string(), vec![("kind".to_string(), AttrValue::Str("sweep".into()))]));
     let root = crate::root_attributes(config);
-    write_table_file(output, &root, &columns, &group_attrs)
-        .bad_input_with(format!("cannot write the output file {}", output.display()))?;
+    write_table(output, &root, &columns, &group_attrs, overwrite)
+        .map_err(|e| crate::output::store_failure(e, output))?;
     Ok(())
 }
 
