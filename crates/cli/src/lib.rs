@@ -3,8 +3,12 @@
 //! coupling → store). The binary in `main.rs` only parses arguments and maps
 //! failures to exit codes; benches and tests call the same code.
 
+#[macro_use]
+pub mod output;
+
 pub mod commands;
 pub mod failure;
+pub mod interrupt;
 pub mod prepare;
 pub mod progress;
 pub mod recorder;

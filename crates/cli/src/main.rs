@@ -126,6 +126,24 @@ enum Command {
     },
 }
 
+/// `--help`, `--version` (exit 0, or 1 when stdout cannot take them) and
+/// argument errors (exit 2), printed without panicking.
+fn clap_exit(error: &clap::Error) -> ExitCode {
+    let text = error.render().to_string();
+    if error.use_stderr() {
+        bitbounce::errln!("{}", text.trim_end());
+        return ExitCode::from(2);
+    }
+    bitbounce::outln!("{}", text.trim_end());
+    match bitbounce::output::stdout_error() {
+        None => ExitCode::SUCCESS,
+        Some(lost) => {
+            bitbounce::errln!("error: cannot write to standard output: {lost}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
 fn main() -> ExitCode {
     // Die quietly on a closed pipe (`bitbounce analytic … | head`) like other
     // Unix tools, instead of panicking in println!.
@@ -133,7 +151,11 @@ fn main() -> ExitCode {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
-    let cli = Cli::parse();
+    bitbounce::interrupt::install();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(error) => return clap_exit(&error),
+    };
     let result = match cli.command {
         Command::Run { config, output, overrides, quiet, force } => {
             commands::run::run(&config, output, &overrides, quiet, force)
@@ -164,10 +186,15 @@ fn main() -> ExitCode {
             commands::torque_drag::torque_drag(&config, &overrides, output, json)
         }
     };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(failure) => {
-            eprintln!("error: {}", failure.message());
+    let lost = bitbounce::output::stdout_error();
+    match (result, lost) {
+        (Ok(()), None) => ExitCode::SUCCESS,
+        (Ok(()), Some(error)) => {
+            bitbounce::errln!("error: cannot write to standard output: {error}");
+            ExitCode::FAILURE
+        }
+        (Err(failure), _) => {
+            bitbounce::errln!("error: {}", failure.message());
             ExitCode::from(failure.exit_code())
         }
     }

@@ -72,17 +72,17 @@ fn acceleration_rows(stats: &RunStatistics) -> [(&'static str, &SeriesStatistics
 
 /// The one-screen summary.
 pub fn print_summary(stats: &RunStatistics, statics: &StaticState, simulated: f64) {
-    println!(
+    outln!(
         "static: buoyed weight {:.1} kN, WOB0 {:.1} kN, hook load HL0 {:.1} kN",
         statics.buoyed_weight / 1e3,
         statics.wob / 1e3,
         statics.hook_load / 1e3
     );
-    println!("over {simulated:.3} s, every step:");
-    println!("  {:<22} {:>10} {:>10} {:>10} {:>12} {:>9}", "kN", "min", "max", "mean", "fluctuation", "% static");
+    outln!("over {simulated:.3} s, every step:");
+    outln!("  {:<22} {:>10} {:>10} {:>10} {:>12} {:>9}", "kN", "min", "max", "mean", "fluctuation", "% static");
     let labels = ["WOB", "hook load (deadline)", "hook load scenario 1", "hook load scenario 2"];
     for (label, (_, series, reference)) in labels.iter().zip(force_rows(stats, statics)) {
-        println!(
+        outln!(
             "  {:<22} {:>10.2} {:>10.2} {:>10.2} {:>12} {:>8.1}%",
             label,
             series.min / 1e3,
@@ -103,15 +103,15 @@ pub fn print_summary(stats: &RunStatistics, statics: &StaticState, simulated: f6
             )
         })
         .collect();
-    println!("peak acceleration: {}", accelerations.join(", "));
+    outln!("peak acceleration: {}", accelerations.join(", "));
 }
 
 /// The bonded model's verdict on lift-off: where its WOB went tensile.
 pub fn print_tensile_wob(stats: &RunStatistics) {
     if stats.tensile_wob_steps == 0 {
-        println!("lift-off: none (the WOB stayed compressive)");
+        outln!("lift-off: none (the WOB stayed compressive)");
     } else {
-        println!(
+        outln!(
             "lift-off: linear model invalid: the bit would lift off — WOB tensile in {} spells, {:.1}% of steps, first at t = {:.4} s",
             stats.tensile_wob_spells,
             100.0 * stats.tensile_wob_steps as f64 / stats.wob.count.max(1) as f64,
@@ -152,10 +152,10 @@ pub fn print_steady_state(steady: &SteadyState, window: usize) {
             .unwrap_or(f64::NAN)
     };
     if steady.periods < 2 {
-        println!("steady state: the run is shorter than two excitation periods");
+        outln!("steady state: the run is shorter than two excitation periods");
         return;
     }
-    println!(
+    outln!(
         "steady state over the last {} of {window} periods ({}; change {:.1e} per period): amplitude top {:.3} mm, \
          collar bottom {:.3} mm, WOB ±{:.2} kN, hook load ±{:.2} kN",
         steady.periods,
@@ -206,13 +206,13 @@ pub fn write_events(writer: &mut RunWriter, bounce: &BounceTracker) -> Result<()
 /// The bounce lines of the printed summary.
 pub fn print_bounce(bounce: &BounceTracker, contact_residual: Option<f64>) {
     let wob = &bounce.steady_wob;
-    println!(
+    outln!(
         "bit bounce (unilateral contact, second half of the run): lift-off {:.2}% of the time, {:.3} bounces/s, {} lift-offs in all",
         100.0 * bounce.lift_off_fraction(),
         bounce.bounces_per_second(),
         bounce.bounces.len()
     );
-    println!(
+    outln!(
         "  contact WOB kN: min {:.2}, max {:.2}, mean {:.2}, RMS fluctuation {:.2}",
         wob.min / 1e3,
         wob.max / 1e3,
@@ -220,7 +220,7 @@ pub fn print_bounce(bounce: &BounceTracker, contact_residual: Option<f64>) {
         wob.rms_fluctuation() / 1e3
     );
     if let Some(residual) = contact_residual {
-        println!("  contact solved exactly each step (implicit): largest residual of the contact law {residual:.2e} N");
+        outln!("  contact solved exactly each step (implicit): largest residual of the contact law {residual:.2e} N");
     }
 }
 
@@ -249,7 +249,7 @@ pub fn print_rop(rop: &RopTracker, static_wob: f64, feed: Option<f64>) {
     let feed = feed.map_or(String::new(), |f| {
         format!("; the rock surface advanced with it, the block fed at {:.3} m/h", f * 3600.0)
     });
-    println!(
+    outln!(
         "ROP (second half of the run): mean {:.3} m/h against {:.3} m/h at WOB0 ({:+.2}% reduction); drilled {:.4} m in all{feed}",
         rop.steady.mean_rop() * 3600.0,
         rop.rop_at(static_wob) * 3600.0,

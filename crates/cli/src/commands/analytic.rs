@@ -65,11 +65,13 @@ pub fn analytic(
             .collect();
         let root = crate::root_attributes(&loaded.resolved);
         let kind = [("/".to_string(), vec![("kind".to_string(), AttrValue::Str("frequency_response".into()))])];
+        let writing = crate::interrupt::writing();
         write_table_file(&output, &root, &columns, &kind)
             .bad_input_with(format!("cannot write the output file {}", output.display()))?;
+        writing.done();
     }
     if json {
-        println!("{}", serde_json::to_string_pretty(&points).runtime()?);
+        outln!("{}", serde_json::to_string_pretty(&points).runtime()?);
     } else {
         print_table(&points);
     }
@@ -77,12 +79,12 @@ pub fn analytic(
 }
 
 fn print_table(points: &[ResponsePoint]) {
-    println!(
+    outln!(
         "{:>9} {:>9} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12}",
         "RPM", "f Hz", "top mm", "collar mm", "WOB kN", "hook kN", "hook s1 kN", "hook s2 kN", "acc top m/s²"
     );
     for p in points {
-        println!(
+        outln!(
             "{:>9.3} {:>9.4} {:>12.5} {:>12.5} {:>12.4} {:>12.4} {:>12.4} {:>12.4} {:>12.4}",
             p.rpm,
             p.frequency,

@@ -47,7 +47,7 @@ pub fn check(config: &Path, overrides: &[String], json: bool, force: bool) -> Re
     let resolution = TimeResolution::of(&prepared);
     if json {
         let text = serde_json::to_string_pretty(&report_json(&prepared, &resolution)).runtime()?;
-        println!("{text}");
+        outln!("{text}");
     } else {
         print_report(&prepared, &resolution);
     }
@@ -162,19 +162,19 @@ fn report_json(p: &Prepared, resolution: &TimeResolution) -> serde_json::Value {
 
 fn print_report(p: &Prepared, resolution: &TimeResolution) {
     let model = p.model();
-    println!("{}", model.title);
-    println!(
+    outln!("{}", model.title);
+    outln!(
         "string: {:.2} m in {} sections, {} elements",
         model.string_length(),
         model.sections.len(),
         p.mesh.elements()
     );
-    println!(
+    outln!(
         "  {:<22} {:>9} {:>10} {:>9} {:>9} {:>10} {:>12} {:>8} {:>6} {:>8}",
         "section", "length m", "area cm²", "E GPa", "ρ kg/m³", "a m/s", "Z N·s/m", "β", "elems", "dx m"
     );
     for ((s, beta), elements) in model.sections.iter().zip(&p.statics.buoyancy_factors).zip(&p.mesh.section_elements) {
-        println!(
+        outln!(
             "  {:<22} {:>9.2} {:>10.2} {:>9.1} {:>9.1} {:>10.1} {:>12.4e} {:>8.5} {:>6} {:>8.4}",
             s.name,
             s.length,
@@ -189,13 +189,13 @@ fn print_report(p: &Prepared, resolution: &TimeResolution) {
         );
     }
     let rig = &model.rig;
-    println!("rig: M = {:.1} kg, k = {:.4e} N/m, c_r = {:.4e} N·s/m", rig.mass, rig.stiffness, rig.damping);
+    outln!("rig: M = {:.1} kg, k = {:.4e} N/m, c_r = {:.4e} N·s/m", rig.mass, rig.stiffness, rig.damping);
     match &model.shock_sub {
-        None => println!("shock sub: none (rigid: the collar bottom rides the rock)"),
-        Some(sub) => println!("shock sub: K = {:.4e} N/m, c_s = {:.4e} N·s/m", sub.stiffness, sub.damping),
+        None => outln!("shock sub: none (rigid: the collar bottom rides the rock)"),
+        Some(sub) => outln!("shock sub: K = {:.4e} N/m, c_s = {:.4e} N·s/m", sub.stiffness, sub.damping),
     }
     let omega = model.bit.excitation_angular_frequency();
-    println!(
+    outln!(
         "excitation: {} RPM × {} lobes → ω = {:.4} rad/s ({:.4} Hz), a0 = {:.4} mm, {}",
         model.bit.rpm,
         model.bit.lobes,
@@ -206,7 +206,7 @@ fn print_report(p: &Prepared, resolution: &TimeResolution) {
     );
     if model.bit.contact == bitbounce_model::Contact::Unilateral {
         let bit = &model.bit;
-        println!(
+        outln!(
             "bit (unilateral): m_b = {:.4e} kg, k_r = {:.4e} N/m, c_r = {:.4e} N·s/m; contact step 2√(m_b/k_r) = {:.4e} s ({:.1} × dt); {}",
             bit.mass,
             bit.rock_stiffness,
@@ -218,13 +218,13 @@ fn print_report(p: &Prepared, resolution: &TimeResolution) {
         // Stable at any step, but resolved only with several steps per contact period π√(m_b/k_r)·2.
         // (The implicit scheme's own warning on this is among the prepared ones.)
         if bit.contact_stable_step() < 10.0 * p.plan.dt && model.simulation.scheme == Scheme::Explicit {
-            println!(
+            outln!(
                 "warning: dt = {:.4e} s is more than a tenth of 2√(m_b/k_r): the bit's contact oscillation is not resolved, so the count and timing of short bounces depend on dt (refine the mesh, raise bit.mass or soften the rock to resolve them)",
                 p.plan.dt
             );
         }
     }
-    println!(
+    outln!(
         "static: weight in air {:.2} kN, buoyed {:.2} kN, WOB0 {:.2} kN, hook load HL0 {:.2} kN",
         p.statics.air_weight / 1e3,
         p.statics.buoyed_weight / 1e3,
@@ -232,11 +232,11 @@ fn print_report(p: &Prepared, resolution: &TimeResolution) {
         p.statics.hook_load / 1e3
     );
     match model.simulation.scheme {
-        Scheme::Explicit => println!(
+        Scheme::Explicit => outln!(
             "time step (explicit): dt = {:.4e} s, stability limit min dx/a = {:.4e} s, Courant {:.3}; {BOUNDARY_TREATMENT}",
             p.plan.dt, p.plan.wave_time_step, p.plan.courant
         ),
-        Scheme::Implicit => println!(
+        Scheme::Implicit => outln!(
             "time step (implicit, ρ∞ = {}, {} solver): dt = {:.4e} s, {:.3} × the explicit limit min dx/a = {:.4e} s; {IMPLICIT_TREATMENT}",
             model.simulation.rho_infinity,
             model.simulation.linear_solver.as_str(),
@@ -246,11 +246,11 @@ fn print_report(p: &Prepared, resolution: &TimeResolution) {
         ),
     }
     if let Some(steps) = p.steps_per_excitation_period() {
-        println!("  {steps:.1} steps per excitation period; {}", resolution.describe());
+        outln!("  {steps:.1} steps per excitation period; {}", resolution.describe());
     } else {
-        println!("  {}", resolution.describe());
+        outln!("  {}", resolution.describe());
     }
-    println!(
+    outln!(
         "run: {:.3} s in {} steps, {} samples every {:.4e} s, stepper memory ≈ {:.1} MiB",
         model.simulation.duration,
         p.plan.steps,
@@ -260,12 +260,12 @@ fn print_report(p: &Prepared, resolution: &TimeResolution) {
     );
     match modes_of(model, CHECK_MODES) {
         Ok((continuum, discrete)) => {
-            println!("natural modes (bit held, undamped):");
+            outln!("natural modes (bit held, undamped):");
             print_modes(&continuum, &discrete, model.simulation.elements);
         }
-        Err(failure) => println!("warning: natural modes: {}", failure.message()),
+        Err(failure) => outln!("warning: natural modes: {}", failure.message()),
     }
     for warning in p.warnings().into_iter().chain(resolution.warning()) {
-        println!("warning: {warning}");
+        outln!("warning: {warning}");
     }
 }

@@ -43,9 +43,9 @@ pub fn modes(
             })
             .collect();
         let doc = json!({ "lobes": model.bit.lobes, "elements": model.simulation.elements, "modes": list });
-        println!("{}", serde_json::to_string_pretty(&doc).runtime()?);
+        outln!("{}", serde_json::to_string_pretty(&doc).runtime()?);
     } else {
-        println!("{}: natural modes, bit held, undamped ({} lobes)", model.title, model.bit.lobes);
+        outln!("{}: natural modes, bit held, undamped ({} lobes)", model.title, model.bit.lobes);
         print_modes(&continuum, &discrete, model.simulation.elements);
     }
     Ok(())
@@ -74,14 +74,16 @@ fn write_modes(
         ("/".to_string(), vec![("kind".to_string(), AttrValue::Str("modes".into()))]),
     ];
     let root = crate::root_attributes(config);
+    let writing = crate::interrupt::writing();
     write_table_file(output, &root, &columns, &group_attrs)
         .bad_input_with(format!("cannot write the output file {}", output.display()))?;
+    writing.done();
     Ok(())
 }
 
 /// The modes table (also printed by `check`).
 pub fn print_modes(continuum: &[NaturalMode], discrete: &[NaturalMode], elements: usize) {
-    println!(
+    outln!(
         "  {:>4} {:>12} {:>14} {:>13} {:>16} {:>10}",
         "mode",
         "f Hz",
@@ -91,7 +93,7 @@ pub fn print_modes(continuum: &[NaturalMode], discrete: &[NaturalMode], elements
         "mesh err"
     );
     for (i, (c, d)) in continuum.iter().zip(discrete).enumerate() {
-        println!(
+        outln!(
             "  {:>4} {:>12.6} {:>14.5} {:>13.3} {:>16.6} {:>10.2e}",
             i + 1,
             c.frequency,

@@ -79,7 +79,7 @@ pub fn plot(args: PlotArgs) -> Result<(), Failure> {
     if args.list {
         for file in &args.files {
             let (kind, whats) = classify(available(file))?;
-            println!("{}: {} file; --what {}", file.display(), kind.name(), whats.join(", "));
+            outln!("{}: {} file; --what {}", file.display(), kind.name(), whats.join(", "));
         }
         return Ok(());
     }
@@ -95,7 +95,10 @@ pub fn plot(args: PlotArgs) -> Result<(), Failure> {
         style: args.style,
         title: args.title,
     };
+    // The figure is drawn and saved in one call: a signal waits for it.
+    let writing = crate::interrupt::writing();
     let report = classify(draw(&args.files, &output, &options))?;
-    println!("{}: {} of {} {} file(s)", report.output.display(), report.what, args.files.len(), report.kind.name());
+    writing.done();
+    outln!("{}: {} of {} {} file(s)", report.output.display(), report.what, args.files.len(), report.kind.name());
     Ok(())
 }

@@ -16,8 +16,7 @@ use bitbounce_coupling::{RunStatistics, SteadyState};
 use bitbounce_integrator::{RunError, RunOutcome};
 use bitbounce_store::{AttrValue, RunStatus, RunWriter};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 
 /// Samples buffered per series before they are appended to the file.
 const CHUNK_SAMPLES: usize = 8192;
@@ -55,17 +54,15 @@ pub fn run(
     let prepared = prepare_with(config, overrides, PrepareOptions { force })?;
     let output = output.unwrap_or_else(|| default_output(config));
     for warning in prepared.warnings() {
-        eprintln!("warning: {warning}");
+        errln!("warning: {warning}");
     }
-    let stop = Arc::new(AtomicBool::new(false));
-    let handler_flag = Arc::clone(&stop);
-    // A second run in the same process (tests) finds the handler already set; that is fine.
-    let _ = ctrlc::set_handler(move || handler_flag.store(true, Ordering::Relaxed));
-    let report = execute(&prepared, &output, quiet, &stop)?;
+    // Ctrl-C, SIGTERM and SIGHUP raise the flag; the run stops at its next step.
+    crate::interrupt::poll();
+    let report = execute(&prepared, &output, quiet, crate::interrupt::flag())?;
     if !quiet {
         let (mesh, plan) = (&prepared.mesh, prepared.plan);
-        println!("bitbounce run: {}", prepared.model().title);
-        println!(
+        outln!("bitbounce run: {}", prepared.model().title);
+        outln!(
             "{} elements, {} scheme, dt = {:.4e} s (Courant {:.3}), {} steps, {} samples every {:.4e} s → {}",
             mesh.elements(),
             prepared.model().simulation.scheme.as_str(),

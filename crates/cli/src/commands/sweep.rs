@@ -87,7 +87,7 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
     write_sweep(&request.output, &base.resolved, &varied, &results, onset.as_ref())?;
     if !request.quiet {
         print_table(&varied, &results, onset.as_ref());
-        println!("{count} cases → {}", request.output.display());
+        outln!("{count} cases → {}", request.output.display());
     }
     let failures: Vec<String> = results
         .iter()
@@ -220,7 +220,7 @@ fn write_sweep(
 
 fn print_table(varied: &[Varied], results: &[CaseResult], onset: Option<&Onset>) {
     let keys: Vec<&str> = varied.iter().map(|v| v.key.as_str()).collect();
-    println!(
+    outln!(
         "{}  {:>12} {:>12} {:>12} {:>10} {:>12} {:>8} {:>8}{}",
         keys.iter().map(|k| format!("{k:>16}")).collect::<Vec<_>>().join(" "),
         "top mm",
@@ -237,7 +237,7 @@ fn print_table(varied: &[Varied], results: &[CaseResult], onset: Option<&Onset>)
         let values: Vec<String> = varied.iter().zip(picks).map(|(v, p)| format!("{:>16}", v.values[p])).collect();
         let t = &r.time_domain;
         let ratio = onset.map_or(String::new(), |o| format!(" {:>18.4}", o.ratios[i]));
-        println!(
+        outln!(
             "{}  {:>12.4} {:>12.4} {:>12.3} {:>10.1} {:>12.3} {:>8.3} {:>8}{ratio}",
             values.join(" "),
             t[0] * 1e3,

@@ -22,7 +22,7 @@ pub fn torque_drag(config: &Path, overrides: &[String], output: Option<PathBuf>,
             .bad_input_with(format!("cannot write the output file {}", output.display()))?;
     }
     if json {
-        println!("{}", serde_json::to_string_pretty(&report_json(&loaded.model, &result)).runtime()?);
+        outln!("{}", serde_json::to_string_pretty(&report_json(&loaded.model, &result)).runtime()?);
     } else {
         print_report(&loaded.model, &result);
     }
@@ -78,11 +78,11 @@ fn report_json(model: &Model, td: &TorqueDrag) -> Value {
 }
 
 fn print_report(model: &Model, td: &TorqueDrag) {
-    println!("{}", model.title);
+    outln!("{}", model.title);
     let bit = td.profile.nodes.last().copied().unwrap_or_else(|| td.trajectory.at(0.0));
     match &model.well.survey {
-        None => println!("well: vertical (no survey), bit at {:.2} m", bit.md),
-        Some(survey) => println!(
+        None => outln!("well: vertical (no survey), bit at {:.2} m", bit.md),
+        Some(survey) => outln!(
             "well: {} ({} stations), bit at {:.2} m MD, {:.2} m TVD, {:.2} m from the rig (N {:.2}, E {:.2}), \
              inclination {:.2}°, max dogleg {:.2}°/30 m",
             survey.source,
@@ -106,38 +106,38 @@ fn print_report(model: &Model, td: &TorqueDrag) {
             false => format!("{} {}", i.name, i.coefficient),
         })
         .collect();
-    println!(
+    outln!(
         "friction: {}; WOB0 {:.2} kN, torque on bit {:.2} kN·m; fluid-flow force (seed eq. 2) {:.2} kN",
         friction.join(", "),
         td.wob / 1e3,
         model.well.bit_torque / 1e3,
         td.fluid_flow_force / 1e3
     );
-    println!(
+    outln!(
         "soft-string (seed eq. 1) from the bit up, {} elements of at most {ELEMENT_LENGTH} m:",
         td.profile.elements.len()
     );
-    println!("  {:<22} {:>14} {:>22}", "mode", "hook load kN", "surface torque kN·m");
+    outln!("  {:<22} {:>14} {:>22}", "mode", "hook load kN", "surface torque kN·m");
     for mode in Mode::ALL {
         let profile = td.mode(mode);
         let torque =
             if mode.is_rotating() { format!("{:.3}", profile.surface_torque() / 1e3) } else { "—".to_string() };
-        println!("  {:<22} {:>14.2} {:>22}", mode.as_str().replace('_', " "), profile.hook_load() / 1e3, torque);
+        outln!("  {:<22} {:>14.2} {:>22}", mode.as_str().replace('_', " "), profile.hook_load() / 1e3, torque);
     }
     let off = td.hook_load(Mode::RotatingOffBottom);
-    println!(
+    outln!(
         "drag: pick-up {:.2} kN (trip out − rotating off bottom), slack-off {:.2} kN (rotating off bottom − trip in)",
         (td.hook_load(Mode::TripOut) - off) / 1e3,
         (off - td.hook_load(Mode::TripIn)) / 1e3
     );
     match td.neutral_point() {
-        Some(p) => println!(
+        Some(p) => outln!(
             "neutral point (rotating on bottom): {:.2} m MD, {:.2} m TVD, in the {}",
             p.md,
             p.tvd,
             section_at(model, p.md)
         ),
-        None => println!("neutral point: none, the string is in tension to the bit (WOB0 = 0)"),
+        None => outln!("neutral point: none, the string is in tension to the bit (WOB0 = 0)"),
     }
 }
 
@@ -182,5 +182,8 @@ fn write_file(output: &Path, loaded: &LoadedConfig, td: &TorqueDrag) -> Result<P
     }
     groups.push(("/torque_drag".to_string(), summary));
     let root = crate::root_attributes(&loaded.resolved);
-    write_table_file(output, &root, &columns, &groups)
+    let writing = crate::interrupt::writing();
+    let path = write_table_file(output, &root, &columns, &groups)?;
+    writing.done();
+    Ok(path)
 }

@@ -19,6 +19,11 @@ const SEED_CLAIMED_PEAK_RPM: f64 = 126.0;
 
 pub fn validate(quick: bool, report: Option<&Path>) -> Result<(), Failure> {
     let started = std::time::Instant::now();
+    if let Some(path) = report {
+        check_report_path(path)?;
+    }
+    // A signal stops the cases at their next step; no report is then written.
+    crate::interrupt::poll();
     let cases = if quick { quick_cases() } else { all_cases() };
     let refinement = refinement_cases(quick);
     let refinement_meshes: &[usize] = if quick { &[250, 500, 1000] } else { &[250, 500, 1000, 2000, 4000] };
@@ -45,6 +50,9 @@ pub fn validate(quick: bool, report: Option<&Path>) -> Result<(), Failure> {
             (key, result)
         })
         .collect();
+    if crate::interrupt::raised() {
+        return Err(anyhow!("{}; no report was written", crate::interrupt::MESSAGE)).runtime();
+    }
     let mut runs: BTreeMap<(String, usize), CaseRun> = BTreeMap::new();
     for (key, result) in results {
         runs.insert(key, result?);
@@ -176,21 +184,42 @@ pub fn validate(quick: bool, report: Option<&Path>) -> Result<(), Failure> {
     seed_table.push(vec!["peak of the damped top amplitude".into(), format!("{:.3}", peak.rpm), String::new()]);
 
     // The implicit scheme: steady state, dt refinement, transient vs explicit, stability.
-    let implicit = crate::validation::implicit::validate_implicit(quick)?;
+    let implicit = crate::validation::implicit::validate_implicit(quick);
+    if crate::interrupt::raised() {
+        return Err(anyhow!("{}; no report was written", crate::interrupt::MESSAGE)).runtime();
+    }
+    let implicit = implicit?;
     passed += implicit.passed;
     failed += implicit.failed;
     let mut tables = vec![&steady_table, &refinement_table, &modes_table, &seed_table];
     tables.extend(&implicit.tables);
     for &table in &tables {
-        println!("{}", table.to_text());
+        outln!("{}", table.to_text());
     }
     if let Some(path) = report {
         write_report(path, quick, &tables, passed, failed, started.elapsed().as_secs_f64())?;
-        println!("report written to {}", path.display());
+        outln!("report written to {}", path.display());
     }
-    println!("validate: {passed} passed, {failed} failed");
+    outln!("validate: {passed} passed, {failed} failed");
     if failed > 0 {
         return Err(anyhow!("{failed} validation checks failed")).runtime();
+    }
+    Ok(())
+}
+
+/// `--report FILE` must name a file in an existing directory: refused
+/// before minutes of computing.
+fn check_report_path(path: &Path) -> Result<(), Failure> {
+    let bad = |why: String| Err(anyhow!("--report {}: {why}", path.display())).bad_input();
+    if path.is_dir() {
+        return bad("is a directory; name a file, e.g. validation/REPORT.md".into());
+    }
+    if path.file_name().is_none() {
+        return bad("names no file".into());
+    }
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    if !dir.is_dir() {
+        return bad(format!("{} is not a directory", dir.display()));
     }
     Ok(())
 }

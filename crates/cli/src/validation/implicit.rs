@@ -414,7 +414,7 @@ pub fn compare_transient_at(
             &prepared,
             None,
             true,
-            Until::default(),
+            Until { stop: Some(crate::interrupt::flag()), settled: false },
             &mut [Scheduled { every: stride, observer: &mut top }],
         );
         match simulated.outcome {

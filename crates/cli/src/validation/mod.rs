@@ -124,7 +124,7 @@ pub fn run_case_with(
     let dt = time_step.unwrap_or(model.simulation.courant * mesh.wave_time_step());
     loaded.model.simulation.output_interval = (TAU / omega / 40.0).max(dt);
     let prepared = prepare_loaded(loaded)?;
-    let simulated = simulate(&prepared, None, true, Until::default());
+    let simulated = simulate(&prepared, None, true, Until { stop: Some(crate::interrupt::flag()), settled: false });
     match &simulated.outcome {
         Ok(RunOutcome::Complete { .. }) => {}
         Ok(RunOutcome::Interrupted { .. }) => return Err(anyhow!("{}: interrupted", case.name)).runtime(),
