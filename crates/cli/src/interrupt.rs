@@ -34,11 +34,8 @@ pub fn install() {
         }
         // Wait for a file being written to be finished (or removed).
         let _guard = WRITING.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-        let written = if WROTE.load(Ordering::SeqCst) {
-            "the output file was complete before it"
-        } else {
-            "nothing was written"
-        };
+        let written =
+            if WROTE.load(Ordering::SeqCst) { "the output file was complete before it" } else { "nothing was written" };
         let _ = writeln!(std::io::stderr(), "error: {MESSAGE}; {written}");
         // SAFETY: _exit ends the process without running atexit handlers
         // (the HDF5 library's would race the main thread); nothing of ours

@@ -97,6 +97,9 @@ enum Command {
         overrides: Vec<String>,
         #[arg(short, long)]
         quiet: bool,
+        /// Continue an interrupted sweep: only the cases its journal (OUT.h5.journal) lacks run.
+        #[arg(long)]
+        resume: bool,
     },
     /// Static torque & drag (soft-string, seed eq. 1): hook load per mode, torque, neutral point.
     TorqueDrag {
@@ -164,19 +167,29 @@ fn main() -> ExitCode {
         Command::Analytic { config, rpm, output, overrides, json } => {
             commands::analytic::analytic(&config, &overrides, &rpm, output, json)
         }
-        Command::Sweep { config, vary, output, analytic, threads, max_duration, tolerance, overrides, quiet } => {
-            commands::sweep::sweep(commands::sweep::SweepRequest {
-                config: &config,
-                overrides: &overrides,
-                vary: &vary,
-                output,
-                analytic,
-                threads,
-                max_duration,
-                tolerance,
-                quiet,
-            })
-        }
+        Command::Sweep {
+            config,
+            vary,
+            output,
+            analytic,
+            threads,
+            max_duration,
+            tolerance,
+            overrides,
+            quiet,
+            resume,
+        } => commands::sweep::sweep(commands::sweep::SweepRequest {
+            config: &config,
+            overrides: &overrides,
+            vary: &vary,
+            output,
+            analytic,
+            threads,
+            max_duration,
+            tolerance,
+            quiet,
+            resume,
+        }),
         Command::Validate { quick, report } => commands::validate::validate(quick, report.as_deref()),
         Command::Modes { config, count, output, overrides, json } => {
             commands::modes::modes(&config, &overrides, count, output, json)

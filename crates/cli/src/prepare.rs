@@ -145,7 +145,7 @@ pub fn stepper_memory(model: &Model) -> u128 {
 }
 
 /// Refuses meshes whose stepper arrays would not fit in memory.
-fn check_memory(model: &Model) -> Result<(), Failure> {
+pub fn check_memory(model: &Model) -> Result<(), Failure> {
     let elements = model.simulation.elements;
     let needed = stepper_memory(model);
     let available = available_memory().unwrap_or(8 << 30);
@@ -161,7 +161,7 @@ fn check_memory(model: &Model) -> Result<(), Failure> {
 }
 
 /// `MemAvailable` from /proc/meminfo, bytes.
-fn available_memory() -> Option<u64> {
+pub fn available_memory() -> Option<u64> {
     let text = std::fs::read_to_string("/proc/meminfo").ok()?;
     let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
     let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;

@@ -11,6 +11,7 @@ mod overrides;
 mod problem;
 mod reader;
 pub mod rop;
+pub mod text_file;
 pub mod units;
 pub mod well;
 
@@ -18,5 +19,6 @@ pub use error::ConfigError;
 pub use load::{load_file, load_str, load_str_in, LoadedConfig};
 pub use overrides::{apply_override, parse_override};
 pub use problem::{Bit, Contact, Fluid, LinearSolver, Model, Rig, RopModel, Scheme, Section, ShockSub, Simulation};
+pub use text_file::read_config_text;
 pub use units::STANDARD_GRAVITY;
 pub use well::{Friction, FrictionInterval, SectionDiameters, Station, Survey, Well};

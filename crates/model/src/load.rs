@@ -18,8 +18,7 @@ pub struct LoadedConfig {
 
 /// Reads a config file and applies `--set` overrides (`KEY=VALUE` strings).
 pub fn load_file(path: &std::path::Path, overrides: &[String]) -> Result<LoadedConfig, ConfigError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|source| ConfigError::Read { path: path.display().to_string(), source })?;
+    let text = crate::text_file::read_config_text(path)?;
     let base = path.parent().unwrap_or(std::path::Path::new(""));
     load_str_in(&text, &path.display().to_string(), base, overrides)
 }
@@ -38,9 +37,8 @@ pub fn load_str_in(
     base: &std::path::Path,
     overrides: &[String],
 ) -> Result<LoadedConfig, ConfigError> {
-    let mut root: toml::Table = text.parse().map_err(|e: toml::de::Error| ConfigError::Toml {
-        path: origin.to_string(),
-        message: e.to_string().trim().to_string(),
+    let mut root: toml::Table = crate::text_file::strip_bom(text).parse().map_err(|e: toml::de::Error| {
+        ConfigError::Toml { path: origin.to_string(), message: e.to_string().trim().to_string() }
     })?;
     for text in overrides {
         let (key, value) = parse_override(text)?;

@@ -81,7 +81,15 @@ pub fn analytic(
 fn print_table(points: &[ResponsePoint]) {
     outln!(
         "{:>9} {:>9} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12}",
-        "RPM", "f Hz", "top mm", "collar mm", "WOB kN", "hook kN", "hook s1 kN", "hook s2 kN", "acc top m/s²"
+        "RPM",
+        "f Hz",
+        "top mm",
+        "collar mm",
+        "WOB kN",
+        "hook kN",
+        "hook s1 kN",
+        "hook s2 kN",
+        "acc top m/s²"
     );
     for p in points {
         outln!(

@@ -171,7 +171,16 @@ fn print_report(p: &Prepared, resolution: &TimeResolution) {
     );
     outln!(
         "  {:<22} {:>9} {:>10} {:>9} {:>9} {:>10} {:>12} {:>8} {:>6} {:>8}",
-        "section", "length m", "area cm²", "E GPa", "ρ kg/m³", "a m/s", "Z N·s/m", "β", "elems", "dx m"
+        "section",
+        "length m",
+        "area cm²",
+        "E GPa",
+        "ρ kg/m³",
+        "a m/s",
+        "Z N·s/m",
+        "β",
+        "elems",
+        "dx m"
     );
     for ((s, beta), elements) in model.sections.iter().zip(&p.statics.buoyancy_factors).zip(&p.mesh.section_elements) {
         outln!(

@@ -3,9 +3,13 @@
 //! its steady state, and writes one HDF5 table (one row per case).
 
 use crate::failure::{Classify, Failure};
+use crate::prepare::stepper_memory;
+use crate::sweep::journal::{journal_path, Fingerprint, Journal};
 use crate::sweep::onset::{onset_grid, onset_ratio, OnsetGrid, GRID_DOC, RATIO_DOC};
 use crate::sweep::spec::{case_count, case_indices, case_overrides, parse_vary, Varied};
-use crate::sweep::{load_cases, prepare_cases, run_case, CaseResult, SweepSettings, ANALYTIC_QUANTITIES, QUANTITIES};
+use crate::sweep::{
+    load_case, prepare_case, run_case, CaseResult, SweepBase, SweepSettings, ANALYTIC_QUANTITIES, QUANTITIES,
+};
 use anyhow::anyhow;
 use bitbounce_model::{load_file, Contact};
 use bitbounce_store::{write_table_file, AttrValue, Column};
@@ -13,6 +17,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 /// What the command line asked for.
 pub struct SweepRequest<'a> {
@@ -25,6 +30,8 @@ pub struct SweepRequest<'a> {
     pub max_duration: Option<String>,
     pub tolerance: Option<f64>,
     pub quiet: bool,
+    /// Continue an interrupted sweep from its journal.
+    pub resume: bool,
 }
 
 pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
@@ -32,14 +39,36 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
         return Err(anyhow!("sweep needs at least one --vary KEY=SPEC")).bad_input();
     }
     let varied: Vec<Varied> = request.vary.iter().map(|v| parse_vary(v)).collect::<Result<_, _>>()?;
+    check_distinct_keys(&varied)?;
     let count = case_count(&varied)?;
+    // Refuse an unwritable output before hours of computing.
+    check_writable(&request.output)?;
+    let journal_path = journal_path(&request.output);
+    if request.resume && !journal_path.exists() {
+        return Err(anyhow!(
+            "--resume: there is no journal {} of an interrupted sweep to resume",
+            journal_path.display()
+        ))
+        .bad_input();
+    }
+    if !request.resume && journal_path.exists() {
+        return Err(anyhow!(
+            "{} is the journal of an interrupted sweep into {}: add --resume (with the same arguments) to run only its remaining cases, or remove it",
+            journal_path.display(),
+            request.output.display()
+        ))
+        .bad_input();
+    }
+    if request.threads == Some(0) {
+        return Err(anyhow!("--threads 0: at least one thread is needed")).bad_input();
+    }
     let base = load_file(request.config, request.overrides).bad_input()?;
     let max_duration = match &request.max_duration {
         None => base.model.simulation.duration,
         Some(text) => {
             let key = format!("--max-duration {text:?}");
             let q = bitbounce_model::units::parse_quantity(text).bad_input_with(&key)?;
-            if q.dimension != bitbounce_model::units::Dimension::TIME || q.value <= 0.0 {
+            if q.dimension != bitbounce_model::units::Dimension::TIME || !(q.value > 0.0 && q.value.is_finite()) {
                 return Err(anyhow!("{key}: expected a positive time, e.g. \"120 s\"")).bad_input();
             }
             q.value
@@ -50,41 +79,89 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
         return Err(anyhow!("--tolerance {tolerance}: must be a positive number")).bad_input();
     }
     let settings = SweepSettings { max_duration, tolerance, analytic: request.analytic };
-    let case_sets: Vec<Vec<String>> = (0..count).map(|i| case_overrides(&varied, i)).collect();
-    let prepared = prepare_cases(load_cases(request.config, request.overrides, &case_sets, &settings)?)?;
-    // Refuse an unwritable output before hours of computing.
-    check_writable(&request.output)?;
+    let sweep_base = SweepBase::read(request.config, request.overrides)?;
+    crate::interrupt::poll();
+
+    // Every case checked before any runs, one at a time (nothing kept but
+    // what the table needs): bad input fails first.
+    let checked = check_cases(&sweep_base, &varied, &settings, count, request.threads)?;
+    let threads = thread_count(request.threads, count, checked.case_memory);
+    if let Some(note) = &threads.note {
+        errln!("note: {note}");
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.count)
+        .build()
+        .map_err(|e| anyhow!("cannot start {} threads: {e}", threads.count))
+        .runtime()?;
+    pool.install(|| prepare_all(&sweep_base, &varied, &settings, count))?;
+
+    let fingerprint = fingerprint(&base.resolved, &request, &settings);
+    let mut results: Vec<Option<CaseResult>> = vec![None; count];
+    let journal = if request.resume {
+        let (journal, rows) =
+            Journal::resume(&journal_path, &fingerprint, count).map_err(|e| anyhow!("--resume: {e}")).bad_input()?;
+        for (index, row) in rows {
+            results[index] = Some(row);
+        }
+        journal
+    } else {
+        Journal::create(&journal_path, &fingerprint, count)
+            .bad_input_with(format!("cannot create the sweep journal {}", journal_path.display()))?
+    };
+    let resumed = results.iter().filter(|r| r.is_some()).count();
+    let journal = Mutex::new(journal);
+    let journal_error: Mutex<Option<std::io::Error>> = Mutex::new(None);
 
     let bar = progress_bar(count as u64, request.quiet);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(request.threads.unwrap_or(0))
-        .build()
-        .map_err(|e| anyhow!("cannot start {} threads: {e}", request.threads.unwrap_or(0)))
-        .runtime()?;
-    let results: Vec<CaseResult> = pool.install(|| {
-        prepared
-            .par_iter()
-            .map(|case| {
-                let result = run_case(case, &settings);
+    bar.inc(resumed as u64);
+    let interrupt = crate::interrupt::flag();
+    pool.install(|| {
+        results.par_iter_mut().enumerate().filter(|(_, slot)| slot.is_none()).for_each(|(index, slot)| {
+            if crate::interrupt::raised() {
+                return;
+            }
+            // Checked above: preparing again cannot fail but for memory.
+            let row = match prepare_case(&sweep_base, &case_overrides(&varied, index), &settings) {
+                Ok(prepared) => run_case(&prepared, &settings, interrupt),
+                Err(failure) => Some(failed_case(&settings, failure.message())),
+            };
+            if let Some(row) = row {
+                let mut journal = journal.lock().unwrap_or_else(|p| p.into_inner());
+                if let Err(error) = journal.record(index, &row) {
+                    journal_error.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(error);
+                }
+                *slot = Some(row);
                 bar.inc(1);
-                result
-            })
-            .collect()
+            }
+        });
     });
     bar.finish_and_clear();
+    let journal = journal.into_inner().unwrap_or_else(|p| p.into_inner());
+    if let Some(error) = journal_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        return Err(anyhow!("cannot record finished cases in {}: {error}", journal.path().display())).runtime();
+    }
+    let finished = results.iter().filter(|r| r.is_some()).count();
+    if finished < count {
+        return Err(anyhow!(
+            "{}: {finished} of {count} cases finished ({resumed} from before); they are kept in {} and `bitbounce sweep` with the same arguments and --resume runs the other {}",
+            crate::interrupt::MESSAGE,
+            journal.path().display(),
+            count - finished
+        ))
+        .runtime();
+    }
+    let results: Vec<CaseResult> = results.into_iter().flatten().collect();
 
     // The linear lift-off onset, for unilateral sweeps or on request.
-    let unilateral = prepared.iter().any(|p| p.model().bit.contact == Contact::Unilateral);
-    let onset = (request.analytic || unilateral).then(|| {
-        let ratios: Vec<f64> = prepared.iter().map(|p| onset_ratio(p.model())).collect();
-        let text = std::fs::read_to_string(request.config).unwrap_or_default();
-        let base_dir = request.config.parent().unwrap_or(Path::new(""));
+    let onset = (request.analytic || checked.unilateral).then(|| {
         let origin = request.config.display().to_string();
-        let grid = pool.install(|| onset_grid(&text, &origin, base_dir, request.overrides, &varied));
-        Onset { ratios, grid }
+        let grid = pool.install(|| onset_grid(&sweep_base.text, &origin, &sweep_base.dir, request.overrides, &varied));
+        Onset { ratios: checked.onset_ratios, grid }
     });
 
     write_sweep(&request.output, &base.resolved, &varied, &results, onset.as_ref())?;
+    journal.remove().runtime()?;
     if !request.quiet {
         print_table(&varied, &results, onset.as_ref());
         outln!("{count} cases → {}", request.output.display());
@@ -92,7 +169,9 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
     let failures: Vec<String> = results
         .iter()
         .enumerate()
-        .filter_map(|(i, r)| r.failure.as_ref().map(|f| format!("case {i} ({}): {f}", case_sets[i].join(" "))))
+        .filter_map(|(i, r)| {
+            r.failure.as_ref().map(|f| format!("case {i} ({}): {f}", case_overrides(&varied, i).join(" ")))
+        })
         .collect();
     if !failures.is_empty() {
         return Err(anyhow!("{} of {count} cases failed (NaN in the table):\n{}", failures.len(), failures.join("\n")))
@@ -101,7 +180,136 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
     Ok(())
 }
 
+/// A case that could not be prepared when its turn came (memory): its row
+/// is NaN with the reason.
+fn failed_case(settings: &SweepSettings, why: String) -> CaseResult {
+    CaseResult {
+        time_domain: [f64::NAN; QUANTITIES.len()],
+        analytic: settings.analytic.then_some([f64::NAN; ANALYTIC_QUANTITIES.len()]),
+        failure: Some(why),
+    }
+}
+
+/// The same key varied twice would run every case and fail at the end.
+fn check_distinct_keys(varied: &[Varied]) -> Result<(), Failure> {
+    for (i, v) in varied.iter().enumerate() {
+        if varied[..i].iter().any(|w| w.key == v.key) {
+            return Err(anyhow!("--vary {} is given twice; list all its values in one --vary", v.key)).bad_input();
+        }
+    }
+    Ok(())
+}
+
+/// What the first pass over the cases learnt.
+struct Checked {
+    /// The largest case's stepper memory, bytes.
+    case_memory: u128,
+    unilateral: bool,
+    /// The linear lift-off onset ratio of each case.
+    onset_ratios: Vec<f64>,
+}
+
+/// Loads every case (config, overrides, memory guard, mesh), in parallel on
+/// the cores, keeping only what the table needs.
+fn check_cases(
+    base: &SweepBase<'_>,
+    varied: &[Varied],
+    settings: &SweepSettings,
+    count: usize,
+    threads: Option<usize>,
+) -> Result<Checked, Failure> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(cores).min(cores).min(count).max(1))
+        .build()
+        .map_err(|e| anyhow!("cannot start threads: {e}"))
+        .runtime()?;
+    let loaded: Result<Vec<(u128, bool, f64)>, Failure> = pool.install(|| {
+        (0..count)
+            .into_par_iter()
+            .map(|index| {
+                if crate::interrupt::raised() {
+                    return Err(anyhow!("{}; nothing was written", crate::interrupt::MESSAGE)).runtime();
+                }
+                let loaded = load_case(base, &case_overrides(varied, index), settings)?;
+                let model = &loaded.model;
+                Ok((stepper_memory(model), model.bit.contact == Contact::Unilateral, onset_ratio(model)))
+            })
+            .collect()
+    });
+    let loaded = loaded?;
+    Ok(Checked {
+        case_memory: loaded.iter().map(|c| c.0).max().unwrap_or(0),
+        unilateral: loaded.iter().any(|c| c.1),
+        onset_ratios: loaded.into_iter().map(|c| c.2).collect(),
+    })
+}
+
+/// Meshes and plans every case (an implicit case's system factorised), one
+/// at a time per thread: bad input again fails before any run.
+fn prepare_all(base: &SweepBase<'_>, varied: &[Varied], settings: &SweepSettings, count: usize) -> Result<(), Failure> {
+    (0..count).into_par_iter().try_for_each(|index| {
+        if crate::interrupt::raised() {
+            return Err(anyhow!("{}; nothing was written", crate::interrupt::MESSAGE)).runtime();
+        }
+        prepare_case(base, &case_overrides(varied, index), settings).map(drop)
+    })
+}
+
+/// How many worker threads, and why fewer than asked.
+struct Threads {
+    count: usize,
+    note: Option<String>,
+}
+
+/// `--threads` (default: one per core) capped to the cases, the cores and
+/// the memory for that many cases at once.
+fn thread_count(requested: Option<usize>, cases: usize, case_memory: u128) -> Threads {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let available = crate::prepare::available_memory().unwrap_or(8 << 30);
+    let by_memory = if case_memory == 0 { usize::MAX } else { (u128::from(available) / case_memory).max(1) as usize };
+    let wanted = requested.unwrap_or(cores);
+    let count = wanted.min(cores).min(cases).min(by_memory).max(1);
+    let note = (count < wanted).then(|| {
+        let mut limits = Vec::new();
+        if cases < wanted {
+            limits.push(format!("{cases} cases"));
+        }
+        if cores < wanted {
+            limits.push(format!("{cores} cores"));
+        }
+        if by_memory < wanted.min(cores).min(cases) {
+            limits.push(format!(
+                "memory for {by_memory} cases at once ({:.1} GiB each, {:.1} GiB available)",
+                case_memory as f64 / f64::from(1u32 << 30),
+                available as f64 / f64::from(1u32 << 30)
+            ));
+        }
+        format!("{count} worker threads instead of {wanted}: the sweep has {}", limits.join(", "))
+    });
+    Threads { count, note }
+}
+
+/// What the results depend on: a journal resumes only the same sweep.
+fn fingerprint(resolved: &str, request: &SweepRequest<'_>, settings: &SweepSettings) -> Fingerprint {
+    let vary = request.vary.join("\n");
+    let max_duration = format!("{:016x}", settings.max_duration.to_bits());
+    let tolerance = format!("{:016x}", settings.tolerance.to_bits());
+    let analytic = settings.analytic.to_string();
+    Fingerprint::of(&[
+        ("version", env!("CARGO_PKG_VERSION")),
+        ("config", resolved),
+        ("--vary", &vary),
+        ("--max-duration", &max_duration),
+        ("--tolerance", &tolerance),
+        ("--analytic", &analytic),
+    ])
+}
+
 fn check_writable(output: &Path) -> Result<(), Failure> {
+    if output.is_dir() {
+        return Err(anyhow!("cannot write the output file {}: it is a directory", output.display())).bad_input();
+    }
     let dir = output.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     if !dir.is_dir() {
         return Err(anyhow!("cannot write the output file {}: {} is not a directory", output.display(), dir.display()))

@@ -5,18 +5,19 @@
 //! deterministic, so results are bit-identical whatever the thread count.
 //! Nothing touches HDF5 here: the command writes the table from one place.
 
+pub mod journal;
 pub mod onset;
 pub mod spec;
 
 use crate::failure::{Classify, Failure};
-use crate::prepare::{prepare_loaded, Prepared};
-use crate::simulation::{simulate, Until};
+use crate::prepare::{check_memory, prepare_loaded, Prepared};
+use crate::simulation::{simulate_observed, Until};
 use bitbounce_analytic::steady_state;
-use bitbounce_integrator::{RunError, RunOutcome};
+use bitbounce_integrator::{Observer, ObserverError, RunError, RunOutcome, Scheduled, StateView};
 use bitbounce_mesh::Mesh;
-use bitbounce_model::{load_file, Contact, LoadedConfig, Scheme};
+use bitbounce_model::{load_str_in, Contact, LoadedConfig, Scheme};
 use std::path::Path;
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The time-domain figures of a case, with their units, in column order.
 pub const QUANTITIES: [(&str, &str); 16] = [
@@ -68,51 +69,105 @@ pub struct CaseResult {
     pub failure: Option<String>,
 }
 
-/// Loads every case up front, so bad input fails before anything runs.
-pub fn load_cases(
-    config: &Path,
-    base: &[String],
-    overrides: &[Vec<String>],
-    settings: &SweepSettings,
-) -> Result<Vec<LoadedConfig>, Failure> {
-    overrides
-        .iter()
-        .map(|case| {
-            let all: Vec<String> = base.iter().chain(case).cloned().collect();
-            let mut loaded = load_file(config, &all).bad_input_with(format!("sweep case {}", case.join(" ")))?;
-            loaded.model.simulation.duration = settings.max_duration;
-            loaded.model.simulation.steady_tolerance = settings.tolerance;
-            // A sweep stores no series: the output interval only samples the
-            // steady-state fit, so where a case's step (a deeper string, a
-            // coarser mesh) exceeds it, it takes the step instead of failing.
-            let simulation = &loaded.model.simulation;
-            let dt = match simulation.scheme {
-                Scheme::Explicit => {
-                    let mesh = Mesh::new(&loaded.model.sections, simulation.elements).bad_input()?;
-                    simulation.courant * mesh.wave_time_step()
-                }
-                Scheme::Implicit => simulation.time_step.unwrap_or(0.0),
-            };
-            loaded.model.simulation.output_interval = simulation.output_interval.max(dt);
-            Ok(loaded)
-        })
-        .collect()
+/// The base of every case, read once: the config text (plus `--set`), to
+/// which each case adds its `--vary` values. Cases are made from it one at a
+/// time, so a sweep's memory does not grow with its case count.
+pub struct SweepBase<'a> {
+    pub text: String,
+    pub origin: String,
+    /// Where the config's relative file names (a survey) are.
+    pub dir: std::path::PathBuf,
+    pub overrides: &'a [String],
 }
 
-/// Mesh and plan of every case (bad input again fails before any run).
-pub fn prepare_cases(cases: Vec<LoadedConfig>) -> Result<Vec<Prepared>, Failure> {
-    cases.into_iter().map(prepare_loaded).collect()
+impl<'a> SweepBase<'a> {
+    pub fn read(config: &Path, overrides: &'a [String]) -> Result<Self, Failure> {
+        let text = bitbounce_model::read_config_text(config).bad_input()?;
+        Ok(SweepBase {
+            text,
+            origin: config.display().to_string(),
+            dir: config.parent().unwrap_or(Path::new("")).to_path_buf(),
+            overrides,
+        })
+    }
 }
+
+/// Loads one case (`case`: its `--set` values): bad input names the case.
+/// The memory guard comes before any mesh is built.
+pub fn load_case(base: &SweepBase<'_>, case: &[String], settings: &SweepSettings) -> Result<LoadedConfig, Failure> {
+    let all: Vec<String> = base.overrides.iter().chain(case).cloned().collect();
+    let context = || format!("sweep case {}", case.join(" "));
+    let mut loaded = load_str_in(&base.text, &base.origin, &base.dir, &all).bad_input_with(context())?;
+    loaded.model.simulation.duration = settings.max_duration;
+    loaded.model.simulation.steady_tolerance = settings.tolerance;
+    check_memory(&loaded.model).map_err(|f| Failure::BadInput(anyhow::anyhow!("{}: {}", context(), f.message())))?;
+    // A sweep stores no series: the output interval only samples the
+    // steady-state fit, so where a case's step (a deeper string, a
+    // coarser mesh) exceeds it, it takes the step instead of failing.
+    let simulation = &loaded.model.simulation;
+    let dt = match simulation.scheme {
+        Scheme::Explicit => {
+            let mesh = Mesh::new(&loaded.model.sections, simulation.elements).bad_input_with(context())?;
+            simulation.courant * mesh.wave_time_step()
+        }
+        Scheme::Implicit => simulation.time_step.unwrap_or(0.0),
+    };
+    loaded.model.simulation.output_interval = simulation.output_interval.max(dt);
+    Ok(loaded)
+}
+
+/// Loads and prepares one case (mesh, plan, factorisation).
+pub fn prepare_case(base: &SweepBase<'_>, case: &[String], settings: &SweepSettings) -> Result<Prepared, Failure> {
+    let loaded = load_case(base, case, settings)?;
+    prepare_loaded(loaded).map_err(|f| {
+        let message = format!("sweep case {}: {}", case.join(" "), f.message());
+        match f {
+            Failure::BadInput(_) => Failure::BadInput(anyhow::anyhow!(message)),
+            Failure::Runtime(_) => Failure::Runtime(anyhow::anyhow!(message)),
+        }
+    })
+}
+
+/// Raises a case's own stop flag when the process is asked to stop, so a
+/// signal ends the running cases at their next few steps.
+struct InterruptRelay<'a> {
+    interrupt: &'a AtomicBool,
+    stop: &'a AtomicBool,
+}
+
+impl Observer for InterruptRelay<'_> {
+    fn observe(&mut self, _: &StateView<'_>) -> Result<(), ObserverError> {
+        if self.interrupt.load(Ordering::Relaxed) {
+            self.stop.store(true, Ordering::Relaxed);
+        }
+        Ok(())
+    }
+}
+
+/// Steps between two looks at the interrupt flag.
+const INTERRUPT_EVERY: u64 = 256;
 
 /// Runs one case to its steady state (bonded), or for its whole maximum
 /// duration (unilateral contact or `[rop]`: the lift-off fraction and the
 /// mean ROP are those of the second half of the run, which a settled stop
 /// could leave empty).
-pub fn run_case(prepared: &Prepared, settings: &SweepSettings) -> CaseResult {
+/// `None` when `interrupt` was raised before the case finished (its figures
+/// would not be those of a whole run).
+pub fn run_case(prepared: &Prepared, settings: &SweepSettings, interrupt: &AtomicBool) -> Option<CaseResult> {
     let stop = AtomicBool::new(false);
     let model = prepared.model();
     let settled = model.bit.contact == Contact::Bonded && model.rop.is_none();
-    let simulated = simulate(prepared, None, true, Until { stop: Some(&stop), settled });
+    let mut relay = InterruptRelay { interrupt, stop: &stop };
+    let simulated = simulate_observed(
+        prepared,
+        None,
+        true,
+        Until { stop: Some(&stop), settled },
+        &mut [Scheduled { every: INTERRUPT_EVERY, observer: &mut relay }],
+    );
+    if interrupt.load(Ordering::Relaxed) {
+        return None;
+    }
     let failure = match &simulated.outcome {
         Ok(RunOutcome::Complete { .. } | RunOutcome::Interrupted { .. }) => None,
         Err(e @ RunError::Unstable { .. }) | Err(e @ RunError::Observer { .. }) => Some(e.to_string()),
@@ -165,7 +220,7 @@ pub fn run_case(prepared: &Prepared, settings: &SweepSettings) -> CaseResult {
             Err(_) => [f64::NAN; ANALYTIC_QUANTITIES.len()],
         }
     });
-    CaseResult { time_domain, analytic, failure }
+    Some(CaseResult { time_domain, analytic, failure })
 }
 
 /// Fraction of a period a bonded WOB `mean + A sin(ωt + φ)` is tensile —

@@ -187,10 +187,11 @@ pub(super) fn check_survey_span(survey: &Survey, string_length: f64) -> Result<(
 /// blank lines and lines starting with `#` are skipped.
 pub(super) fn read_survey_file(base: &Path, written: &str) -> Result<Survey, ConfigError> {
     let path = base.join(written);
-    let text = std::fs::read_to_string(&path).map_err(|e| ConfigError::Invalid {
-        key: "well.survey".into(),
-        reason: format!("cannot read the survey file {}: {e}", path.display()),
-    })?;
+    let text =
+        crate::text_file::read_text(&path, crate::text_file::MAX_SURVEY_BYTES).map_err(|e| ConfigError::Invalid {
+            key: "well.survey".into(),
+            reason: format!("cannot read the survey file {}: {e}", path.display()),
+        })?;
     read_survey_csv(&path.display().to_string(), &text)
 }
 
@@ -198,8 +199,11 @@ pub(super) fn read_survey_file(base: &Path, written: &str) -> Result<Survey, Con
 pub(super) fn read_survey_csv(source: &str, text: &str) -> Result<Survey, ConfigError> {
     let invalid = |reason: String| ConfigError::Invalid { key: "well.survey".into(), reason };
     let source = source.to_string();
-    let mut lines =
-        text.lines().enumerate().map(|(i, l)| (i + 1, l.trim())).filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
+    let mut lines = crate::text_file::strip_bom(text)
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim()))
+        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
     let Some((_, header_line)) = lines.next() else {
         return Err(invalid(format!("{source}: empty file; expected a header such as md_ft,inc_deg,azi_deg")));
     };
