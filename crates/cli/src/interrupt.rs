@@ -2,15 +2,16 @@
 //! terminal or a job scheduler's time limit): one handler for the whole
 //! process, installed by the binary before any command runs.
 //!
-//! Commands with long loops (`run`, `sweep`, `validate`, `analytic`) *poll*:
-//! the handler only raises [`flag`], and they stop at their next step or
-//! case, close their files and return [`Interrupted`]-style failures (exit 1).
-//! The others are short or sit in one library call (an eigen-solve): for
-//! them the handler ends the process itself with exit 1 and a message — but
-//! never while they hold [`writing`], so an output file is either complete
-//! or absent.
+//! Commands with long loops (`run`, `sweep`, `validate`) *poll*: the
+//! handler only raises [`flag`], and they stop at their next step or case,
+//! close their files and fail with exit 1. The others are short or sit in
+//! one library call (an eigen-solve, a figure): for them the handler ends
+//! the process itself with exit 1 and a message — never while they hold
+//! [`writing`], and after removing a file registered with
+//! [`remove_on_signal`] — so an output file is either complete or absent.
 
 use std::io::Write;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 
@@ -19,6 +20,7 @@ static POLLING: AtomicBool = AtomicBool::new(false);
 static WRITING: Mutex<()> = Mutex::new(());
 
 static WROTE: AtomicBool = AtomicBool::new(false);
+static REMOVE: Mutex<Option<PathBuf>> = Mutex::new(None);
 
 /// What the handler says when it ends a non-polling command.
 pub const MESSAGE: &str = "interrupted by a signal (INT, TERM or HUP)";
@@ -34,6 +36,9 @@ pub fn install() {
         }
         // Wait for a file being written to be finished (or removed).
         let _guard = WRITING.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        if let Some(path) = REMOVE.lock().unwrap_or_else(|p| p.into_inner()).take() {
+            let _ = std::fs::remove_file(path);
+        }
         let written =
             if WROTE.load(Ordering::SeqCst) { "the output file was complete before it" } else { "nothing was written" };
         let _ = writeln!(std::io::stderr(), "error: {MESSAGE}; {written}");
@@ -74,4 +79,20 @@ impl Writing {
 /// Enters the section during which a signal waits (see [`Writing`]).
 pub fn writing() -> Writing {
     Writing(WRITING.lock().unwrap_or_else(|poisoned| poisoned.into_inner()))
+}
+
+/// While it lives, a signal removes `path` (a figure being drawn straight
+/// into its file) before the process ends.
+pub struct RemoveOnSignal(());
+
+impl Drop for RemoveOnSignal {
+    fn drop(&mut self) {
+        REMOVE.lock().unwrap_or_else(|p| p.into_inner()).take();
+    }
+}
+
+/// See [`RemoveOnSignal`].
+pub fn remove_on_signal(path: &Path) -> RemoveOnSignal {
+    *REMOVE.lock().unwrap_or_else(|p| p.into_inner()) = Some(path.to_path_buf());
+    RemoveOnSignal(())
 }

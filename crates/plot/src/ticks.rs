@@ -10,9 +10,16 @@ pub(crate) fn finite_extent(values: impl IntoIterator<Item = f64>) -> Option<(f6
     })
 }
 
+/// Largest axis end: beyond it `hi − lo` and plotters' tick arithmetic
+/// overflow to infinity (its tick search then never ends). Data past it is
+/// drawn at the frame's edge.
+pub(crate) const AXIS_LIMIT: f64 = f64::MAX / 8.0;
+
 /// `extent` widened by `fraction` of its span on each side; a single value gets
-/// a span of its own size (or ±1 around zero).
+/// a span of its own size (or ±1 around zero). Ends are kept within
+/// ±[`AXIS_LIMIT`] (after padding: ±4·AXIS_LIMIT at most for `fraction` ≤ 1).
 pub(crate) fn padded((lo, hi): (f64, f64), fraction: f64) -> (f64, f64) {
+    let (lo, hi) = (lo.clamp(-AXIS_LIMIT, AXIS_LIMIT), hi.clamp(-AXIS_LIMIT, AXIS_LIMIT));
     let span = hi - lo;
     if span > f64::EPSILON * lo.abs().max(hi.abs()) {
         (lo - fraction * span, hi + fraction * span)
@@ -158,5 +165,8 @@ mod tests {
         assert_eq!(padded((0.0, 10.0), 0.05), (-0.5, 10.5));
         assert_eq!(padded((5.0, 5.0), 0.05), (4.5, 5.5));
         assert_eq!(padded((0.0, 0.0), 0.05), (-1.0, 1.0));
+        // ±9.5e307: the span would overflow; the ends stay finite and their span too.
+        let (lo, hi) = padded((-9.5e307, 9.5e307), 0.06);
+        assert!(lo.is_finite() && hi.is_finite() && (hi - lo).is_finite(), "{lo} {hi}");
     }
 }

@@ -26,6 +26,8 @@ pub fn modes(
 ) -> Result<(), Failure> {
     let loaded = load_file(config, overrides).bad_input()?;
     let model = &loaded.model;
+    // The mesh's eigenvalues need its arrays: the same guard as a run's.
+    crate::prepare::check_memory(model)?;
     let (continuum, discrete) = modes_of(model, count)?;
     if let Some(output) = output {
         write_modes(&output, &loaded.resolved, model.bit.lobes, &continuum, &discrete)?;

@@ -95,9 +95,12 @@ pub fn plot(args: PlotArgs) -> Result<(), Failure> {
         style: args.style,
         title: args.title,
     };
-    // The figure is drawn and saved in one call: a signal waits for it.
+    // The figure is drawn into its file: a signal removes it.
+    let drawing = crate::interrupt::remove_on_signal(&output);
+    let report = classify(draw(&args.files, &output, &options));
     let writing = crate::interrupt::writing();
-    let report = classify(draw(&args.files, &output, &options))?;
+    drop(drawing);
+    let report = report?;
     writing.done();
     outln!("{}: {} of {} {} file(s)", report.output.display(), report.what, args.files.len(), report.kind.name());
     Ok(())

@@ -122,3 +122,48 @@ fn a_torque_drag_file_says_what_it_can_plot_and_draws_one_file() {
     assert!(message.contains("one file"), "{message}");
     assert!(!out.exists(), "nothing written");
 }
+
+/// Issue 12 row 11: a series alternating ±9.5e304 m is ±9.5e307 mm on the
+/// axis, whose span overflows to infinity; the plot spun forever. Every
+/// figure of such a file must finish (here: within a minute on a thread).
+#[test]
+fn extreme_values_whose_span_overflows_still_plot() {
+    let dir = tempfile::tempdir().unwrap();
+    let n = 2001;
+    let time: Vec<f64> = (0..n).map(|i| i as f64 * 1e-3).collect();
+    let swing = |scale: f64| (0..n).map(|i| if i % 2 == 0 { scale } else { -scale }).collect::<Vec<f64>>();
+    let mut columns = vec![Column { path: "/time".into(), units: "s".into(), values: time }];
+    for probe in ["top", "collar_bottom", "bit"] {
+        for (quantity, units) in [("displacement", "m"), ("velocity", "m/s"), ("acceleration", "m/s^2")] {
+            columns.push(Column {
+                path: format!("/probes/{probe}/{quantity}"),
+                units: units.into(),
+                values: swing(9.5e304),
+            });
+        }
+    }
+    for force in ["wob", "hook_load", "hook_load_scenario1", "hook_load_scenario2"] {
+        columns.push(Column { path: format!("/forces/{force}"), units: "N".into(), values: swing(f64::MAX) });
+    }
+    let run = write_table_file(
+        &dir.path().join("extreme.h5"),
+        &root("title = \"extreme\"\n[bit]\nrpm = 100\n"),
+        &columns,
+        &[("/".into(), vec![("kind".into(), bitbounce_store::AttrValue::Str("run".into()))])],
+    )
+    .unwrap();
+    let out = dir.path().to_path_buf();
+    let (done, finished) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        for name in ["forces", "displacement", "velocity", "acceleration", "wob"] {
+            for units in [crate::UnitSystem::Si, crate::UnitSystem::Field] {
+                let options = PlotOptions { size: (320, 240), units, ..what(name) };
+                let figure = out.join(format!("{name}.png"));
+                let result = plot(std::slice::from_ref(&run), &figure, &options);
+                assert!(result.is_ok(), "{name}: {:?}", result.err());
+            }
+        }
+        done.send(()).unwrap();
+    });
+    finished.recv_timeout(std::time::Duration::from_secs(60)).expect("a plot of extreme values never finished");
+}
