@@ -190,8 +190,12 @@ impl Observer for Recorder<'_> {
                     (_, rop) => rop.map_or(0.0, |r| r.total.depth),
                 },
             ];
+            let stored = &row[..SERIES - usize::from(self.rop.is_none())];
+            if let Some(i) = stored.iter().position(|v| !v.is_finite()) {
+                return Err(non_finite(i, row[i]).into());
+            }
             if let Some(writer) = &mut self.writer {
-                writer.push(&row[..SERIES - usize::from(self.rop.is_none())])?;
+                writer.push(stored)?;
             }
             self.steady.push(
                 view.time,
@@ -219,6 +223,37 @@ impl Observer for Recorder<'_> {
         }
         Ok(())
     }
+}
+
+/// The row's series in order (as [`run_series`] names them).
+const ROW_SERIES: [&str; SERIES] = [
+    "/time",
+    "/probes/top/displacement",
+    "/probes/top/velocity",
+    "/probes/top/acceleration",
+    "/probes/collar_bottom/displacement",
+    "/probes/collar_bottom/velocity",
+    "/probes/collar_bottom/acceleration",
+    "/probes/bit/displacement",
+    "/probes/bit/velocity",
+    "/probes/bit/acceleration",
+    "/forces/wob",
+    "/forces/hook_load",
+    "/forces/hook_load_scenario1",
+    "/forces/hook_load_scenario2",
+    "/bit/contact",
+    "/bit/drilled_depth",
+];
+
+/// A sample that is not a number stops the run, naming the series (and,
+/// for the drilled depth, the law that made it).
+fn non_finite(index: usize, value: f64) -> String {
+    let cause = if ROW_SERIES[index] == "/bit/drilled_depth" {
+        ": the [rop] law's rate overflows (rop.coefficient or an exponent far too large)"
+    } else {
+        ""
+    };
+    format!("{} became {value}{cause}", ROW_SERIES[index])
 }
 
 /// Gap between the bit in flight and the rock, m: how far the bit sits

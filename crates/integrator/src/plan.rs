@@ -14,6 +14,10 @@ pub enum PlanError {
     TimeStepAboveQuarterPeriod { dt: f64, period: f64 },
     #[error("`simulation.output_interval` = {interval:.3e} s is smaller than the time step dt = {dt:.3e} s; use at least dt")]
     OutputIntervalBelowStep { interval: f64, dt: f64 },
+    #[error("`simulation.duration` = {duration:.4e} s is shorter than one time step dt = {dt:.4e} s: nothing would be computed")]
+    DurationBelowStep { duration: f64, dt: f64 },
+    #[error("`simulation.output_interval` = {interval:.4e} s is longer than `simulation.duration` = {duration:.4e} s: only the initial state would be stored")]
+    OutputIntervalAboveDuration { interval: f64, duration: f64 },
     #[error("`simulation.duration` = {duration} s needs {steps:.3e} steps of dt = {dt:.3e} s, more than the {limit:.0e} a run may take")]
     TooManySteps { duration: f64, dt: f64, steps: f64, limit: f64 },
 }
@@ -79,6 +83,9 @@ impl StepPlan {
     fn with_step(model: &Model, mesh: &Mesh, dt: f64) -> Result<Self, PlanError> {
         let wave_time_step = mesh.wave_time_step();
         let duration = model.simulation.duration;
+        if duration < dt * (1.0 - 1e-9) {
+            return Err(PlanError::DurationBelowStep { duration, dt });
+        }
         let steps = (duration / dt - 1e-9).ceil().max(1.0);
         if steps > MAX_STEPS {
             return Err(PlanError::TooManySteps { duration, dt, steps, limit: MAX_STEPS });
@@ -88,6 +95,9 @@ impl StepPlan {
             return Err(PlanError::OutputIntervalBelowStep { interval, dt });
         }
         let output_stride = ((interval / dt).round() as u64).max(1);
+        if output_stride as f64 > steps {
+            return Err(PlanError::OutputIntervalAboveDuration { interval, duration });
+        }
         Ok(StepPlan { dt, wave_time_step, courant: mesh.max_courant(dt), steps: steps as u64, output_stride })
     }
 

@@ -143,6 +143,9 @@ fn read_model(root: &toml::Table, base: &std::path::Path) -> Result<Model, Confi
         });
     }
     check_unilateral(&bit, &simulation)?;
+    if let Some(law) = &rop {
+        check_rop_bound(law, &bit, rop_feed_rate)?;
+    }
     Ok(Model { title, sections, diameters, rig, shock_sub, bit, fluid, well, simulation, rop, rop_feed_rate })
 }
 
@@ -205,6 +208,14 @@ fn read_bit(t: &mut TableReader) -> Result<Bit, ConfigError> {
     let lobes = u32::try_from(lobes)
         .map_err(|_| ConfigError::Invalid { key: "bit.lobes".into(), reason: "too large".into() })?;
     let amplitude = t.required_non_negative("amplitude", D::LENGTH)?;
+    t.require(
+        "amplitude",
+        amplitude <= Bit::MAX_AMPLITUDE,
+        &format!(
+            "{amplitude:.4e} m is above {} m: a bottom-hole pattern is millimetres to centimetres high",
+            Bit::MAX_AMPLITUDE
+        ),
+    )?;
     let wob = t.required_non_negative("wob", D::FORCE)?;
     let contact = match t.optional_choice("contact", &["bonded", "unilateral"])? {
         None | Some("bonded") => Contact::Bonded,
@@ -262,6 +273,35 @@ fn read_rop(t: &mut TableReader) -> Result<RopModel, ConfigError> {
         t.require("cutting_ratio", cutting_ratio > 0.0, "must be positive")?;
         Ok(RopModel::Detournay { intrinsic_specific_energy, cutting_ratio, friction_wob, bit_diameter })
     }
+}
+
+/// Fastest drilling accepted, m/s (3600 m/h; record rates are ~ 0.1 m/s):
+/// a law whose ROP at WOB0 is above it (or not finite) has a coefficient
+/// or exponent off by orders of magnitude.
+pub const MAX_ROP: f64 = 1.0;
+
+fn check_rop_bound(law: &RopModel, bit: &Bit, feed_rate: Option<f64>) -> Result<(), ConfigError> {
+    let rop = law.rate(bit.wob, bit.rpm);
+    if !(rop.is_finite() && rop <= MAX_ROP) {
+        let key = match law {
+            RopModel::Bingham { .. } => "rop.coefficient",
+            RopModel::Detournay { .. } => "rop.intrinsic_specific_energy",
+        };
+        return Err(ConfigError::Invalid {
+            key: key.into(),
+            reason: format!(
+                "the law gives ROP = {rop:.4e} m/s at WOB0 = {:.4e} N and {} RPM, above {MAX_ROP} m/s (3600 m/h): check the coefficient and exponents (SI units)",
+                bit.wob, bit.rpm
+            ),
+        });
+    }
+    if let Some(feed) = feed_rate.filter(|&f| f > MAX_ROP) {
+        return Err(ConfigError::Invalid {
+            key: "rop.feed_rate".into(),
+            reason: format!("{feed:.4e} m/s is above {MAX_ROP} m/s (3600 m/h)"),
+        });
+    }
+    Ok(())
 }
 
 /// What the unilateral contact needs of the scheme: under the explicit

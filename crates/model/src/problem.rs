@@ -114,6 +114,10 @@ pub struct Bit {
 }
 
 impl Bit {
+    /// Largest `bit.amplitude` accepted, m: a rock surface pattern is mm to
+    /// cm high; a metre is already far outside the linear axial model.
+    pub const MAX_AMPLITUDE: f64 = 1.0;
+
     /// Excitation angular frequency `ω = lobes · RPM · 2π/60`, rad/s.
     pub fn excitation_angular_frequency(&self) -> f64 {
         f64::from(self.lobes) * self.rpm * std::f64::consts::TAU / 60.0

@@ -264,6 +264,7 @@ pub(crate) fn read_well(t: &mut TableReader, base: &Path, string_length: f64) ->
         Some(_) => {
             let mu = t.number("friction", "a friction coefficient")?;
             t.require("friction", mu >= 0.0, &format!("must not be negative (found {mu})"))?;
+            t.require("friction", mu <= MAX_FRICTION, &above_max_friction(mu))?;
             Friction::uniform(mu)
         }
     };
@@ -273,6 +274,14 @@ pub(crate) fn read_well(t: &mut TableReader, base: &Path, string_length: f64) ->
 
 /// `[[well.friction]]` intervals: `name`, `to` (MD of the lower end; may be
 /// left out on the last) and `coefficient`.
+/// Largest wall friction coefficient accepted: measured ones are 0.1–0.5
+/// (steel on casing, on rock); a few would already lock the string.
+pub const MAX_FRICTION: f64 = 5.0;
+
+fn above_max_friction(mu: f64) -> String {
+    format!("{mu} is above {MAX_FRICTION}: wall friction coefficients are 0.1–0.5")
+}
+
 fn read_friction_intervals(t: &mut TableReader, string_length: f64) -> Result<Friction, ConfigError> {
     let tables = t.optional_table_array("friction")?.unwrap_or_default();
     if tables.is_empty() {
@@ -284,6 +293,7 @@ fn read_friction_intervals(t: &mut TableReader, string_length: f64) -> Result<Fr
         let name = item.optional_string("name")?.map_or_else(|| format!("interval {i}"), str::to_string);
         let coefficient = item.number("coefficient", "the friction coefficient of the interval, e.g. 0.25")?;
         item.require("coefficient", coefficient >= 0.0, &format!("must not be negative (found {coefficient})"))?;
+        item.require("coefficient", coefficient <= MAX_FRICTION, &above_max_friction(coefficient))?;
         let bottom = match item.optional_quantity("to", D::LENGTH)? {
             Some(to) => to,
             None if i + 1 == count => f64::INFINITY,

@@ -17,6 +17,7 @@ const DEG_PER_30M: f64 = 180.0 / std::f64::consts::PI * 30.0;
 pub fn torque_drag(config: &Path, overrides: &[String], output: Option<PathBuf>, json: bool) -> Result<(), Failure> {
     let loaded = load_file(config, overrides).bad_input()?;
     let result = TorqueDrag::new(&loaded.model);
+    check_finite(&result)?;
     if let Some(output) = output {
         write_file(&output, &loaded, &result)
             .bad_input_with(format!("cannot write the output file {}", output.display()))?;
@@ -25,6 +26,27 @@ pub fn torque_drag(config: &Path, overrides: &[String], output: Option<PathBuf>,
         outln!("{}", serde_json::to_string_pretty(&report_json(&loaded.model, &result)).runtime()?);
     } else {
         print_report(&loaded.model, &result);
+    }
+    Ok(())
+}
+
+/// A force or torque that overflowed (friction far above physical, a
+/// capstan growth e^(μθ) past f64) is a failure naming the mode, never a
+/// NaN printed and written.
+fn check_finite(td: &TorqueDrag) -> Result<(), Failure> {
+    for mode in Mode::ALL {
+        let profile = td.mode(mode);
+        let bad = |values: &[f64]| values.iter().position(|v| !v.is_finite());
+        let found =
+            bad(&profile.axial_force).map(|i| ("axial force", i)).or(bad(&profile.torque).map(|i| ("torque", i)));
+        if let Some((what, node)) = found {
+            let md = td.profile.nodes.get(node).map_or(f64::NAN, |n| n.md);
+            return Err(anyhow::anyhow!(
+                "the {} {what} is not finite at {md:.2} m MD (node {node}): the friction (well.friction) or the loads are far outside the soft-string model's range",
+                mode.as_str().replace('_', " ")
+            ))
+            .runtime();
+        }
     }
     Ok(())
 }
