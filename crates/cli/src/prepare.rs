@@ -144,10 +144,23 @@ pub fn stepper_memory(model: &Model) -> u128 {
     }
 }
 
-/// Refuses meshes whose stepper arrays would not fit in memory.
+/// Most elements a mesh may have: 1 mm elements on a 10 km string. Above
+/// it a mesh of many GiB takes tens of seconds to build even for `check`
+/// (found by the parser fuzz: 1.9e8 elements fit in memory and took 20 s).
+pub const MAX_ELEMENTS: usize = 10_000_000;
+
+/// Refuses meshes whose stepper arrays would not fit in memory, or are
+/// larger than [`MAX_ELEMENTS`].
 pub fn check_memory(model: &Model) -> Result<(), Failure> {
     let elements = model.simulation.elements;
     let needed = stepper_memory(model);
+    if elements > MAX_ELEMENTS {
+        return Err(anyhow!(
+            "`simulation.elements` = {elements} is more than the {MAX_ELEMENTS} allowed (1 mm elements on a 10 km string); it would need about {:.1} GiB of memory for the stepper",
+            needed as f64 / f64::from(1u32 << 30)
+        ))
+        .bad_input();
+    }
     let available = available_memory().unwrap_or(8 << 30);
     if needed > u128::from(available) {
         return Err(anyhow!(

@@ -120,6 +120,12 @@ pub enum PlotError {
 fn open_message(path: &std::path::Path, cause: &StoreError) -> String {
     match cause {
         StoreError::Io { source, .. } => format!("cannot open {}: {source}", path.display()),
+        // HDF5's file lock: another process has the file open for writing
+        // (a run still going, h5py in "r+" or "a" mode). The file is fine.
+        StoreError::Hdf5 { source, .. } if source.to_string().contains("unable to lock file") => format!(
+            "{} is locked by another process that has it open for writing (a run still going, or h5py in \"r+\"/\"a\" mode): close it and plot again, or set HDF5_USE_FILE_LOCKING=FALSE to read it anyway",
+            path.display()
+        ),
         StoreError::Hdf5 { source, .. } => {
             format!("{} is not an HDF5 file, or is damaged: {source}", path.display())
         }

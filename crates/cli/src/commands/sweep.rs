@@ -8,7 +8,8 @@ use crate::sweep::journal::{journal_path, Fingerprint, Journal};
 use crate::sweep::onset::{onset_grid, onset_ratio, OnsetGrid, GRID_DOC, RATIO_DOC};
 use crate::sweep::spec::{case_count, case_indices, case_overrides, parse_vary, Varied};
 use crate::sweep::{
-    load_case, prepare_case, run_case, CaseResult, SweepBase, SweepSettings, ANALYTIC_QUANTITIES, QUANTITIES,
+    load_case, prepare_case, prepare_loaded_case, run_case, CaseResult, SweepBase, SweepSettings, ANALYTIC_QUANTITIES,
+    QUANTITIES,
 };
 use anyhow::anyhow;
 use bitbounce_model::{load_file, Contact};
@@ -94,7 +95,6 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
         .build()
         .map_err(|e| anyhow!("cannot start {} threads: {e}", threads.count))
         .runtime()?;
-    pool.install(|| prepare_all(&sweep_base, &varied, &settings, count))?;
 
     let fingerprint = fingerprint(&base.resolved, &request, &settings);
     let mut results: Vec<Option<CaseResult>> = vec![None; count];
@@ -209,8 +209,10 @@ struct Checked {
     onset_ratios: Vec<f64>,
 }
 
-/// Loads every case (config, overrides, memory guard, mesh), in parallel on
-/// the cores, keeping only what the table needs.
+/// Loads and prepares every case (config, overrides, memory guard, mesh,
+/// plan, an implicit case's factorisation) in parallel on the cores, keeping
+/// only what the table needs. Cases too large to be prepared side by side
+/// are prepared one at a time.
 fn check_cases(
     base: &SweepBase<'_>,
     varied: &[Varied],
@@ -219,6 +221,8 @@ fn check_cases(
     threads: Option<usize>,
 ) -> Result<Checked, Failure> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let available = crate::prepare::available_memory().unwrap_or(8 << 30);
+    static LARGE_CASE: Mutex<()> = Mutex::new(());
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(cores).min(cores).min(count).max(1))
         .build()
@@ -231,9 +235,14 @@ fn check_cases(
                 if crate::interrupt::raised() {
                     return Err(anyhow!("{}; nothing was written", crate::interrupt::MESSAGE)).runtime();
                 }
-                let loaded = load_case(base, &case_overrides(varied, index), settings)?;
+                let case = case_overrides(varied, index);
+                let loaded = load_case(base, &case, settings)?;
                 let model = &loaded.model;
-                Ok((stepper_memory(model), model.bit.contact == Contact::Unilateral, onset_ratio(model)))
+                let checked = (stepper_memory(model), model.bit.contact == Contact::Unilateral, onset_ratio(model));
+                let _alone = (checked.0 * cores as u128 > u128::from(available))
+                    .then(|| LARGE_CASE.lock().unwrap_or_else(|p| p.into_inner()));
+                prepare_loaded_case(loaded, &case)?;
+                Ok(checked)
             })
             .collect()
     });
@@ -242,17 +251,6 @@ fn check_cases(
         case_memory: loaded.iter().map(|c| c.0).max().unwrap_or(0),
         unilateral: loaded.iter().any(|c| c.1),
         onset_ratios: loaded.into_iter().map(|c| c.2).collect(),
-    })
-}
-
-/// Meshes and plans every case (an implicit case's system factorised), one
-/// at a time per thread: bad input again fails before any run.
-fn prepare_all(base: &SweepBase<'_>, varied: &[Varied], settings: &SweepSettings, count: usize) -> Result<(), Failure> {
-    (0..count).into_par_iter().try_for_each(|index| {
-        if crate::interrupt::raised() {
-            return Err(anyhow!("{}; nothing was written", crate::interrupt::MESSAGE)).runtime();
-        }
-        prepare_case(base, &case_overrides(varied, index), settings).map(drop)
     })
 }
 

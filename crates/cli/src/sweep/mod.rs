@@ -118,7 +118,11 @@ pub fn load_case(base: &SweepBase<'_>, case: &[String], settings: &SweepSettings
 
 /// Loads and prepares one case (mesh, plan, factorisation).
 pub fn prepare_case(base: &SweepBase<'_>, case: &[String], settings: &SweepSettings) -> Result<Prepared, Failure> {
-    let loaded = load_case(base, case, settings)?;
+    prepare_loaded_case(load_case(base, case, settings)?, case)
+}
+
+/// Prepares a case loaded by [`load_case`]; errors name the case.
+pub fn prepare_loaded_case(loaded: LoadedConfig, case: &[String]) -> Result<Prepared, Failure> {
     prepare_loaded(loaded).map_err(|f| {
         let message = format!("sweep case {}: {}", case.join(" "), f.message());
         match f {

@@ -8,6 +8,7 @@ mod drilling;
 mod implicit;
 mod interrupt;
 mod plot;
+mod robustness;
 mod run;
 mod sweep;
 mod torque_drag;
