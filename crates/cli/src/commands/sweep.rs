@@ -265,7 +265,8 @@ struct Threads {
 fn thread_count(requested: Option<usize>, cases: usize, case_memory: u128) -> Threads {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let available = crate::prepare::available_memory().unwrap_or(8 << 30);
-    let by_memory = if case_memory == 0 { usize::MAX } else { (u128::from(available) / case_memory).max(1) as usize };
+    let by_memory =
+        u128::from(available).checked_div(case_memory).map_or(usize::MAX, |n| n.clamp(1, usize::MAX as u128) as usize);
     let wanted = requested.unwrap_or(cores);
     let count = wanted.min(cores).min(cases).min(by_memory).max(1);
     let note = (count < wanted).then(|| {
