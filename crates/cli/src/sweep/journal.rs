@@ -7,7 +7,8 @@
 //! sweep's table is bit-identical to an uninterrupted one), and the failure
 //! (a JSON string, or `-`). The header holds a fingerprint of each input
 //! that decides the results, so a journal is never resumed by another sweep.
-//! A last line without its newline (killed while writing) is dropped.
+//! A last line without its newline (killed while writing), or rows from the
+//! first damaged one on (a power loss), are dropped and recomputed.
 
 use super::{CaseResult, ANALYTIC_QUANTITIES, QUANTITIES};
 use std::fs::{File, OpenOptions};
@@ -72,7 +73,7 @@ impl Journal {
     pub fn resume(path: &Path, fingerprint: &Fingerprint, cases: usize) -> Result<(Journal, Recorded), String> {
         let text = std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
         let complete = text.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-        let text = String::from_utf8_lossy(&text[..complete]);
+        let text = String::from_utf8_lossy(&text[..complete]).into_owned();
         let mut lines = text.lines();
         let bad = |why: &str| format!("{} is not a sweep journal ({why})", path.display());
         if lines.next() != Some(MAGIC) {
@@ -98,15 +99,21 @@ impl Journal {
         if lines.next() != Some("rows") {
             return Err(bad("no rows line"));
         }
+        // Rows up to the first damaged one (a power loss can leave a tail of
+        // zeros or a torn line); the rest is cut off and recomputed.
+        let rows_start = text.find("\nrows\n").map_or(complete, |i| i + "\nrows\n".len());
         let mut rows = Vec::new();
-        for (n, line) in lines.enumerate() {
-            let row = parse_row(line, cases).ok_or_else(|| bad(&format!("row {} is damaged", n + 1)))?;
-            rows.push(row);
+        let mut valid = rows_start;
+        for line in text[rows_start..].split_inclusive('\n') {
+            match parse_row(line.trim_end_matches('\n'), cases) {
+                Some(row) => rows.push(row),
+                None => break,
+            }
+            valid += line.len();
         }
         let mut file =
             OpenOptions::new().write(true).open(path).map_err(|e| format!("cannot open {}: {e}", path.display()))?;
-        // Drop a torn last line, so the next row starts on a line of its own.
-        file.set_len(complete as u64).map_err(|e| format!("cannot truncate {}: {e}", path.display()))?;
+        file.set_len(valid as u64).map_err(|e| format!("cannot truncate {}: {e}", path.display()))?;
         use std::io::Seek;
         file.seek(std::io::SeekFrom::End(0)).map_err(|e| format!("cannot append to {}: {e}", path.display()))?;
         Ok((Journal { file, path: path.to_path_buf() }, rows))
@@ -211,6 +218,14 @@ mod tests {
         drop(journal);
         let (_, back) = Journal::resume(&path, &print, 3).unwrap();
         assert_eq!(back.iter().map(|(i, _)| *i).collect::<Vec<_>>(), [2, 0, 1]);
+        // A power loss can leave zeros after the last row: cut off, the rows before kept.
+        let mut file = OpenOptions::new().append(true).open(&path).unwrap();
+        file.write_all(&[0u8; 64]).unwrap();
+        file.write_all(b"\n").unwrap();
+        drop(file);
+        let (_, back) = Journal::resume(&path, &print, 3).unwrap();
+        assert_eq!(back.len(), 3);
+        assert!(std::fs::read(&path).unwrap().ends_with(b"\n") && !std::fs::read(&path).unwrap().contains(&0));
     }
 
     #[test]

@@ -5,6 +5,7 @@
 //! deterministic, so results are bit-identical whatever the thread count.
 //! Nothing touches HDF5 here: the command writes the table from one place.
 
+pub mod cases;
 pub mod journal;
 pub mod onset;
 pub mod spec;

@@ -67,7 +67,7 @@ const CASES: &[Case] = &[
     Case { name: "feed rate not a velocity", spoil: Spoil::Args(&["--set", "rop.law=detournay", "--set", "rop.bit_diameter=8.5 in", "--set", "rop.intrinsic_specific_energy=100 MPa", "--set", "rop.cutting_ratio=0.6", "--set", "rop.feed_rate=10 m"]), expect: &["rop.feed_rate", "velocity"] },
     Case { name: "ROP law missing", spoil: Spoil::Args(&["--set", "rop.bit_diameter=8.5 in"]), expect: &["missing key `rop.law`"] },
     Case { name: "string with no support", spoil: Spoil::Replace("stiffness = \"40000 lbf/in\"", "stiffness = \"0 lbf/in\""), expect: &["shock_sub.stiffness", "positive"] },
-    Case { name: "implicit system cannot be factorised", spoil: Spoil::ReplaceWithArgs("scheme = \"explicit\"", "scheme = \"implicit\"\ntime_step = \"1e200 s\"", &["--force", "--set", "simulation.output_interval=1e200 s"]), expect: &["`simulation.time_step` = 1.0000e200 s", "cannot be factorised", "not a finite number"] },
+    Case { name: "implicit system cannot be factorised", spoil: Spoil::ReplaceWithArgs("scheme = \"explicit\"", "scheme = \"implicit\"\ntime_step = \"1e200 s\"", &["--force", "--set", "simulation.output_interval=1e200 s", "--set", "simulation.duration=1e200 s"]), expect: &["`simulation.time_step` = 1.0000e200 s", "cannot be factorised", "not a finite number"] },
 ];
 
 #[test]
