@@ -58,14 +58,15 @@ fn term_and_hup_stop_a_run_like_ctrl_c() {
 }
 
 /// "Also": modes, analytic, validate and sweep died on the default action;
-/// each now stops with exit 1, a message, and no output file.
+/// each now stops with exit 1, a message, and no output file (or, for a
+/// signal after it was written, the complete file and a message saying so).
 #[test]
 fn every_long_command_stops_cleanly_on_a_signal() {
     let seed = config("seed-table1.toml");
     let seed = seed.to_str().unwrap();
     let commands: [(&str, Vec<&str>); 4] = [
-        ("modes", vec!["modes", seed, "--set", "simulation.elements=500000", "-n", "3", "-o", "out.h5"]),
-        ("analytic", vec!["analytic", seed, "--rpm", "1:5000:0.01", "-o", "out.h5"]),
+        ("modes", vec!["modes", seed, "--set", "simulation.elements=2000000", "-n", "3", "-o", "out.h5"]),
+        ("analytic", vec!["analytic", seed, "--rpm", "1:10000:0.01", "-o", "out.h5"]),
         ("validate", vec!["validate", "--quick", "--report", "out.md"]),
         ("sweep", vec!["sweep", seed, "--vary", "bit.rpm=60:200:1", "--quiet", "-o", "out.h5"]),
     ];
@@ -83,7 +84,13 @@ fn every_long_command_stops_cleanly_on_a_signal() {
                 .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
                 .filter(|n| !n.ends_with(".journal"))
                 .collect();
-            assert!(left.is_empty(), "{name} {sig} left {left:?}");
+            // Either nothing, or (a signal while the table was printed) the
+            // whole file, said so; never a .partial.
+            let complete = left == ["out.h5"] && stderr.contains("the output file was complete before it");
+            assert!(left.is_empty() || complete, "{name} {sig} left {left:?}: {stderr}");
+            if complete {
+                assert!(bitbounce_store::RunReader::open(&dir.path().join("out.h5")).is_ok());
+            }
         }
     }
 }
