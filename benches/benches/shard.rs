@@ -14,7 +14,7 @@ use bitbounce::commands::merge::merge;
 use bitbounce::commands::sweep::{sweep, SweepRequest};
 use bitbounce::sweep::shard::{fingerprint, shard_range};
 use bitbounce::sweep::spec::{case_count, case_overrides, parse_vary};
-use bitbounce::sweep::{load_cases, prepare_cases, SweepSettings};
+use bitbounce::sweep::{prepare_case, SweepBase, SweepSettings};
 use bitbounce_model::load_file;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
@@ -47,9 +47,11 @@ fn shard_startup(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("load_check_mesh_100_cases", |b| {
         b.iter(|| {
-            let loaded =
-                load_cases(&config(), &overrides, &cases, &settings).unwrap_or_else(|e| panic!("{}", e.message()));
-            let prepared = prepare_cases(loaded).unwrap_or_else(|e| panic!("{}", e.message()));
+            let base = SweepBase::read(&config(), &overrides).unwrap_or_else(|e| panic!("{}", e.message()));
+            let prepared: Vec<_> = cases
+                .iter()
+                .map(|case| prepare_case(&base, case, &settings).unwrap_or_else(|e| panic!("{}", e.message())))
+                .collect();
             black_box(prepared.len())
         })
     });
@@ -68,6 +70,7 @@ fn make_shards(dir: &Path, count: usize) -> Vec<PathBuf> {
                 overrides: &overrides,
                 vary: &vary,
                 output: output.clone(),
+                overwrite: false,
                 analytic: false,
                 threads: Some(1),
                 max_duration: Some("50 ms".into()),
@@ -75,6 +78,7 @@ fn make_shards(dir: &Path, count: usize) -> Vec<PathBuf> {
                 quiet: true,
                 shard: Some(format!("{k}/{count}")),
                 slurm: None,
+                resume: false,
             })
             .unwrap_or_else(|e| panic!("shard {k}: {}", e.message()));
             output

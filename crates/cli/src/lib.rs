@@ -3,10 +3,14 @@
 //! coupling → store). The binary in `main.rs` only parses arguments and maps
 //! failures to exit codes; benches and tests call the same code.
 
+#[macro_use]
+pub mod output;
+
 pub mod checkpoint;
 pub mod commands;
 pub mod failure;
-pub mod output;
+pub mod interrupt;
+pub mod output_file;
 pub mod prepare;
 pub mod progress;
 pub mod recorder;

@@ -144,6 +144,9 @@ enum Command {
         /// Submit both jobs with sbatch and print their ids.
         #[arg(long, requires = "slurm")]
         submit: bool,
+        /// Continue an interrupted sweep: only the cases its journal (OUT.h5.journal) lacks run.
+        #[arg(long)]
+        resume: bool,
     },
     /// Merges the shard files of one sweep (`sweep --shard K/N`) into the single-machine sweep file.
     Merge {
@@ -188,6 +191,24 @@ enum Command {
     },
 }
 
+/// `--help`, `--version` (exit 0, or 1 when stdout cannot take them) and
+/// argument errors (exit 2), printed without panicking.
+fn clap_exit(error: &clap::Error) -> ExitCode {
+    let text = error.render().to_string();
+    if error.use_stderr() {
+        bitbounce::errln!("{}", text.trim_end());
+        return ExitCode::from(2);
+    }
+    bitbounce::outln!("{}", text.trim_end());
+    match bitbounce::output::stdout_error() {
+        None => ExitCode::SUCCESS,
+        Some(lost) => {
+            bitbounce::errln!("error: cannot write to standard output: {lost}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
 fn main() -> ExitCode {
     // Die quietly on a closed pipe (`bitbounce analytic … | head`) like other
     // Unix tools, instead of panicking in println!.
@@ -195,7 +216,11 @@ fn main() -> ExitCode {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
-    let cli = Cli::parse();
+    bitbounce::interrupt::install();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(error) => return clap_exit(&error),
+    };
     let result = match cli.command {
         Command::Run {
             config,
@@ -242,6 +267,7 @@ fn main() -> ExitCode {
             cpus_per_task,
             mem,
             submit,
+            resume,
         } => {
             let slurm = slurm.map(|shards| bitbounce::sweep::slurm::SlurmRequest {
                 shards,
@@ -264,6 +290,7 @@ fn main() -> ExitCode {
                 quiet,
                 shard,
                 slurm,
+                resume,
             })
         }
         Command::Merge { shards, output, missing } => commands::merge::merge(&shards, output.as_deref(), missing),
@@ -278,10 +305,15 @@ fn main() -> ExitCode {
             commands::torque_drag::torque_drag(&config, &overrides, output, json, overwrite)
         }
     };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(failure) => {
-            eprintln!("error: {}", failure.message());
+    let lost = bitbounce::output::stdout_error();
+    match (result, lost) {
+        (Ok(()), None) => ExitCode::SUCCESS,
+        (Ok(()), Some(error)) => {
+            bitbounce::errln!("error: cannot write to standard output: {error}");
+            ExitCode::FAILURE
+        }
+        (Err(failure), _) => {
+            bitbounce::errln!("error: {}", failure.message());
             ExitCode::from(failure.exit_code())
         }
     }

@@ -144,10 +144,23 @@ pub fn stepper_memory(model: &Model) -> u128 {
     }
 }
 
-/// Refuses meshes whose stepper arrays would not fit in memory.
-fn check_memory(model: &Model) -> Result<(), Failure> {
+/// Most elements a mesh may have: 1 mm elements on a 10 km string. Above
+/// it a mesh of many GiB takes tens of seconds to build even for `check`
+/// (found by the parser fuzz: 1.9e8 elements fit in memory and took 20 s).
+pub const MAX_ELEMENTS: usize = 10_000_000;
+
+/// Refuses meshes whose stepper arrays would not fit in memory, or are
+/// larger than [`MAX_ELEMENTS`].
+pub fn check_memory(model: &Model) -> Result<(), Failure> {
     let elements = model.simulation.elements;
     let needed = stepper_memory(model);
+    if elements > MAX_ELEMENTS {
+        return Err(anyhow!(
+            "`simulation.elements` = {elements} is more than the {MAX_ELEMENTS} allowed (1 mm elements on a 10 km string); it would need about {:.1} GiB of memory for the stepper",
+            needed as f64 / f64::from(1u32 << 30)
+        ))
+        .bad_input();
+    }
     let available = available_memory().unwrap_or(8 << 30);
     if needed > u128::from(available) {
         return Err(anyhow!(
@@ -161,7 +174,7 @@ fn check_memory(model: &Model) -> Result<(), Failure> {
 }
 
 /// `MemAvailable` from /proc/meminfo, bytes.
-fn available_memory() -> Option<u64> {
+pub fn available_memory() -> Option<u64> {
     let text = std::fs::read_to_string("/proc/meminfo").ok()?;
     let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
     let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;

@@ -14,6 +14,7 @@ mod problem;
 mod reader;
 pub mod rop;
 pub mod schedule;
+pub mod text_file;
 pub mod units;
 pub mod well;
 
@@ -23,5 +24,6 @@ pub use overrides::{apply_override, parse_override};
 pub use problem::{
     Bit, Checkpoints, Contact, Fluid, LinearSolver, Model, Rig, RopModel, Scheme, Section, ShockSub, Simulation,
 };
+pub use text_file::read_config_text;
 pub use units::STANDARD_GRAVITY;
 pub use well::{Friction, FrictionInterval, SectionDiameters, Station, Survey, Well};

@@ -53,7 +53,7 @@ pub fn analytic(
 ) -> Result<(), Failure> {
     let rpms = parse_rpm_range(rpm)?;
     if let Some(output) = &output {
-        crate::output::check_output(output, &crate::output::config_inputs(config), overwrite)?;
+        crate::output_file::check_output(output, &crate::output_file::config_inputs(config), overwrite)?;
     }
     let loaded = load_file(config, overrides).bad_input()?;
     let points = frequency_response(&loaded.model, &rpms).bad_input()?;
@@ -69,11 +69,13 @@ pub fn analytic(
             .collect();
         let root = crate::root_attributes(&loaded.resolved);
         let kind = [("/".to_string(), vec![("kind".to_string(), AttrValue::Str("frequency_response".into()))])];
+        let writing = crate::interrupt::writing();
         write_table(&output, &root, &columns, &kind, overwrite)
-            .map_err(|e| crate::output::store_failure(e, &output))?;
+            .map_err(|e| crate::output_file::store_failure(e, &output))?;
+        writing.done();
     }
     if json {
-        println!("{}", serde_json::to_string_pretty(&points).runtime()?);
+        outln!("{}", serde_json::to_string_pretty(&points).runtime()?);
     } else {
         print_table(&points);
     }
@@ -81,12 +83,20 @@ pub fn analytic(
 }
 
 fn print_table(points: &[ResponsePoint]) {
-    println!(
+    outln!(
         "{:>9} {:>9} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12}",
-        "RPM", "f Hz", "top mm", "collar mm", "WOB kN", "hook kN", "hook s1 kN", "hook s2 kN", "acc top m/s²"
+        "RPM",
+        "f Hz",
+        "top mm",
+        "collar mm",
+        "WOB kN",
+        "hook kN",
+        "hook s1 kN",
+        "hook s2 kN",
+        "acc top m/s²"
     );
     for p in points {
-        println!(
+        outln!(
             "{:>9.3} {:>9.4} {:>12.5} {:>12.5} {:>12.4} {:>12.4} {:>12.4} {:>12.4} {:>12.4}",
             p.rpm,
             p.frequency,

@@ -70,10 +70,10 @@ pub fn merge(shards: &[PathBuf], output: Option<&Path>, missing: bool) -> Result
     let absent: Vec<usize> = (0..first.count).filter(|k| !by_index.contains_key(k)).collect();
     if missing {
         if absent.is_empty() {
-            eprintln!("all {} shards are present", first.count);
+            errln!("all {} shards are present", first.count);
         } else {
-            eprintln!("{} of {} shards missing (as sbatch --array takes them):", absent.len(), first.count);
-            println!("{}", index_ranges(&absent));
+            errln!("{} of {} shards missing (as sbatch --array takes them):", absent.len(), first.count);
+            outln!("{}", index_ranges(&absent));
         }
         return Ok(());
     }
@@ -93,7 +93,7 @@ pub fn merge(shards: &[PathBuf], output: Option<&Path>, missing: bool) -> Result
     let (root, columns, attrs) = merged_table(&ordered)?;
     write_table_file(output, &root, &columns, &attrs)
         .bad_input_with(format!("cannot write the output file {}", output.display()))?;
-    println!("{} shards, {} cases → {}", ordered.len(), first.case_count, output.display());
+    outln!("{} shards, {} cases → {}", ordered.len(), first.case_count, output.display());
     Ok(())
 }
 

@@ -26,10 +26,12 @@ pub fn modes(
     overwrite: bool,
 ) -> Result<(), Failure> {
     if let Some(output) = &output {
-        crate::output::check_output(output, &crate::output::config_inputs(config), overwrite)?;
+        crate::output_file::check_output(output, &crate::output_file::config_inputs(config), overwrite)?;
     }
     let loaded = load_file(config, overrides).bad_input()?;
     let model = &loaded.model;
+    // The mesh's eigenvalues need its arrays: the same guard as a run's.
+    crate::prepare::check_memory(model)?;
     let (continuum, discrete) = modes_of(model, count)?;
     if let Some(output) = output {
         write_modes(&output, &loaded.resolved, model.bit.lobes, &continuum, &discrete, overwrite)?;
@@ -47,9 +49,9 @@ pub fn modes(
             })
             .collect();
         let doc = json!({ "lobes": model.bit.lobes, "elements": model.simulation.elements, "modes": list });
-        println!("{}", serde_json::to_string_pretty(&doc).runtime()?);
+        outln!("{}", serde_json::to_string_pretty(&doc).runtime()?);
     } else {
-        println!("{}: natural modes, bit held, undamped ({} lobes)", model.title, model.bit.lobes);
+        outln!("{}: natural modes, bit held, undamped ({} lobes)", model.title, model.bit.lobes);
         print_modes(&continuum, &discrete, model.simulation.elements);
     }
     Ok(())
@@ -79,14 +81,16 @@ fn write_modes(
         ("/".to_string(), vec![("kind".to_string(), AttrValue::Str("modes".into()))]),
     ];
     let root = crate::root_attributes(config);
+    let writing = crate::interrupt::writing();
     write_table(output, &root, &columns, &group_attrs, overwrite)
-        .map_err(|e| crate::output::store_failure(e, output))?;
+        .map_err(|e| crate::output_file::store_failure(e, output))?;
+    writing.done();
     Ok(())
 }
 
 /// The modes table (also printed by `check`).
 pub fn print_modes(continuum: &[NaturalMode], discrete: &[NaturalMode], elements: usize) {
-    println!(
+    outln!(
         "  {:>4} {:>12} {:>14} {:>13} {:>16} {:>10}",
         "mode",
         "f Hz",
@@ -96,7 +100,7 @@ pub fn print_modes(continuum: &[NaturalMode], discrete: &[NaturalMode], elements
         "mesh err"
     );
     for (i, (c, d)) in continuum.iter().zip(discrete).enumerate() {
-        println!(
+        outln!(
             "  {:>4} {:>12.6} {:>14.5} {:>13.3} {:>16.6} {:>10.2e}",
             i + 1,
             c.frequency,

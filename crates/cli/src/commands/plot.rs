@@ -79,7 +79,7 @@ pub fn plot(args: PlotArgs) -> Result<(), Failure> {
     if args.list {
         for file in &args.files {
             let (kind, whats) = classify(available(file))?;
-            println!("{}: {} file; --what {}", file.display(), kind.name(), whats.join(", "));
+            outln!("{}: {} file; --what {}", file.display(), kind.name(), whats.join(", "));
         }
         return Ok(());
     }
@@ -95,7 +95,13 @@ pub fn plot(args: PlotArgs) -> Result<(), Failure> {
         style: args.style,
         title: args.title,
     };
-    let report = classify(draw(&args.files, &output, &options))?;
-    println!("{}: {} of {} {} file(s)", report.output.display(), report.what, args.files.len(), report.kind.name());
+    // The figure is drawn into its file: a signal removes it.
+    let drawing = crate::interrupt::remove_on_signal(&output);
+    let report = classify(draw(&args.files, &output, &options));
+    let writing = crate::interrupt::writing();
+    drop(drawing);
+    let report = report?;
+    writing.done();
+    outln!("{}: {} of {} {} file(s)", report.output.display(), report.what, args.files.len(), report.kind.name());
     Ok(())
 }

@@ -5,7 +5,7 @@
 
 use crate::checkpoint::{check_initial_state, check_resumable, Checkpointer, Start};
 use crate::failure::{Classify, Failure};
-use crate::output::{check_no_partial, check_resume_target, check_run_output, config_inputs, store_failure};
+use crate::output_file::{check_no_partial, check_resume_target, check_run_output, config_inputs, store_failure};
 use crate::prepare::{prepare_with, PrepareOptions, Prepared};
 use crate::recorder::run_series;
 use crate::simulation::{simulate_persisted, Persistence, Simulated, Until};
@@ -21,8 +21,7 @@ use bitbounce_integrator::{RunError, RunOutcome};
 use bitbounce_state::{StateArray, StateRecord};
 use bitbounce_store::{checkpoint_path, partial_path, read_state, AttrValue, Checkpoint, RunStatus, RunWriter};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 
 /// Samples buffered per series before they are appended to the file.
 const CHUNK_SAMPLES: usize = 8192;
@@ -110,17 +109,15 @@ pub fn run(config: &Path, options: RunOptions) -> Result<(), Failure> {
         }
     };
     for warning in prepared.warnings() {
-        eprintln!("warning: {warning}");
+        errln!("warning: {warning}");
     }
-    let stop = Arc::new(AtomicBool::new(false));
-    let handler_flag = Arc::clone(&stop);
-    // A second run in the same process (tests) finds the handler already set; that is fine.
-    let _ = ctrlc::set_handler(move || handler_flag.store(true, Ordering::Relaxed));
-    let report = execute_from(&prepared, &output, options.quiet, &stop, &start, options.overwrite)?;
+    // Ctrl-C, SIGTERM and SIGHUP raise the flag; the run stops at its next step.
+    crate::interrupt::poll();
+    let report = execute_from(&prepared, &output, options.quiet, crate::interrupt::flag(), &start, options.overwrite)?;
     if !options.quiet {
         let (mesh, plan) = (&prepared.mesh, prepared.plan);
-        println!("bitbounce run: {}", prepared.model().title);
-        println!(
+        outln!("bitbounce run: {}", prepared.model().title);
+        outln!(
             "{} elements, {} scheme, dt = {:.4e} s (Courant {:.3}), {} steps, {} samples every {:.4e} s → {}",
             mesh.elements(),
             prepared.model().simulation.scheme.as_str(),
@@ -319,7 +316,7 @@ pub fn execute_from(
         persistence,
     );
     if kept_steady_part {
-        eprintln!(
+        errln!(
             "warning: the continued run's second half begins before the time its first part reached; its bounce and ROP steady statistics stay over the first run's second half"
         );
     }

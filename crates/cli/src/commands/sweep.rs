@@ -1,16 +1,16 @@
 //! `bitbounce sweep CONFIG --vary KEY=SPEC … [--analytic] [--threads N] -o OUT.h5`:
 //! runs the cartesian product of the varied values in parallel, each case to
-//! its steady state, and writes one HDF5 table (one row per case).
-//! `--shard K/N` computes one contiguous range of the cases (merged later by
-//! `bitbounce merge`); `--slurm N` writes (and submits) the job array that
-//! runs the N shards and the merge.
+//! its steady state, and writes one HDF5 table (one row per case); `--shard
+//! K/N` runs one part of it, `--slurm N` writes (and submits) a job array.
 
 use crate::failure::{Classify, Failure};
-use crate::sweep::onset::{onset_grid, onset_ratio, OnsetGrid, GRID_DOC, RATIO_DOC};
+use crate::sweep::cases::{check_cases, thread_count};
+use crate::sweep::journal::{journal_path, Fingerprint, Journal};
+use crate::sweep::onset::{onset_grid, OnsetGrid, GRID_DOC, RATIO_DOC};
 use crate::sweep::shard::{self, fingerprint, Shard};
 use crate::sweep::slurm::{self, Layout, SlurmRequest, SweepCommand};
 use crate::sweep::spec::{case_count, case_indices, case_overrides, parse_vary, Varied};
-use crate::sweep::{load_cases, prepare_cases, run_case, CaseResult, SweepSettings, ANALYTIC_QUANTITIES, QUANTITIES};
+use crate::sweep::{prepare_case, run_case, CaseResult, SweepBase, SweepSettings, ANALYTIC_QUANTITIES, QUANTITIES};
 use anyhow::anyhow;
 use bitbounce_model::{load_file, Contact};
 use bitbounce_store::{write_table, AttrValue, Column};
@@ -19,6 +19,7 @@ use rayon::prelude::*;
 use std::io::IsTerminal;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 /// What the command line asked for.
 pub struct SweepRequest<'a> {
@@ -37,6 +38,8 @@ pub struct SweepRequest<'a> {
     pub shard: Option<String>,
     /// `--slurm N …`: write (and submit) the job array instead of running.
     pub slurm: Option<SlurmRequest>,
+    /// Continue an interrupted sweep from its journal.
+    pub resume: bool,
 }
 
 pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
@@ -44,14 +47,42 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
         return Err(anyhow!("sweep needs at least one --vary KEY=SPEC")).bad_input();
     }
     let varied: Vec<Varied> = request.vary.iter().map(|v| parse_vary(v)).collect::<Result<_, _>>()?;
+    check_distinct_keys(&varied)?;
     let count = case_count(&varied)?;
+    // Refuse an unwritable output before hours of computing.
+    if request.slurm.is_none() {
+        crate::output_file::check_output(
+            &request.output,
+            &crate::output_file::config_inputs(request.config),
+            request.overwrite,
+        )?;
+    }
+    let journal_path = journal_path(&request.output);
+    if request.resume && !journal_path.exists() {
+        return Err(anyhow!(
+            "--resume: there is no journal {} of an interrupted sweep to resume",
+            journal_path.display()
+        ))
+        .bad_input();
+    }
+    if !request.resume && journal_path.exists() {
+        return Err(anyhow!(
+            "{} is the journal of an interrupted sweep into {}: add --resume (with the same arguments) to run only its remaining cases, or remove it",
+            journal_path.display(),
+            request.output.display()
+        ))
+        .bad_input();
+    }
+    if request.threads == Some(0) {
+        return Err(anyhow!("--threads 0: at least one thread is needed")).bad_input();
+    }
     let base = load_file(request.config, request.overrides).bad_input()?;
     let max_duration = match &request.max_duration {
         None => base.model.simulation.duration,
         Some(text) => {
             let key = format!("--max-duration {text:?}");
             let q = bitbounce_model::units::parse_quantity(text).bad_input_with(&key)?;
-            if q.dimension != bitbounce_model::units::Dimension::TIME || q.value <= 0.0 {
+            if q.dimension != bitbounce_model::units::Dimension::TIME || !(q.value > 0.0 && q.value.is_finite()) {
                 return Err(anyhow!("{key}: expected a positive time, e.g. \"120 s\"")).bad_input();
             }
             q.value
@@ -73,54 +104,107 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
         None => 0..count,
     };
     let identity = SweepIdentity { shard: shard.map(|s| (s, cases.clone())), ..identity };
-    let case_sets: Vec<Vec<String>> = cases.clone().map(|i| case_overrides(&varied, i)).collect();
-    let prepared = prepare_cases(load_cases(request.config, request.overrides, &case_sets, &settings)?)?;
-    // The linear lift-off onset, for unilateral sweeps or on request —
-    // decided over the whole sweep, so every shard decides alike.
-    let unilateral = any_unilateral(&request, &varied, base.model.bit.contact);
-    // Refuse an unwritable output before hours of computing.
-    crate::output::check_output(&request.output, &crate::output::config_inputs(request.config), request.overwrite)?;
+    let first = cases.start;
+    let shard_count = cases.len();
+    let sweep_base = SweepBase::read(request.config, request.overrides)?;
+    crate::interrupt::poll();
 
-    let bar = progress_bar(case_sets.len() as u64, request.quiet);
+    // Every case checked before any runs, one at a time (nothing kept but
+    // what the table needs): bad input fails first.
+    let checked = check_cases(&sweep_base, &varied, &settings, cases.clone(), request.threads)?;
+    let threads = thread_count(request.threads, shard_count, checked.case_memory);
+    if let Some(note) = &threads.note {
+        errln!("note: {note}");
+    }
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(request.threads.unwrap_or(0))
+        .num_threads(threads.count)
         .build()
-        .map_err(|e| anyhow!("cannot start {} threads: {e}", request.threads.unwrap_or(0)))
+        .map_err(|e| anyhow!("cannot start {} threads: {e}", threads.count))
         .runtime()?;
-    let results: Vec<CaseResult> = pool.install(|| {
-        prepared
-            .par_iter()
-            .map(|case| {
-                let result = run_case(case, &settings);
+
+    let journal_fingerprint = journal_fingerprint(&base.resolved, &request, &settings);
+    let mut results: Vec<Option<CaseResult>> = vec![None; shard_count];
+    let journal = if request.resume {
+        let (journal, rows) = Journal::resume(&journal_path, &journal_fingerprint, shard_count)
+            .map_err(|e| anyhow!("--resume: {e}"))
+            .bad_input()?;
+        for (index, row) in rows {
+            results[index] = Some(row);
+        }
+        journal
+    } else {
+        Journal::create(&journal_path, &journal_fingerprint, shard_count)
+            .bad_input_with(format!("cannot create the sweep journal {}", journal_path.display()))?
+    };
+    let resumed = results.iter().filter(|r| r.is_some()).count();
+    let journal = Mutex::new(journal);
+    let journal_error: Mutex<Option<std::io::Error>> = Mutex::new(None);
+
+    let bar = progress_bar(shard_count as u64, request.quiet);
+    bar.inc(resumed as u64);
+    let interrupt = crate::interrupt::flag();
+    pool.install(|| {
+        results.par_iter_mut().enumerate().filter(|(_, slot)| slot.is_none()).for_each(|(index, slot)| {
+            if crate::interrupt::raised() {
+                return;
+            }
+            // Checked above: preparing again cannot fail but for memory.
+            let row = match prepare_case(&sweep_base, &case_overrides(&varied, first + index), &settings) {
+                Ok(prepared) => run_case(&prepared, &settings, interrupt),
+                Err(failure) => Some(failed_case(&settings, failure.message())),
+            };
+            if let Some(row) = row {
+                let mut journal = journal.lock().unwrap_or_else(|p| p.into_inner());
+                if let Err(error) = journal.record(index, &row) {
+                    journal_error.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(error);
+                }
+                *slot = Some(row);
                 bar.inc(1);
-                result
-            })
-            .collect()
+            }
+        });
     });
     bar.finish_and_clear();
+    let journal = journal.into_inner().unwrap_or_else(|p| p.into_inner());
+    if let Some(error) = journal_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        return Err(anyhow!("cannot record finished cases in {}: {error}", journal.path().display())).runtime();
+    }
+    let finished = results.iter().filter(|r| r.is_some()).count();
+    if finished < shard_count {
+        return Err(anyhow!(
+            "{}: {finished} of {shard_count} cases finished ({resumed} from before); they are kept in {} and `bitbounce sweep` with the same arguments and --resume runs the other {}",
+            crate::interrupt::MESSAGE,
+            journal.path().display(),
+            shard_count - finished
+        ))
+        .runtime();
+    }
+    let results: Vec<CaseResult> = results.into_iter().flatten().collect();
 
+    // The linear lift-off onset, for unilateral sweeps or on request —
+    // decided over the whole sweep, so every shard decides alike; the fine
+    // grid is the whole sweep's too: shard 0 alone computes it.
+    let unilateral = any_unilateral(&request, &varied, base.model.bit.contact);
     let onset = (request.analytic || unilateral).then(|| {
-        let ratios: Vec<f64> = prepared.iter().map(|p| onset_ratio(p.model())).collect();
-        // The fine grid is the whole sweep's: shard 0 alone computes it.
-        let grid = identity.shard.as_ref().is_none_or(|(s, _)| s.index == 0).then(|| {
-            let text = std::fs::read_to_string(request.config).unwrap_or_default();
-            let base_dir = request.config.parent().unwrap_or(Path::new(""));
+        let grid = (first == 0).then(|| {
             let origin = request.config.display().to_string();
-            pool.install(|| onset_grid(&text, &origin, base_dir, request.overrides, &varied))
+            pool.install(|| onset_grid(&sweep_base.text, &origin, &sweep_base.dir, request.overrides, &varied))
         });
-        Onset { ratios, grid: grid.flatten() }
+        Onset { ratios: checked.onset_ratios, grid: grid.flatten() }
     });
 
     write_sweep(&request.output, &base.resolved, &varied, &identity, &results, onset.as_ref(), request.overwrite)?;
+    journal.remove().runtime()?;
     if !request.quiet {
-        print_table(&varied, cases.start, &results, onset.as_ref());
-        println!("{} cases → {}", results.len(), request.output.display());
+        print_table(&varied, first, &results, onset.as_ref());
+        outln!("{} cases → {}", results.len(), request.output.display());
     }
     let failures: Vec<String> = results
         .iter()
         .enumerate()
         .filter_map(|(i, r)| {
-            r.failure.as_ref().map(|f| format!("case {} ({}): {f}", cases.start + i, case_sets[i].join(" ")))
+            r.failure
+                .as_ref()
+                .map(|f| format!("case {} ({}): {f}", first + i, case_overrides(&varied, first + i).join(" ")))
         })
         .collect();
     if !failures.is_empty() {
@@ -133,6 +217,45 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
         .runtime();
     }
     Ok(())
+}
+
+/// A case that could not be prepared when its turn came (memory): its row
+/// is NaN with the reason.
+fn failed_case(settings: &SweepSettings, why: String) -> CaseResult {
+    CaseResult {
+        time_domain: [f64::NAN; QUANTITIES.len()],
+        analytic: settings.analytic.then_some([f64::NAN; ANALYTIC_QUANTITIES.len()]),
+        failure: Some(why),
+    }
+}
+
+/// The same key varied twice would run every case and fail at the end.
+fn check_distinct_keys(varied: &[Varied]) -> Result<(), Failure> {
+    for (i, v) in varied.iter().enumerate() {
+        if varied[..i].iter().any(|w| w.key == v.key) {
+            return Err(anyhow!("--vary {} is given twice; list all its values in one --vary", v.key)).bad_input();
+        }
+    }
+    Ok(())
+}
+
+/// What the results depend on: a journal resumes only the same sweep (and
+/// the same shard of it).
+fn journal_fingerprint(resolved: &str, request: &SweepRequest<'_>, settings: &SweepSettings) -> Fingerprint {
+    let vary = request.vary.join("\n");
+    let shard = request.shard.clone().unwrap_or_default();
+    let max_duration = format!("{:016x}", settings.max_duration.to_bits());
+    let tolerance = format!("{:016x}", settings.tolerance.to_bits());
+    let analytic = settings.analytic.to_string();
+    Fingerprint::of(&[
+        ("version", env!("CARGO_PKG_VERSION")),
+        ("config", resolved),
+        ("--vary", &vary),
+        ("--max-duration", &max_duration),
+        ("--tolerance", &tolerance),
+        ("--analytic", &analytic),
+        ("--shard", &shard),
+    ])
 }
 
 /// Whether any case of the whole sweep (not only this shard's) is
@@ -204,27 +327,30 @@ fn slurm_jobs(
     std::fs::create_dir_all(&layout.logs).bad_input_with(format!("cannot create {}", layout.logs.display()))?;
     slurm::write_script(&layout.array_script, &slurm::array_script(&binary, &sweep, &layout, slurm))?;
     slurm::write_script(&layout.merge_script, &slurm::merge_script(&binary, &layout, slurm))?;
-    println!("array job ({} tasks, {count} cases): {}", slurm.shards, layout.array_script.display());
-    println!("merge job:  {}", layout.merge_script.display());
-    println!("shards:     {}", layout.shard_pattern());
-    println!("logs:       {}/", layout.logs.display());
+    outln!("array job ({} tasks, {count} cases): {}", slurm.shards, layout.array_script.display());
+    outln!("merge job:  {}", layout.merge_script.display());
+    outln!("shards:     {}", layout.shard_pattern());
+    outln!("logs:       {}/", layout.logs.display());
     if !slurm.submit {
-        println!(
+        outln!(
             "submit:     jid=$(sbatch --parsable {}) && sbatch --dependency=afterok:$jid {}",
             layout.array_script.display(),
             layout.merge_script.display()
         );
         if !slurm::sbatch_on_path() {
-            println!("note:       sbatch is not on this machine's PATH; submit where Slurm runs");
+            outln!("note:       sbatch is not on this machine's PATH; submit where Slurm runs");
         }
         return Ok(());
     }
     let jobs = slurm::submit(&layout)?;
-    println!("submitted:  array job {} and merge job {} (afterok:{})", jobs.array, jobs.merge, jobs.array);
+    outln!("submitted:  array job {} and merge job {} (afterok:{})", jobs.array, jobs.merge, jobs.array);
     Ok(())
 }
 
 fn check_writable(output: &Path) -> Result<(), Failure> {
+    if output.is_dir() {
+        return Err(anyhow!("cannot write the output file {}: it is a directory", output.display())).bad_input();
+    }
     let dir = output.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     if !dir.is_dir() {
         return Err(anyhow!("cannot write the output file {}: {} is not a directory", output.display(), dir.display()))
@@ -372,13 +498,13 @@ fn write_sweep(
     group_attrs.push(("/".to_string(), vec![("kind".to_string(), AttrValue::Str("sweep".into()))]));
     let root = crate::root_attributes(config);
     write_table(output, &root, &columns, &group_attrs, overwrite)
-        .map_err(|e| crate::output::store_failure(e, output))?;
+        .map_err(|e| crate::output_file::store_failure(e, output))?;
     Ok(())
 }
 
 fn print_table(varied: &[Varied], first: usize, results: &[CaseResult], onset: Option<&Onset>) {
     let keys: Vec<&str> = varied.iter().map(|v| v.key.as_str()).collect();
-    println!(
+    outln!(
         "{}  {:>12} {:>12} {:>12} {:>10} {:>12} {:>8} {:>8}{}",
         keys.iter().map(|k| format!("{k:>16}")).collect::<Vec<_>>().join(" "),
         "top mm",
@@ -395,7 +521,7 @@ fn print_table(varied: &[Varied], first: usize, results: &[CaseResult], onset: O
         let values: Vec<String> = varied.iter().zip(picks).map(|(v, p)| format!("{:>16}", v.values[p])).collect();
         let t = &r.time_domain;
         let ratio = onset.map_or(String::new(), |o| format!(" {:>18.4}", o.ratios[i]));
-        println!(
+        outln!(
             "{}  {:>12.4} {:>12.4} {:>12.3} {:>10.1} {:>12.3} {:>8.3} {:>8}{ratio}",
             values.join(" "),
             t[0] * 1e3,

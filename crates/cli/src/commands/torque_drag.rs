@@ -22,17 +22,39 @@ pub fn torque_drag(
     overwrite: bool,
 ) -> Result<(), Failure> {
     if let Some(output) = &output {
-        crate::output::check_output(output, &crate::output::config_inputs(config), overwrite)?;
+        crate::output_file::check_output(output, &crate::output_file::config_inputs(config), overwrite)?;
     }
     let loaded = load_file(config, overrides).bad_input()?;
     let result = TorqueDrag::new(&loaded.model);
+    check_finite(&result)?;
     if let Some(output) = output {
-        write_file(&output, &loaded, &result, overwrite).map_err(|e| crate::output::store_failure(e, &output))?;
+        write_file(&output, &loaded, &result, overwrite).map_err(|e| crate::output_file::store_failure(e, &output))?;
     }
     if json {
-        println!("{}", serde_json::to_string_pretty(&report_json(&loaded.model, &result)).runtime()?);
+        outln!("{}", serde_json::to_string_pretty(&report_json(&loaded.model, &result)).runtime()?);
     } else {
         print_report(&loaded.model, &result);
+    }
+    Ok(())
+}
+
+/// A force or torque that overflowed (friction far above physical, a
+/// capstan growth e^(μθ) past f64) is a failure naming the mode, never a
+/// NaN printed and written.
+fn check_finite(td: &TorqueDrag) -> Result<(), Failure> {
+    for mode in Mode::ALL {
+        let profile = td.mode(mode);
+        let bad = |values: &[f64]| values.iter().position(|v| !v.is_finite());
+        let found =
+            bad(&profile.axial_force).map(|i| ("axial force", i)).or(bad(&profile.torque).map(|i| ("torque", i)));
+        if let Some((what, node)) = found {
+            let md = td.profile.nodes.get(node).map_or(f64::NAN, |n| n.md);
+            return Err(anyhow::anyhow!(
+                "the {} {what} is not finite at {md:.2} m MD (node {node}): the friction (well.friction) or the loads are far outside the soft-string model's range",
+                mode.as_str().replace('_', " ")
+            ))
+            .runtime();
+        }
     }
     Ok(())
 }
@@ -86,11 +108,11 @@ fn report_json(model: &Model, td: &TorqueDrag) -> Value {
 }
 
 fn print_report(model: &Model, td: &TorqueDrag) {
-    println!("{}", model.title);
+    outln!("{}", model.title);
     let bit = td.profile.nodes.last().copied().unwrap_or_else(|| td.trajectory.at(0.0));
     match &model.well.survey {
-        None => println!("well: vertical (no survey), bit at {:.2} m", bit.md),
-        Some(survey) => println!(
+        None => outln!("well: vertical (no survey), bit at {:.2} m", bit.md),
+        Some(survey) => outln!(
             "well: {} ({} stations), bit at {:.2} m MD, {:.2} m TVD, {:.2} m from the rig (N {:.2}, E {:.2}), \
              inclination {:.2}°, max dogleg {:.2}°/30 m",
             survey.source,
@@ -114,38 +136,38 @@ fn print_report(model: &Model, td: &TorqueDrag) {
             false => format!("{} {}", i.name, i.coefficient),
         })
         .collect();
-    println!(
+    outln!(
         "friction: {}; WOB0 {:.2} kN, torque on bit {:.2} kN·m; fluid-flow force (seed eq. 2) {:.2} kN",
         friction.join(", "),
         td.wob / 1e3,
         model.well.bit_torque / 1e3,
         td.fluid_flow_force / 1e3
     );
-    println!(
+    outln!(
         "soft-string (seed eq. 1) from the bit up, {} elements of at most {ELEMENT_LENGTH} m:",
         td.profile.elements.len()
     );
-    println!("  {:<22} {:>14} {:>22}", "mode", "hook load kN", "surface torque kN·m");
+    outln!("  {:<22} {:>14} {:>22}", "mode", "hook load kN", "surface torque kN·m");
     for mode in Mode::ALL {
         let profile = td.mode(mode);
         let torque =
             if mode.is_rotating() { format!("{:.3}", profile.surface_torque() / 1e3) } else { "—".to_string() };
-        println!("  {:<22} {:>14.2} {:>22}", mode.as_str().replace('_', " "), profile.hook_load() / 1e3, torque);
+        outln!("  {:<22} {:>14.2} {:>22}", mode.as_str().replace('_', " "), profile.hook_load() / 1e3, torque);
     }
     let off = td.hook_load(Mode::RotatingOffBottom);
-    println!(
+    outln!(
         "drag: pick-up {:.2} kN (trip out − rotating off bottom), slack-off {:.2} kN (rotating off bottom − trip in)",
         (td.hook_load(Mode::TripOut) - off) / 1e3,
         (off - td.hook_load(Mode::TripIn)) / 1e3
     );
     match td.neutral_point() {
-        Some(p) => println!(
+        Some(p) => outln!(
             "neutral point (rotating on bottom): {:.2} m MD, {:.2} m TVD, in the {}",
             p.md,
             p.tvd,
             section_at(model, p.md)
         ),
-        None => println!("neutral point: none, the string is in tension to the bit (WOB0 = 0)"),
+        None => outln!("neutral point: none, the string is in tension to the bit (WOB0 = 0)"),
     }
 }
 
@@ -195,5 +217,8 @@ fn write_file(
     }
     groups.push(("/torque_drag".to_string(), summary));
     let root = crate::root_attributes(&loaded.resolved);
-    write_table(output, &root, &columns, &groups, overwrite)
+    let writing = crate::interrupt::writing();
+    let path = write_table(output, &root, &columns, &groups, overwrite)?;
+    writing.done();
+    Ok(path)
 }

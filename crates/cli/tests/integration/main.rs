@@ -10,6 +10,7 @@ mod implicit;
 mod interrupt;
 mod output_files;
 mod plot;
+mod robustness;
 mod run;
 mod shard;
 mod sweep;
