@@ -18,12 +18,11 @@ use std::path::Path;
 const SEED_CLAIMED_PEAK_RPM: f64 = 126.0;
 
 pub fn validate(quick: bool, report: Option<&Path>, overwrite: bool) -> Result<(), Failure> {
-    if let Some(path) = report {
-        crate::output_file::check_output(path, &[], overwrite)?;
-    }
     let started = std::time::Instant::now();
     if let Some(path) = report {
+        // `--report .` is named as the argument it is; then the checks every output gets.
         check_report_path(path)?;
+        crate::output_file::check_output(path, &[], overwrite)?;
     }
     // A signal stops the cases at their next step; no report is then written.
     crate::interrupt::poll();

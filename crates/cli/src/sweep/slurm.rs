@@ -217,8 +217,15 @@ pub fn array_script(binary: &Path, sweep: &SweepCommand<'_>, layout: &Layout, re
         "--threads \"${SLURM_CPUS_PER_TASK:-1}\"".into(),
         "--quiet".into(),
         format!("-o {}", layout.shard_word()),
+        // A requeued or rerun task keeps the cases its killed run finished.
+        "${resume[@]+\"${resume[@]}\"}".into(),
     ]);
-    lines.extend(["set -euo pipefail".into(), format!("exec {}", words.join(" \\\n    "))]);
+    lines.extend([
+        "set -euo pipefail".into(),
+        "resume=()".into(),
+        format!("if [ -e {}.journal ]; then resume=(--resume); fi", layout.shard_word()),
+        format!("exec {}", words.join(" \\\n    ")),
+    ]);
     lines.join("\n") + "\n"
 }
 
@@ -364,8 +371,45 @@ mod tests {
         ] {
             assert!(array.contains(line), "{line} not in\n{array}");
         }
+        assert!(array.contains(
+            "if [ -e '/data/run 1/map.shard-'\"$SLURM_ARRAY_TASK_ID\"'.h5'.journal ]; then resume=(--resume); fi"
+        ));
         let merge = merge_script(Path::new("/bin/bitbounce"), &layout, &request);
         assert!(merge.contains("merge -o '/data/run 1/map.h5' '/data/run 1/map.shard-'*'.h5'"), "{merge}");
         assert!(!merge.contains("--array"));
+    }
+
+    /// The array script run by bash with a stand-in binary that prints its
+    /// arguments: `--resume` is passed exactly when the task's journal
+    /// exists (a requeued task keeps the cases its killed run finished).
+    #[test]
+    fn a_rerun_task_resumes_from_its_journal() {
+        let dir = tempfile::tempdir().unwrap();
+        let stand_in = dir.path().join("bitbounce");
+        std::fs::write(&stand_in, "#!/bin/sh\necho \"$@\"\n").unwrap();
+        std::fs::set_permissions(&stand_in, std::os::unix::fs::PermissionsExt::from_mode(0o755)).unwrap();
+        let layout = Layout::of(&dir.path().join("map.h5")).unwrap();
+        let request =
+            SlurmRequest { shards: 2, partition: None, time: None, cpus_per_task: None, mem: None, submit: false };
+        let vary = vec!["bit.rpm=60:90:10".to_string()];
+        let sweep = SweepCommand {
+            config: Path::new("c.toml"),
+            overrides: &[],
+            vary: &vary,
+            analytic: false,
+            max_duration: None,
+            tolerance: None,
+        };
+        let script = dir.path().join("array.sbatch");
+        std::fs::write(&script, array_script(&stand_in, &sweep, &layout, &request)).unwrap();
+        let run = || {
+            let out = std::process::Command::new("bash").arg(&script).env("SLURM_ARRAY_TASK_ID", "1").output().unwrap();
+            assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+            String::from_utf8_lossy(&out.stdout).into_owned()
+        };
+        let first = run();
+        assert!(first.contains("map.shard-1.h5") && !first.contains("--resume"), "{first}");
+        std::fs::write(dir.path().join("map.shard-1.h5.journal"), "").unwrap();
+        assert!(run().contains("--resume"));
     }
 }

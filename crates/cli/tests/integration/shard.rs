@@ -249,7 +249,18 @@ fn killed_shards_are_missing_until_rerun() {
         } else {
             let listed = bitbounce().args(["merge", "--missing"]).args([&parts[0], &parts[2]]).assert().success();
             assert_eq!(String::from_utf8_lossy(&listed.get_output().stdout).trim(), "1");
-            sweep_cmd(&parts[1], &["--shard", "1/3"]).assert().success();
+            // As the refusal of a plain rerun says: a table killed while being
+            // written leaves a stale `.partial` to remove, and finished cases
+            // in the journal, which --resume keeps.
+            let partial = bitbounce_store::partial_path(&parts[1]);
+            if partial.exists() {
+                sweep_cmd(&parts[1], &["--shard", "1/3"]).assert().code(2);
+                std::fs::remove_file(&partial).unwrap();
+            }
+            let journal = parts[1].with_extension("h5.journal");
+            let resume: &[&str] = if journal.exists() { &["--shard", "1/3", "--resume"] } else { &["--shard", "1/3"] };
+            sweep_cmd(&parts[1], resume).assert().success();
+            assert!(!journal.exists(), "a finished sweep removes its journal");
         }
         let merged = dir.path().join("merged.h5");
         std::fs::remove_file(&merged).ok();
