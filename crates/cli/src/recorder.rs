@@ -17,8 +17,9 @@ const HANDOVER_ROWS: usize = 8192;
 pub const PROBES: [&str; 3] = ["top", "collar_bottom", "bit"];
 
 /// The series of a run, in the order [`Recorder`] pushes them; with `[rop]`
-/// (`drilling`) also `/bit/drilled_depth`.
-pub fn run_series(mesh: &Mesh, drilling: bool) -> Vec<SeriesSpec> {
+/// (`drilling`) also `/bit/drilled_depth`; with a schedule or an
+/// autodriller (`operation`) the set points applied, `/schedule/*`.
+pub fn run_series(mesh: &Mesh, drilling: bool, operation: bool) -> Vec<SeriesSpec> {
     let f64_series = |path: &str, units: &str, attributes: Vec<(String, AttrValue)>| SeriesSpec {
         path: path.to_string(),
         units: units.to_string(),
@@ -33,7 +34,7 @@ pub fn run_series(mesh: &Mesh, drilling: bool) -> Vec<SeriesSpec> {
             series.push(f64_series(&format!("/probes/{probe}/{quantity}"), units, depth_attr));
         }
     }
-    for force in ["wob", "hook_load", "hook_load_scenario1", "hook_load_scenario2"] {
+    for force in ["wob", "hook_load", "hook_load_scenario1", "hook_load_scenario2", "surface_wob"] {
         series.push(f64_series(&format!("/forces/{force}"), "N", vec![]));
     }
     series.push(SeriesSpec {
@@ -45,8 +46,22 @@ pub fn run_series(mesh: &Mesh, drilling: bool) -> Vec<SeriesSpec> {
     if drilling {
         series.push(f64_series("/bit/drilled_depth", "m", vec![]));
     }
+    if operation {
+        for (name, units) in OPERATION_SERIES {
+            series.push(f64_series(&format!("/schedule/{name}"), units, vec![]));
+        }
+    }
     series
 }
+
+/// Whether a run of `model` stores `/schedule/*`.
+pub fn stores_operation(model: &bitbounce_model::Model) -> bool {
+    model.schedule.is_some() || model.autodriller.is_some()
+}
+
+/// The operation's series under `/schedule`, as applied at each sample.
+pub const OPERATION_SERIES: [(&str, &str); 4] =
+    [("rpm", "rpm"), ("block_position", "m"), ("block_velocity", "m/s"), ("wob_target", "N")];
 
 /// The series whose periodic steady state a run reports, in the order the
 /// recorder feeds them to its [`SteadyStateTracker`].
@@ -61,8 +76,8 @@ pub const STEADY_SERIES: [&str; 8] = [
     "hook_load_scenario2",
 ];
 
-/// Number of series in [`run_series`] with `[rop]` (without: one fewer).
-const SERIES: usize = 1 + 3 * 3 + 4 + 1 + 1;
+/// Most series in [`run_series`] (with `[rop]` and an operation).
+const SERIES: usize = 1 + 3 * 3 + 5 + 1 + 1 + OPERATION_SERIES.len();
 
 pub struct Recorder<'a> {
     /// `None`: statistics and steady state only, nothing stored.
@@ -83,6 +98,8 @@ pub struct Recorder<'a> {
     contact: Option<BitContact>,
     /// `[rop]`: ROP from the bit force each step, drilled depth.
     pub rop: Option<RopTracker>,
+    /// Whether `/schedule/*` is stored (a schedule or an autodriller).
+    pub operation: bool,
 }
 
 impl<'a> Recorder<'a> {
@@ -105,6 +122,7 @@ impl<'a> Recorder<'a> {
             bounce: None,
             contact: None,
             rop: None,
+            operation: false,
         }
     }
 
@@ -167,7 +185,7 @@ impl Observer for Recorder<'_> {
 
         if view.step == self.next_sample {
             self.next_sample += self.output_stride;
-            let row: [f64; SERIES] = [
+            let mut row: [f64; SERIES] = [
                 view.time,
                 view.displacement(0),
                 view.velocity(0),
@@ -182,6 +200,8 @@ impl Observer for Recorder<'_> {
                 forces.hook_load,
                 forces.hook_load_scenario1,
                 forces.hook_load_scenario2,
+                // HL_off_bottom − HL, the rig's WOB: the static hook load with WOB0 added back.
+                self.statics.hook_load + self.statics.wob - forces.hook_load,
                 contact,
                 // The surface's own drilled depth under unilateral contact (the stepper
                 // advances the rock with it), the reported one when bonded.
@@ -189,9 +209,21 @@ impl Observer for Recorder<'_> {
                     (Some(bit), Some(_)) => bit.drilled_depth,
                     (_, rop) => rop.map_or(0.0, |r| r.total.depth),
                 },
+                0.0,
+                0.0,
+                0.0,
+                0.0,
             ];
+            let mut len = SERIES - OPERATION_SERIES.len() - usize::from(self.rop.is_none());
+            if self.operation {
+                let op = view.operation;
+                for value in [op.rpm, op.block.position, op.block.velocity, op.wob_target] {
+                    row[len] = value;
+                    len += 1;
+                }
+            }
             if let Some(writer) = &mut self.writer {
-                writer.push(&row[..SERIES - usize::from(self.rop.is_none())])?;
+                writer.push(&row[..len])?;
             }
             self.steady.push(
                 view.time,

@@ -10,7 +10,7 @@ use bitbounce_coupling::bounce::BounceTracker;
 use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{RunStatistics, SteadyState, SteadyStateTracker};
 use bitbounce_integrator::{
-    run, BitContact, Bottom, Drilling, ExplicitStepper, ImplicitError, ImplicitStepper, RockSurface, RunError,
+    run, BitContact, Bottom, Drilling, ExplicitStepper, ImplicitError, ImplicitStepper, Operation, RockSurface, RunError,
     RunOutcome, Scheduled, Stepper, Top,
 };
 use bitbounce_model::{Contact, Scheme};
@@ -79,6 +79,7 @@ pub fn implicit_stepper(prepared: &Prepared) -> Result<ImplicitStepper, Implicit
     )
     .and_then(|stepper| stepper.with_linear_solver(model.simulation.linear_solver))
     .map(|stepper| stepper.with_drilling(Drilling::from_model(model)))
+    .and_then(|stepper| stepper.with_operation(Operation::from_model(model)))
 }
 
 /// [`simulate`] with more observers beside the recorder and progress bar
@@ -101,7 +102,8 @@ pub fn simulate_observed(
                 plan.dt,
                 BitContact::from_model(model),
             )
-            .with_drilling(Drilling::from_model(model));
+            .with_drilling(Drilling::from_model(model))
+            .with_operation(Operation::from_model(model));
             simulate_with(&mut stepper, prepared, writer, quiet, until, extra)
         }
         Scheme::Implicit => match implicit_stepper(prepared) {
@@ -142,6 +144,7 @@ fn simulate_with<S: Stepper>(
     if until.settled {
         recorder.stop_when_settled(until.stop);
     }
+    recorder.operation = crate::recorder::stores_operation(model);
     if model.bit.contact == Contact::Unilateral {
         recorder.track_bounces(BitContact::from_model(model), 0.5 * model.simulation.duration);
     }

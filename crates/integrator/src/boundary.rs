@@ -43,7 +43,7 @@ pub struct RockSurface {
 
 impl RockSurface {
     /// Ramp factor and its first two time derivatives.
-    fn ramp_factor(&self, t: f64) -> (f64, f64, f64) {
+    pub(crate) fn ramp_factor(&self, t: f64) -> (f64, f64, f64) {
         if self.ramp <= 0.0 || t >= self.ramp {
             return (1.0, 0.0, 0.0);
         }
@@ -156,13 +156,19 @@ pub struct Drilling {
 
 impl Drilling {
     /// `Some` for a unilateral contact with `[rop]`: the feed is
-    /// `rop.feed_rate`, or the law's ROP at WOB0 (steady drilling).
+    /// `rop.feed_rate`, or the law's ROP at WOB0 (steady drilling); none
+    /// when the drawworks block moves (its motion is the feed).
     pub fn from_model(model: &Model) -> Option<Self> {
         let law = model.rop?;
-        (model.bit.contact == bitbounce_model::Contact::Unilateral).then(|| Drilling {
+        let feed_rate = if model.block_moves() {
+            0.0
+        } else {
+            model.rop_feed_rate.unwrap_or_else(|| law.rate(model.bit.wob, model.bit.rpm))
+        };
+        (model.bit.contact == bitbounce_model::Contact::Unilateral).then_some(Drilling {
             law,
             rpm: model.bit.rpm,
-            feed_rate: model.rop_feed_rate.unwrap_or_else(|| law.rate(model.bit.wob, model.bit.rpm)),
+            feed_rate,
         })
     }
 }

@@ -24,6 +24,7 @@
 //! branch's force would be tensile), so k_r does not limit the step either.
 
 use crate::boundary::{shifted, BitContact, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top};
+use crate::operation::{BlockMotion, Operation};
 use crate::run::Stepper;
 use crate::state::{Rates, StateView};
 use bitbounce_mesh::Mesh;
@@ -56,6 +57,14 @@ pub struct ExplicitStepper {
     element_stiffness: Vec<f64>,
     /// Unilateral contact: the bit body.
     bit: Option<BitBody>,
+    /// The schedule, the top boundary and the autodriller.
+    operation: Operation,
+    /// Scale of node 0's forcing by the moving block (`1/denominator`).
+    top_force_scale: f64,
+    /// The drawworks block at levels n−1, n, n+1.
+    block_prev: BlockMotion,
+    block_now: BlockMotion,
+    block_next: BlockMotion,
 }
 
 /// The bit body of the unilateral contact: its contact law and three levels.
@@ -122,6 +131,11 @@ impl ExplicitStepper {
                 in_contact: true,
                 surface: None,
             }),
+            operation: Operation::default(),
+            top_force_scale: 0.0,
+            block_prev: BlockMotion::default(),
+            block_now: BlockMotion::default(),
+            block_next: BlockMotion::default(),
         };
         let lumped_bit_mass = match (bottom, bit) {
             (Bottom::Rigid, Some(b)) => b.mass,
@@ -151,6 +165,9 @@ impl ExplicitStepper {
             if i == last {
                 stepper.bottom_force_scale = 1.0 / denominator;
             }
+            if i == 0 {
+                stepper.top_force_scale = 1.0 / denominator;
+            }
         }
         if bottom == Bottom::Rigid && bit.is_none() {
             // Prescribed node: its history is the rock's (u⁻¹ = s(−dt)).
@@ -165,6 +182,30 @@ impl ExplicitStepper {
     pub fn with_drilling(mut self, drilling: Option<Drilling>) -> Self {
         if let Some(bit) = self.bit.as_mut() {
             bit.surface = drilling.map(DrilledSurface::new);
+        }
+        self
+    }
+
+    /// Applies `operation`: the scheduled excitation, the moving block or
+    /// the autodriller, a fixed or velocity-driven top (from t = 0; call
+    /// before the first step).
+    pub fn with_operation(mut self, operation: Operation) -> Self {
+        self.operation = operation;
+        let dt = self.dt;
+        self.rock_prev = self.operation.rock(&self.rock, -dt);
+        self.rock_now = self.operation.rock(&self.rock, 0.0);
+        self.rock_next = self.operation.rock(&self.rock, dt);
+        let last = self.u.len() - 1;
+        if self.bottom == Bottom::Rigid && self.bit.is_none() {
+            self.u_prev[last] = self.rock_prev.displacement;
+            self.u[last] = self.rock_now.displacement;
+        }
+        self.block_prev = self.operation.scheduled_block(-dt);
+        self.block_now = self.operation.scheduled_block(0.0);
+        self.block_next = self.operation.scheduled_block(dt);
+        if self.operation.top_prescribed() {
+            self.u_prev[0] = self.block_prev.position;
+            self.u[0] = self.block_now.position;
         }
         self
     }
@@ -191,10 +232,20 @@ impl ExplicitStepper {
     pub fn compute_next(&mut self) {
         let n = self.u.len();
         let last = n - 1;
+        self.block_next = self.next_block();
         let (u, u_prev, u_next) = (&self.u, &self.u_prev, &mut self.u_next);
         // Node 0 has no left neighbour.
-        u_next[0] = self.coef_self[0] * u[0] - self.coef_prev[0] * u_prev[0]
-            + if n > 1 { self.coef_right[0] * u[1] } else { 0.0 };
+        u_next[0] = if self.operation.top_prescribed() {
+            self.block_next.position
+        } else {
+            // The rig spring's far end at the block, averaged over n±1 like the
+            // spring itself; the dashpot's at ż_d(tⁿ).
+            let (k, c) = (self.top.stiffness, self.top.damping);
+            let block = k * 0.5 * (self.block_next.position + self.block_prev.position) + c * self.block_now.velocity;
+            self.coef_self[0] * u[0] - self.coef_prev[0] * u_prev[0]
+                + if n > 1 { self.coef_right[0] * u[1] } else { 0.0 }
+                + self.top_force_scale * block
+        };
         if n > 2 {
             interior_update(
                 &mut u_next[1..last],
@@ -206,7 +257,7 @@ impl ExplicitStepper {
                 &self.coef_prev[1..last],
             );
         }
-        self.rock_next = RockMotion::of(&self.rock, (self.step + 1) as f64 * self.dt);
+        self.rock_next = self.operation.rock(&self.rock, (self.step + 1) as f64 * self.dt);
         if self.bit.is_some() {
             self.compute_bit_next();
             return;
@@ -221,6 +272,21 @@ impl ExplicitStepper {
                     + self.bottom_force_scale * (stiffness * rock_mean + damping * rock_velocity);
             }
         }
+    }
+
+    /// The block at n+1: the schedule's closed form, or the autodriller's
+    /// PI step from level n (the top's velocity a backward difference: uⁿ⁺¹
+    /// is not known yet). With the autodriller ż_d(tⁿ) is taken centred,
+    /// `(z_dⁿ⁺¹ − z_dⁿ⁻¹)/(2dt)`, for the rig dashpot.
+    fn next_block(&mut self) -> BlockMotion {
+        let t = self.time();
+        if self.operation.autodriller.is_none() {
+            return self.operation.scheduled_block(t + self.dt);
+        }
+        let top_velocity = (self.u[0] - self.u_prev[0]) / self.dt;
+        let next = self.operation.drive(t, self.u[0], top_velocity, self.block_now, self.dt).unwrap_or_default();
+        self.block_now.velocity = (next.position - self.block_prev.position) / (2.0 * self.dt);
+        next
     }
 
     /// Unilateral contact: the collar-bottom node and the bit at n+1.
@@ -294,6 +360,7 @@ impl ExplicitStepper {
                 in_contact: b.in_contact,
                 drilled_depth: b.surface.map_or(0.0, |s| s.drilled),
             }),
+            operation: self.operation.view(self.time(), self.block_now),
         }
     }
 
@@ -303,10 +370,14 @@ impl ExplicitStepper {
         std::mem::swap(&mut self.u, &mut self.u_next);
         self.rock_prev = self.rock_now;
         self.rock_now = self.rock_next;
+        self.block_prev = self.block_now;
+        self.block_now = self.block_next;
+        let rpm = self.operation.scheduled_rpm(self.time());
         if let Some(bit) = self.bit.as_mut() {
             bit.prev = bit.now;
             bit.now = bit.next;
             if let Some(surface) = bit.surface.as_mut() {
+                surface.drilling.rpm = rpm.unwrap_or(surface.drilling.rpm);
                 surface.advance(bit.force, self.dt);
             }
         }

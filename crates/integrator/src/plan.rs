@@ -64,7 +64,8 @@ impl StepPlan {
         if !(dt > 0.0 && dt.is_finite()) {
             return Err(PlanError::InvalidTimeStep { dt });
         }
-        let omega = model.bit.excitation_angular_frequency();
+        // The fastest excitation of the run (a schedule's highest RPM).
+        let omega = f64::from(model.bit.lobes) * model.max_rpm() * std::f64::consts::TAU / 60.0;
         let excited = omega > 0.0 && model.bit.amplitude > 0.0;
         if excited && !force {
             let period = std::f64::consts::TAU / omega;

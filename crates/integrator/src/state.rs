@@ -5,6 +5,7 @@
 //! surface, and the axial forces at the two ends of the string.
 
 use crate::boundary::{spring_force, BitView, Bottom, RockMotion, Top};
+use crate::operation::OperationView;
 
 /// Axial force `N = EA ∂u/∂x` (tension positive) at the ends of the string, N.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -13,7 +14,8 @@ pub struct EndForces {
     pub top: f64,
     /// N(L), at the collar bottom.
     pub bottom: f64,
-    /// Force in the cable/derrick spring and dashpot, `k u(0) + c_r u̇(0)`.
+    /// Force in the cable/derrick spring and dashpot,
+    /// `k (u(0) − z_d) + c_r (u̇(0) − ż_d)` (a prescribed top: its reaction N(0)).
     pub rig: f64,
 }
 
@@ -46,6 +48,8 @@ pub struct StateView<'a> {
     pub element_stiffness: &'a [f64],
     /// The bit body under unilateral contact (`None`: bonded).
     pub bit: Option<BitView>,
+    /// The top boundary, the drawworks block, the RPM and WOB target applied.
+    pub operation: OperationView,
 }
 
 impl StateView<'_> {
@@ -85,6 +89,9 @@ impl StateView<'_> {
     /// bottom's collar-bottom node moves with the rock: s̈.
     pub fn equilibrium_acceleration(&self, node: usize) -> f64 {
         let last = self.collar_bottom();
+        if node == 0 && self.operation.top != bitbounce_model::TopBoundary::Drawworks {
+            return self.operation.block.acceleration;
+        }
         if node == last && self.bottom == Bottom::Rigid {
             // Lumped with a unilateral bit the node is the bit; otherwise it rides the rock.
             return self.bit.map_or(self.rock.acceleration, |bit| bit.acceleration);
@@ -95,6 +102,9 @@ impl StateView<'_> {
         if node == 0 {
             mass += self.top.mass;
             damping += self.top.damping;
+            // The rig spring's far end moves with the block.
+            let block = self.operation.block;
+            force += self.top.stiffness * block.position + self.top.damping * block.velocity;
         }
         if node == last {
             if let Bottom::ShockSub { damping: c_s, .. } = self.bottom {
@@ -155,7 +165,14 @@ impl StateView<'_> {
             };
             (top, bottom)
         };
-        let rig = self.top.stiffness * self.u[0] + self.top.damping * self.velocity(0);
+        let block = self.operation.block;
+        let rig = if self.operation.top == bitbounce_model::TopBoundary::Drawworks {
+            // k (u0 − z_d) + c_r (u̇0 − ż_d): the cable's stretch from static.
+            self.top.stiffness * (self.u[0] - block.position) + self.top.damping * (self.velocity(0) - block.velocity)
+        } else {
+            // A prescribed top: the support's reaction is the top's axial force.
+            top
+        };
         EndForces { top, bottom, rig }
     }
 

@@ -7,6 +7,7 @@
 
 mod error;
 mod load;
+mod operations;
 mod overrides;
 mod problem;
 mod reader;
@@ -18,6 +19,6 @@ pub mod well;
 pub use error::ConfigError;
 pub use load::{load_file, load_str, load_str_in, LoadedConfig};
 pub use overrides::{apply_override, parse_override};
-pub use problem::{Bit, Contact, Fluid, LinearSolver, Model, Rig, RopModel, Scheme, Section, ShockSub, Simulation};
+pub use problem::{Autodriller, Bit, Contact, TopBoundary, Fluid, LinearSolver, Model, Rig, RopModel, Scheme, Section, ShockSub, Simulation};
 pub use units::STANDARD_GRAVITY;
 pub use well::{Friction, FrictionInterval, SectionDiameters, Station, Survey, Well};

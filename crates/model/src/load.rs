@@ -50,6 +50,9 @@ pub fn load_str_in(
     if let Some(survey) = &model.well.survey {
         crate::well::embed_survey(&mut root, survey);
     }
+    if let Some(schedule) = &model.schedule {
+        crate::operations::embed_schedule(&mut root, schedule);
+    }
     let resolved =
         toml::to_string(&root).map_err(|e| ConfigError::Toml { path: origin.to_string(), message: e.to_string() })?;
     Ok(LoadedConfig { model, resolved })
@@ -67,6 +70,7 @@ fn read_model(root: &toml::Table, base: &std::path::Path) -> Result<Model, Confi
         mass: rig_table.required_non_negative("mass", D::MASS)?,
         stiffness: rig_table.required_non_negative("stiffness", D::STIFFNESS)?,
         damping: rig_table.non_negative_quantity("damping", D::DAMPING, 0.0)?,
+        top: crate::operations::read_top(&mut rig_table)?,
     };
     rig_table.finish()?;
 
@@ -79,9 +83,27 @@ fn read_model(root: &toml::Table, base: &std::path::Path) -> Result<Model, Confi
         }
     };
 
+    let schedule = match top.optional_table("schedule")? {
+        None => None,
+        Some(mut t) => {
+            let schedule = crate::schedule::read_schedule(&mut t, base)?;
+            t.finish()?;
+            Some(schedule)
+        }
+    };
+
     let mut bit_table = top.required_table("bit", "a [bit] table with rpm, amplitude and wob")?;
-    let bit = read_bit(&mut bit_table)?;
+    let bit = read_bit(&mut bit_table, schedule.as_ref())?;
     bit_table.finish()?;
+
+    let autodriller = match top.optional_table("autodriller")? {
+        None => None,
+        Some(mut t) => {
+            let autodriller = crate::operations::read_autodriller(&mut t, bit.wob)?;
+            t.finish()?;
+            Some(autodriller)
+        }
+    };
 
     let fluid = match top.optional_table("fluid")? {
         None => Fluid { density: 0.0, pressure_gradients: vec![0.0; sections.len()] },
@@ -145,7 +167,23 @@ fn read_model(root: &toml::Table, base: &std::path::Path) -> Result<Model, Confi
         });
     }
     check_unilateral(&bit, &simulation)?;
-    Ok(Model { title, sections, diameters, rig, shock_sub, bit, fluid, well, simulation, rop, rop_feed_rate })
+    let model = Model {
+        title,
+        sections,
+        diameters,
+        rig,
+        shock_sub,
+        bit,
+        fluid,
+        well,
+        simulation,
+        rop,
+        rop_feed_rate,
+        schedule,
+        autodriller,
+    };
+    crate::operations::check_operations(&model)?;
+    Ok(model)
 }
 
 fn read_sections(string: &mut TableReader) -> Result<(Vec<Section>, Vec<SectionDiameters>), ConfigError> {
@@ -200,13 +238,11 @@ fn read_shock_sub(t: &mut TableReader) -> Result<Option<ShockSub>, ConfigError> 
     Ok(Some(ShockSub { stiffness, damping }))
 }
 
-fn read_bit(t: &mut TableReader) -> Result<Bit, ConfigError> {
-    let rpm = t.number("rpm", "the rotary speed in RPM, e.g. rpm = 126")?;
-    t.require("rpm", rpm >= 0.0, "must not be negative")?;
+fn read_bit(t: &mut TableReader, schedule: Option<&crate::schedule::Schedule>) -> Result<Bit, ConfigError> {
+    let (rpm, amplitude) = crate::operations::bit_set_points(t, schedule)?;
     let lobes = t.optional_count("lobes", 1)?.unwrap_or(3);
     let lobes = u32::try_from(lobes)
         .map_err(|_| ConfigError::Invalid { key: "bit.lobes".into(), reason: "too large".into() })?;
-    let amplitude = t.required_non_negative("amplitude", D::LENGTH)?;
     let wob = t.required_non_negative("wob", D::FORCE)?;
     let contact = match t.optional_choice("contact", &["bonded", "unilateral"])? {
         None | Some("bonded") => Contact::Bonded,

@@ -47,7 +47,8 @@ impl Section {
 }
 
 /// Travelling block, hook etc. hung on the cables and derrick:
-/// `M ü(0) = N(0) − k u(0) − c_r u̇(0)`.
+/// `M ü(0) = N(0) − k (u(0) − z_d) − c_r (u̇(0) − ż_d)`, z_d the drawworks'
+/// block position (0 unless a schedule or the autodriller moves it).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rig {
     /// kg
@@ -56,6 +57,49 @@ pub struct Rig {
     pub stiffness: f64,
     /// N·s/m
     pub damping: f64,
+    /// What holds the top of the string (`rig.top`).
+    pub top: TopBoundary,
+}
+
+/// `rig.top`: what the top node of the string is attached to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TopBoundary {
+    /// The rig mass on the cable/derrick spring and dashpot, whose far end
+    /// follows the block position z_d(t) (the default).
+    #[default]
+    Drawworks,
+    /// `u(0) = 0` exactly: a fixed end (no stiff-spring stand-in).
+    Fixed,
+    /// The top node's velocity prescribed: `u̇(0) = block_velocity(t)`,
+    /// `u(0) = z_d(t)`.
+    Velocity,
+}
+
+impl TopBoundary {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            TopBoundary::Drawworks => "drawworks",
+            TopBoundary::Fixed => "fixed",
+            TopBoundary::Velocity => "velocity",
+        }
+    }
+}
+
+/// `[autodriller]`: a PI law on the surface WOB (`HL_off_bottom − HL`)
+/// that sets the block velocity (positive down) to hold the schedule's
+/// `wob` target: `v = clamp(k_p e + k_i ∫e dt, 0, v_max)`, e = target −
+/// surface WOB (N), the integral frozen while the output is clamped and the
+/// error would push it further out (anti-windup).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Autodriller {
+    /// k_p, (m/s)/N
+    pub gain_p: f64,
+    /// k_i, (m/s)/(N·s)
+    pub gain_i: f64,
+    /// v_max, m/s (the block is never hoisted by the autodriller)
+    pub max_velocity: f64,
+    /// The WOB target when the schedule gives none, N (default: the static WOB0).
+    pub wob: f64,
 }
 
 /// Spring (and dashpot) between the collar bottom and the bit:
@@ -294,6 +338,11 @@ pub struct Model {
     /// unilateral contact the rock surface under the bit advances by the
     /// drilled depth less the fed length; 0 is a drill-off test.
     pub rop_feed_rate: Option<f64>,
+    /// `[schedule]`: set points that change in time (RPM, a0, block
+    /// velocity, WOB target, pressure gradient).
+    pub schedule: Option<crate::schedule::Schedule>,
+    /// `[autodriller]`, when given.
+    pub autodriller: Option<Autodriller>,
 }
 
 impl Model {
@@ -308,5 +357,21 @@ impl Model {
     /// Mass of the string in air, kg.
     pub fn string_mass(&self) -> f64 {
         self.sections.iter().map(Section::mass).sum()
+    }
+
+    /// Whether the drawworks block moves (a scheduled block velocity or
+    /// the autodriller).
+    pub fn block_moves(&self) -> bool {
+        self.autodriller.is_some()
+            || self.schedule.as_ref().is_some_and(|s| s.track(crate::schedule::ScheduleKey::BlockVelocity).is_some())
+    }
+
+    /// The highest RPM of the run, rpm (the schedule's largest set point, or
+    /// `bit.rpm`): what bounds the time step of an excitation.
+    pub fn max_rpm(&self) -> f64 {
+        self.schedule
+            .as_ref()
+            .and_then(|s| s.track(crate::schedule::ScheduleKey::Rpm))
+            .map_or(self.bit.rpm, |t| t.values().iter().copied().fold(self.bit.rpm, f64::max))
     }
 }

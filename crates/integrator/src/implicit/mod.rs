@@ -38,6 +38,7 @@ mod linear;
 use crate::alpha::{AlphaError, GeneralizedAlpha};
 use crate::boundary::{shifted, BitContact, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top};
 use crate::cholesky::FactorizationError;
+use crate::operation::{BlockMotion, Operation};
 use crate::run::Stepper;
 use crate::state::{Rates, StateView};
 use bitbounce_mesh::Mesh;
@@ -99,6 +100,11 @@ pub struct ImplicitStepper {
     element_stiffness: Vec<f64>,
     solver: Factorization,
     contact: Option<ImplicitContact>,
+    /// The schedule, the top boundary and the autodriller.
+    operation: Operation,
+    /// The drawworks block at tⁿ and tⁿ⁺¹.
+    block_now: BlockMotion,
+    block_next: BlockMotion,
 }
 
 /// Nodes updated at a time before their right-hand side rows are computed:
@@ -191,6 +197,9 @@ impl ImplicitStepper {
             element_stiffness: mesh.element_stiffness.clone(),
             solver,
             contact,
+            operation: Operation::default(),
+            block_now: BlockMotion::default(),
+            block_next: BlockMotion::default(),
         };
         stepper.set_influence();
         stepper.set_prescribed(stepper.rock_now);
@@ -203,7 +212,7 @@ impl ImplicitStepper {
     /// [`LinearSolver::Partitioned`]).
     pub fn with_linear_solver(mut self, kind: LinearSolver) -> Result<Self, ImplicitError> {
         if kind != self.solver.kind() {
-            let (diagonal, off_diagonal) = self.effective_matrix();
+            let (diagonal, off_diagonal) = self.system_matrix(self.dt);
             let dt = self.dt;
             self.solver = Factorization::new(kind, &diagonal, &off_diagonal)
                 .map_err(|source| ImplicitError::Singular { dt, source })?;
@@ -219,6 +228,54 @@ impl ImplicitStepper {
             contact.surface = drilling.map(DrilledSurface::new);
         }
         self
+    }
+
+    /// Applies `operation` from the current level on: the scheduled
+    /// excitation, the moving block or the autodriller, a fixed or
+    /// velocity-driven top (its row of the system decoupled and its motion
+    /// prescribed, like a rigid bottom's: one refactorisation).
+    pub fn with_operation(mut self, operation: Operation) -> Result<Self, ImplicitError> {
+        self.operation = operation;
+        let (now, next) = (self.time(), self.time_of(self.step + 1));
+        self.rock_now = self.operation.rock(&self.rock, now);
+        self.rock_next = self.operation.rock(&self.rock, next);
+        self.block_now = self.operation.scheduled_block(now);
+        self.block_next = self.operation.scheduled_block(next);
+        if self.operation.top_prescribed() {
+            let (diagonal, off_diagonal) = self.system_matrix(self.dt);
+            let dt = self.dt;
+            self.solver
+                .refactorize(&diagonal, &off_diagonal)
+                .map_err(|source| ImplicitError::Singular { dt, source })?;
+            self.set_influence();
+            self.d[0] = self.block_now.position;
+            self.v[0] = self.block_now.velocity;
+        }
+        self.set_prescribed(self.rock_now);
+        self.start_from_equilibrium();
+        self.drive_block();
+        Ok(self)
+    }
+
+    /// The autodriller's block at tⁿ⁺¹ from level n (none: the schedule's).
+    fn drive_block(&mut self) {
+        let (t, dt) = (self.time(), self.dt);
+        if let Some(next) = self.operation.drive(t, self.d[0], self.v[0], self.block_now, dt) {
+            self.block_next = next;
+        }
+    }
+
+    /// The effective matrix at step `dt`, with a prescribed top's row
+    /// decoupled (its diagonal the node mass, so `a₀ = r₀/M₀`).
+    fn system_matrix(&self, dt: f64) -> (Vec<f64>, Vec<f64>) {
+        let (mut diagonal, mut off_diagonal) = self.chain.effective_matrix(self.params.effective_weights(dt), self.free);
+        if self.operation.top_prescribed() {
+            diagonal[0] = self.chain.mass[0];
+            if let Some(first) = off_diagonal.first_mut() {
+                *first = 0.0;
+            }
+        }
+        (diagonal, off_diagonal)
     }
 
     pub fn dt(&self) -> f64 {
@@ -267,7 +324,7 @@ impl ImplicitStepper {
     /// The effective matrix `S` on the free nodes, (diagonal, super-diagonal),
     /// kg: what the stepper factorises (for benches and checks).
     pub fn effective_matrix(&self) -> (Vec<f64>, Vec<f64>) {
-        self.chain.effective_matrix(self.params.effective_weights(self.dt), self.free)
+        self.system_matrix(self.dt)
     }
 
     /// Changes the step size: one numeric refactorisation (the symbolic
@@ -276,13 +333,17 @@ impl ImplicitStepper {
         if !(dt > 0.0 && dt.is_finite()) {
             return Err(ImplicitError::TimeStep(dt));
         }
-        let (diagonal, off_diagonal) = self.chain.effective_matrix(self.params.effective_weights(dt), self.free);
+        let (diagonal, off_diagonal) = self.system_matrix(dt);
         self.solver.refactorize(&diagonal, &off_diagonal).map_err(|source| ImplicitError::Singular { dt, source })?;
         // Later levels are tⁿ + k·dt.
         self.time_origin = self.time();
         self.origin_step = self.step;
         self.dt = dt;
-        self.rock_next = RockMotion::of(&self.rock, self.time_of(self.step + 1));
+        self.rock_next = self.operation.rock(&self.rock, self.time_of(self.step + 1));
+        self.block_next = match self.operation.autodriller {
+            Some(_) => BlockMotion { position: self.block_now.position + dt * self.block_next.velocity, ..self.block_next },
+            None => self.operation.scheduled_block(self.time_of(self.step + 1)),
+        };
         self.set_influence();
         self.set_inertia();
         self.set_predictor();
@@ -355,6 +416,9 @@ impl ImplicitStepper {
         for i in 0..self.free {
             self.a[i] = self.equilibrium_acceleration(i);
         }
+        if self.operation.top_prescribed() {
+            self.a[0] = self.block_now.acceleration;
+        }
         self.set_predictor();
     }
 
@@ -375,13 +439,26 @@ impl ImplicitStepper {
         for i in 0..self.free {
             self.late[i] = self.d[i] + late * (dt * self.v[i] + half_dt2 * self.a[i]);
         }
+        self.prescribe_top_late();
     }
 
-    /// External force on chain node i at a rock state and contact force, N:
-    /// the bonded shock sub's [`Bottom::rock_force`] on the collar bottom,
-    /// `−(F − WOB0)` on a unilateral bit, zero elsewhere.
-    fn external_force(&self, i: usize, rock: RockMotion, contact_force: f64) -> f64 {
-        match &self.contact {
+    /// A prescribed top's displacement at n+1−αf, `(1−αf) z_dⁿ⁺¹ + αf z_dⁿ`,
+    /// for its neighbour's spring.
+    fn prescribe_top_late(&mut self) {
+        if self.operation.top_prescribed() {
+            let alpha_f = self.params.alpha_f;
+            self.late[0] = (1.0 - alpha_f) * self.block_next.position + alpha_f * self.block_now.position;
+        }
+    }
+
+    /// External force on chain node i at a rock state, block state and
+    /// contact force, N: the bonded shock sub's [`Bottom::rock_force`] on the
+    /// collar bottom, `−(F − WOB0)` on a unilateral bit, the moving block's
+    /// `k z_d + c_r ż_d` through the rig on node 0, zero elsewhere.
+    fn external_force(&self, i: usize, rock: RockMotion, block: BlockMotion, contact_force: f64) -> f64 {
+        let drawworks = if i == 0 { self.top.stiffness * block.position + self.top.damping * block.velocity } else { 0.0 };
+        drawworks
+            + match &self.contact {
             Some(c) if i == c.index => c.law.static_wob - contact_force,
             Some(_) => 0.0,
             None if i == self.nodes - 1 => self.bottom.rock_force(rock),
@@ -393,7 +470,7 @@ impl ImplicitStepper {
     fn equilibrium_acceleration(&self, i: usize) -> f64 {
         let force = self.contact.as_ref().map_or(0.0, |c| c.force);
         let restoring = self.chain.restoring_force(|j| self.d[j], |j| self.v[j], i);
-        (self.external_force(i, self.rock_now, force) - restoring) / self.chain.mass[i]
+        (self.external_force(i, self.rock_now, self.block_now, force) - restoring) / self.chain.mass[i]
     }
 
     /// Rows `start..end` (interior string nodes, clipped to `1..nodes−1`) of
@@ -427,10 +504,17 @@ impl ImplicitStepper {
             if i >= self.free || ends[..k].contains(&i) {
                 continue;
             }
-            let external_now = self.external_force(i, self.rock_now, force_now);
+            if i == 0 && self.operation.top_prescribed() {
+                self.rhs[0] = self.chain.mass[0] * self.block_next.acceleration;
+                continue;
+            }
+            let external_now = self.external_force(i, self.rock_now, self.block_now, force_now);
             let external_late = match &self.contact {
                 Some(c) if i == c.index => alpha_f * external_now,
-                _ => external_now + late * (self.external_force(i, self.rock_next, force_now) - external_now),
+                _ => {
+                    let external_next = self.external_force(i, self.rock_next, self.block_next, force_now);
+                    external_now + late * (external_next - external_now)
+                }
             };
             let restoring = self.chain.restoring_force(|j| self.late[j], |j| self.v[j] + lead * self.a[j], i);
             self.rhs[i] = external_late - alpha_m * self.chain.mass[i] * self.a[i] - restoring;
@@ -444,9 +528,11 @@ impl ImplicitStepper {
     fn solve_contact(&mut self) {
         let GeneralizedAlpha { alpha_f, gamma, beta, .. } = self.params;
         let dt = self.dt;
+        let rpm = self.operation.scheduled_rpm(self.time());
         let Some(contact) = self.contact.as_mut() else { return };
         if let Some(surface) = contact.surface.as_mut() {
             // Drilled at Fⁿ over the step: the surface at n+1.
+            surface.drilling.rpm = rpm.unwrap_or(surface.drilling.rpm);
             surface.advance(contact.force, dt);
         }
         let rock = shifted(&contact.surface, self.rock_next);
@@ -480,7 +566,9 @@ impl ImplicitStepper {
         self.solve_contact();
         self.step += 1;
         self.rock_now = self.rock_next;
-        self.rock_next = RockMotion::of(&self.rock, self.time_of(self.step + 1));
+        self.rock_next = self.operation.rock(&self.rock, self.time_of(self.step + 1));
+        self.block_now = self.block_next;
+        self.block_next = self.operation.scheduled_block(self.time_of(self.step + 1));
         let GeneralizedAlpha { alpha_f, .. } = self.params;
         if self.free < self.nodes {
             let last = self.nodes - 1;
@@ -494,6 +582,12 @@ impl ImplicitStepper {
         while start < free {
             let end = (start + UPDATE_CHUNK).min(free);
             self.update(start, end);
+            if start == 0 && self.operation.top_prescribed() {
+                // The prescribed top's exact motion, not Newmark's.
+                (self.d[0], self.v[0], self.rhs[0]) =
+                    (self.block_now.position, self.block_now.velocity, self.block_now.acceleration);
+                self.prescribe_top_late();
+            }
             // The next right-hand side goes into aⁿ's buffer (consumed by the
             // update), from aⁿ⁺¹ in `rhs`; the two trade places below.
             let rows = (start.saturating_sub(1), if end == free { free } else { end - 1 });
@@ -513,6 +607,7 @@ impl ImplicitStepper {
         std::mem::swap(&mut self.a, &mut self.rhs);
         self.set_prescribed(self.rock_now);
         self.interior_ready = true;
+        self.drive_block();
     }
 
     /// The Newmark update of free nodes `start..end` with `aⁿ⁺¹` in `rhs`:
@@ -606,6 +701,7 @@ impl Stepper for ImplicitStepper {
             node_damping: &self.node_damping,
             element_stiffness: &self.element_stiffness,
             bit: self.bit_view(),
+            operation: self.operation.view(self.time(), self.block_now),
         }
     }
 
