@@ -27,7 +27,7 @@ pub(crate) fn model(sections: Vec<Section>, rig: Rig, shock_sub: Option<ShockSub
 }
 
 pub(crate) fn rig(mass: f64, stiffness: f64, damping: f64) -> Rig {
-    Rig { mass, stiffness, damping }
+    Rig { mass, stiffness, damping, top: bitbounce_model::TopBoundary::Drawworks }
 }
 
 /// One of the shipped configs, e.g. `seed-table1.toml`.

@@ -10,8 +10,8 @@ use bitbounce_coupling::bounce::BounceTracker;
 use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{RunStatistics, SteadyState, SteadyStateTracker};
 use bitbounce_integrator::{
-    run, BitContact, Bottom, Drilling, ExplicitStepper, ImplicitError, ImplicitStepper, Operation, RockSurface, RunError,
-    RunOutcome, Scheduled, Stepper, Top,
+    run, BitContact, Bottom, Drilling, ExplicitStepper, ImplicitError, ImplicitStepper, Operation, RockSurface,
+    RunError, RunOutcome, Scheduled, Stepper, Top,
 };
 use bitbounce_model::{Contact, Scheme};
 use bitbounce_store::RunWriter;

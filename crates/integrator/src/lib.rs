@@ -23,8 +23,8 @@ pub use boundary::{BitContact, BitView, Bottom, DrilledSurface, Drilling, RockMo
 pub use cholesky::{FactorizationError, SparseCholesky};
 pub use explicit::ExplicitStepper;
 pub use implicit::{ImplicitError, ImplicitStepper};
-pub use partitioned::PartitionedLdlt;
 pub use operation::{AutodrillerState, BlockMotion, Operation, OperationView};
+pub use partitioned::PartitionedLdlt;
 pub use plan::{PlanError, StepPlan};
 pub use run::{run, Observer, ObserverError, RunError, RunOutcome, Scheduled, Stepper};
 pub use state::{EndForces, Rates, StateView};

@@ -19,6 +19,9 @@ pub mod well;
 pub use error::ConfigError;
 pub use load::{load_file, load_str, load_str_in, LoadedConfig};
 pub use overrides::{apply_override, parse_override};
-pub use problem::{Autodriller, Bit, Contact, TopBoundary, Fluid, LinearSolver, Model, Rig, RopModel, Scheme, Section, ShockSub, Simulation};
+pub use problem::{
+    Autodriller, Bit, Contact, Fluid, LinearSolver, Model, Rig, RopModel, Scheme, Section, ShockSub, Simulation,
+    TopBoundary,
+};
 pub use units::STANDARD_GRAVITY;
 pub use well::{Friction, FrictionInterval, SectionDiameters, Station, Survey, Well};

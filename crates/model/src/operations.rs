@@ -64,7 +64,8 @@ pub(crate) fn scheduled_or_constant(
 /// The cross-checks of the operation against the rest of the model.
 pub(crate) fn check_operations(model: &Model) -> Result<(), ConfigError> {
     let schedule = model.schedule.as_ref();
-    let block = schedule.and_then(|s| s.track(ScheduleKey::BlockVelocity).map(|_| s.origin(ScheduleKey::BlockVelocity)));
+    let block =
+        schedule.and_then(|s| s.track(ScheduleKey::BlockVelocity).map(|_| s.origin(ScheduleKey::BlockVelocity)));
     let bonded = model.bit.contact == Contact::Bonded;
     if let (Some(origin), true) = (&block, bonded) {
         return Err(ConfigError::Invalid {
@@ -107,7 +108,8 @@ pub(crate) fn check_operations(model: &Model) -> Result<(), ConfigError> {
     if model.rig.top == TopBoundary::Fixed && model.block_moves() {
         return Err(ConfigError::Invalid {
             key: "rig.top".into(),
-            reason: "a fixed top does not move: drop the block velocity / [autodriller] or use rig.top = \"velocity\"".into(),
+            reason: "a fixed top does not move: drop the block velocity / [autodriller] or use rig.top = \"velocity\""
+                .into(),
         });
     }
     Ok(())

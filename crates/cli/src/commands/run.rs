@@ -94,8 +94,13 @@ pub fn run(
 pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBool) -> Result<RunReport, Failure> {
     let (mesh, plan) = (&prepared.mesh, prepared.plan);
     let root = crate::root_attributes(&prepared.config.resolved);
-    let mut writer = RunWriter::create(output, &root, &run_series(mesh, prepared.model().rop.is_some(), crate::recorder::stores_operation(prepared.model())), CHUNK_SAMPLES)
-        .bad_input_with(format!("cannot write the output file {}", output.display()))?;
+    let mut writer = RunWriter::create(
+        output,
+        &root,
+        &run_series(mesh, prepared.model().rop.is_some(), crate::recorder::stores_operation(prepared.model())),
+        CHUNK_SAMPLES,
+    )
+    .bad_input_with(format!("cannot write the output file {}", output.display()))?;
     writer.write_array("/mesh/x", "m", &mesh.x).runtime()?;
     writer.write_group_attributes("/", &[("kind".into(), AttrValue::Str("run".into()))]).runtime()?;
 

@@ -268,7 +268,8 @@ impl ImplicitStepper {
     /// The effective matrix at step `dt`, with a prescribed top's row
     /// decoupled (its diagonal the node mass, so `a₀ = r₀/M₀`).
     fn system_matrix(&self, dt: f64) -> (Vec<f64>, Vec<f64>) {
-        let (mut diagonal, mut off_diagonal) = self.chain.effective_matrix(self.params.effective_weights(dt), self.free);
+        let (mut diagonal, mut off_diagonal) =
+            self.chain.effective_matrix(self.params.effective_weights(dt), self.free);
         if self.operation.top_prescribed() {
             diagonal[0] = self.chain.mass[0];
             if let Some(first) = off_diagonal.first_mut() {
@@ -341,7 +342,9 @@ impl ImplicitStepper {
         self.dt = dt;
         self.rock_next = self.operation.rock(&self.rock, self.time_of(self.step + 1));
         self.block_next = match self.operation.autodriller {
-            Some(_) => BlockMotion { position: self.block_now.position + dt * self.block_next.velocity, ..self.block_next },
+            Some(_) => {
+                BlockMotion { position: self.block_now.position + dt * self.block_next.velocity, ..self.block_next }
+            }
             None => self.operation.scheduled_block(self.time_of(self.step + 1)),
         };
         self.set_influence();
@@ -456,14 +459,15 @@ impl ImplicitStepper {
     /// collar bottom, `−(F − WOB0)` on a unilateral bit, the moving block's
     /// `k z_d + c_r ż_d` through the rig on node 0, zero elsewhere.
     fn external_force(&self, i: usize, rock: RockMotion, block: BlockMotion, contact_force: f64) -> f64 {
-        let drawworks = if i == 0 { self.top.stiffness * block.position + self.top.damping * block.velocity } else { 0.0 };
+        let drawworks =
+            if i == 0 { self.top.stiffness * block.position + self.top.damping * block.velocity } else { 0.0 };
         drawworks
             + match &self.contact {
-            Some(c) if i == c.index => c.law.static_wob - contact_force,
-            Some(_) => 0.0,
-            None if i == self.nodes - 1 => self.bottom.rock_force(rock),
-            None => 0.0,
-        }
+                Some(c) if i == c.index => c.law.static_wob - contact_force,
+                Some(_) => 0.0,
+                None if i == self.nodes - 1 => self.bottom.rock_force(rock),
+                None => 0.0,
+            }
     }
 
     /// The equation of motion at tⁿ solved for chain node i's acceleration, m/s².

@@ -1,0 +1,260 @@
+//! Operations in time against closed forms, both schemes: steady hoisting
+//! and lowering off bottom (hook load = buoyed weight ± |v| Σ c L), the
+//! block position of the schedule's closed form, a fixed top's reflection
+//! (2F) and its fixed–free ringing ((2n−1) a/4L), an RPM step that keeps
+//! the rock surface continuous, and an autodriller that holds its WOB
+//! target with the block settling at the ROP law's rate.
+
+use bitbounce_integrator::{
+    run, BitContact, Bottom, Drilling, ExplicitStepper, ImplicitStepper, Observer, ObserverError, Operation,
+    RockSurface, Scheduled, StateView, Stepper, Top,
+};
+use bitbounce_mesh::Mesh;
+use bitbounce_model::{load_str, Model};
+
+/// A 1000 m steel string (40 cm², E = 200 GPa, ρ = 7850 kg/m³, a = 5047.6
+/// m/s) with `damping` (N·s/m²) on the drawworks, unilateral bit, `extra`
+/// config appended (a `[bit]`-free part: schedule, rop, …).
+fn model(damping: &str, bit: &str, extra: &str) -> Model {
+    let text = format!(
+        "[string]\nyoungs_modulus = \"200 GPa\"\ndensity = \"7850 kg/m^3\"\n\
+         [[string.sections]]\nlength = \"1000 m\"\narea = \"40 cm^2\"\ndamping = \"{damping}\"\n\
+         [rig]\nmass = \"5000 kg\"\nstiffness = \"1e7 N/m\"\ndamping = \"1e5 N*s/m\"\n{extra_rig}\n\
+         [bit]\nlobes = 3\nwob = \"100 kN\"\ncontact = \"unilateral\"\nmass = \"20 kg\"\n{bit}\n\
+         {extra}\n[simulation]\nduration = \"1 s\"\n",
+        extra_rig = "",
+    );
+    load_str(&text, "test.toml", &[]).unwrap_or_else(|e| panic!("{e}")).model
+}
+
+/// What the tests follow at every step.
+#[derive(Default)]
+struct Series {
+    time: Vec<f64>,
+    rig: Vec<f64>,
+    top: Vec<f64>,
+    block: Vec<f64>,
+    block_velocity: Vec<f64>,
+    contact_force: Vec<f64>,
+    rock: Vec<f64>,
+}
+
+impl Observer for Series {
+    fn observe(&mut self, state: &StateView<'_>) -> Result<(), ObserverError> {
+        self.time.push(state.time);
+        self.rig.push(state.end_forces().rig);
+        self.top.push(state.u[0]);
+        self.block.push(state.operation.block.position);
+        self.block_velocity.push(state.operation.block.velocity);
+        self.contact_force.push(state.bit.map_or(f64::NAN, |b| b.contact_force));
+        self.rock.push(state.rock.displacement);
+        Ok(())
+    }
+}
+
+fn follow<S: Stepper>(stepper: &mut S, duration: f64) -> Series {
+    let steps = (duration / stepper.dt()).round() as u64;
+    let mut series = Series::default();
+    run(stepper, steps, &mut [Scheduled { every: 1, observer: &mut series }], None).expect("stable");
+    series
+}
+
+fn explicit(model: &Model, elements: usize, rock: RockSurface) -> ExplicitStepper {
+    let mesh = Mesh::new(&model.sections, elements).unwrap();
+    ExplicitStepper::with_bit(
+        &mesh,
+        Top::from_model(model),
+        Bottom::from_model(model),
+        rock,
+        mesh.wave_time_step(),
+        BitContact::from_model(model),
+    )
+    .with_drilling(Drilling::from_model(model))
+    .with_operation(Operation::from_model(model))
+}
+
+fn implicit(model: &Model, elements: usize, dt: f64, rock: RockSurface) -> ImplicitStepper {
+    let mesh = Mesh::new(&model.sections, elements).unwrap();
+    ImplicitStepper::with_bit(
+        &mesh,
+        Top::from_model(model),
+        Bottom::from_model(model),
+        rock,
+        dt,
+        0.9,
+        BitContact::from_model(model),
+    )
+    .unwrap()
+    .with_drilling(Drilling::from_model(model))
+    .with_operation(Operation::from_model(model))
+    .unwrap()
+}
+
+fn mean_over(series: &Series, values: &[f64], from: f64, to: f64) -> f64 {
+    let picked: Vec<f64> =
+        series.time.iter().zip(values).filter(|(t, _)| **t >= from && **t < to).map(|(_, v)| *v).collect();
+    picked.iter().sum::<f64>() / picked.len() as f64
+}
+
+/// Hoisting at 0.5 m/s for 10 s (5 m off bottom), then lowering at
+/// 0.3 m/s (3 m, still 2 m off): in each steady stretch the rig force above
+/// static is WOB0 (the weight the rock no longer carries) ± |v| c L (the
+/// fluid drag on the moving string), and nothing from the rig dashpot
+/// (u̇0 = ż_d). c L = 400 N·s/m² · 1000 m = 4e5 N·s/m.
+#[test]
+fn steady_hoisting_and_lowering_hook_load_is_buoyed_weight_plus_minus_drag() {
+    let model = model(
+        "400 N*s/m^2",
+        "rpm = 0\namplitude = \"0 m\"",
+        "[schedule]\npoints = [\n  { time = \"0 s\", block_velocity = \"-0.5 m/s\", hold = true },\n  \
+         { time = \"10 s\", block_velocity = \"0.3 m/s\", hold = true },\n  { time = \"20 s\", block_velocity = \"0 m/s\" },\n]\n",
+    );
+    let still = RockSurface::from_model(&model);
+    let drag = 400.0 * 1000.0;
+    let wob0 = 1e5;
+    for (scheme, series) in [
+        ("explicit", follow(&mut explicit(&model, 100, still), 20.0)),
+        ("implicit", follow(&mut implicit(&model, 100, 1e-3, still), 20.0)),
+    ] {
+        // The strongly damped string (ζ₁ ≈ 0.8) settles within 3 s of each switch:
+        // e^{-ζω t} < 1e-6 there, so 1e-4 is the scheme, not the transient.
+        let hoisting = mean_over(&series, &series.rig, 6.0, 10.0);
+        let lowering = mean_over(&series, &series.rig, 16.0, 20.0);
+        let expected_up = wob0 + 0.5 * drag;
+        let expected_down = wob0 - 0.3 * drag;
+        assert!((hoisting - expected_up).abs() < 1e-4 * expected_up, "{scheme}: hoisting {hoisting} vs {expected_up}");
+        assert!(
+            (lowering - expected_down).abs() < 1e-4 * expected_down.abs(),
+            "{scheme}: lowering {lowering} vs {expected_down}"
+        );
+        // Off bottom throughout the steady stretches.
+        let contact = mean_over(&series, &series.contact_force, 6.0, 20.0);
+        assert_eq!(contact, 0.0, "{scheme}: the bit is off bottom");
+    }
+}
+
+/// The block position the steppers apply is the schedule's piecewise-linear
+/// velocity integrated in closed form: at t = 10 s after 0 → −0.5 m/s over
+/// 4 s (−1 m), −0.5 held for 3 s (−1.5 m), −0.5 → +0.25 over 3 s (−0.375 m):
+/// z = −2.875 m exactly (binary-exact segment areas), not a sum of dt·v.
+#[test]
+fn block_position_is_the_closed_form_integral_of_the_schedule() {
+    let model = model(
+        "400 N*s/m^2",
+        "rpm = 0\namplitude = \"0 m\"",
+        "[schedule]\npoints = [\n  { time = \"0 s\", block_velocity = \"0 m/s\" },\n  \
+         { time = \"4 s\", block_velocity = \"-0.5 m/s\", hold = true },\n  { time = \"7 s\", block_velocity = \"-0.5 m/s\" },\n  \
+         { time = \"10 s\", block_velocity = \"0.25 m/s\" },\n]\n",
+    );
+    let still = RockSurface::from_model(&model);
+    // dt = 1/1024 s puts a level exactly on t = 4, 7 and 10 s.
+    let series = follow(&mut implicit(&model, 20, 1.0 / 1024.0, still), 12.0);
+    let at = |t: f64| series.time.iter().position(|s| *s == t).unwrap();
+    assert_eq!(series.block[at(4.0)], -1.0);
+    assert_eq!(series.block[at(7.0)], -2.5);
+    assert_eq!(series.block[at(10.0)], -2.875);
+    assert_eq!(series.block[at(11.0)], -2.625);
+    assert_eq!(series.block_velocity[at(5.5)], -0.5);
+}
+
+/// A fixed top (`rig.top = "fixed"`) reflects a bit force step at 2F: the
+/// rock drops away at t = 0, so the bit lets go of WOB0 = F (a tensile step
+/// at the bottom, the free bit now carrying the weight); the top's reaction
+/// rises by 2F at t = L/a and falls back at 3L/a — a square wave of period
+/// 4L/a, whose Fourier series holds only the fixed–free frequencies
+/// (2n−1) a/4L. Explicit at Courant 1 is exact for the undamped string;
+/// the implicit scheme at Courant 0.25 to ±1 % on the plateaus.
+#[test]
+fn a_fixed_top_reflects_a_bit_force_step_at_twice_the_force() {
+    let model = model("0 N*s/m^2", "rpm = 0\namplitude = \"0 m\"", "");
+    let mut model = model;
+    model.rig.top = bitbounce_model::TopBoundary::Fixed;
+    let dropped = RockSurface { offset: 1.0, ..RockSurface::from_model(&model) };
+    let travel = 1000.0 / (200e9f64 / 7850.0).sqrt();
+    let wob0 = 1e5;
+    let mesh = Mesh::new(&model.sections, 200).unwrap();
+    let dt_implicit = 0.25 * mesh.wave_time_step();
+    for (scheme, series, tolerance) in [
+        ("explicit", follow(&mut explicit(&model, 200, dropped), 6.0 * travel), 1e-3),
+        ("implicit", follow(&mut implicit(&model, 200, dt_implicit, dropped), 6.0 * travel), 1e-2),
+    ] {
+        assert!(series.top.iter().all(|u| *u == 0.0), "{scheme}: u0 = 0 exactly");
+        // The bit mass (20 kg on Z = A√(Eρ) = 1.58e5 N·s/m) rounds the front over
+        // m/Z ≈ 0.13 ms; the windows keep 10 % of L/a (20 ms) clear of it.
+        let margin = 0.1 * travel;
+        let quiet = mean_over(&series, &series.rig, margin, travel - margin);
+        let plateau = mean_over(&series, &series.rig, travel + margin, 3.0 * travel - margin);
+        let back = mean_over(&series, &series.rig, 3.0 * travel + margin, 5.0 * travel - margin);
+        assert!(quiet.abs() < tolerance * wob0, "{scheme}: before the wave arrives {quiet}");
+        assert!((plateau - 2.0 * wob0).abs() < tolerance * 2.0 * wob0, "{scheme}: plateau {plateau} vs 2F");
+        assert!(back.abs() < tolerance * 2.0 * wob0, "{scheme}: after the second reflection {back}");
+        // The rise at L/a: the first crossing of F is half a step of the front from L/a.
+        let rise = series.time[series.rig.iter().position(|f| *f > wob0).unwrap()];
+        assert!((rise - travel).abs() < 0.01 * travel, "{scheme}: rise at {rise} vs L/a = {travel}");
+        let first_period = series.time.iter().position(|t| *t > 4.0 * travel).unwrap();
+        let fall = series.time[series.rig[..first_period].iter().rposition(|f| *f > wob0).unwrap()];
+        assert!((fall - 3.0 * travel).abs() < 0.01 * travel, "{scheme}: fall at {fall} vs 3L/a");
+    }
+}
+
+/// The rock surface under a scheduled RPM step (60 → 120 rpm at t = 1 s,
+/// 3 lobes): continuous across the step, its velocity jumping by exactly
+/// a0 Δω cos φ (Δω = 3 · 60 · 2π/60 = 6π rad/s), φ = 3 · 2π/60 · 60 · 1 s
+/// = 6π at the step.
+#[test]
+fn an_rpm_step_keeps_the_rock_surface_continuous() {
+    let model = model(
+        "400 N*s/m^2",
+        "amplitude = \"1 cm\"",
+        "[schedule]\ninterpolation = \"step\"\npoints = [\n  { time = \"0 s\", rpm = 60 },\n  { time = \"1 s\", rpm = 120 },\n]\n",
+    );
+    let operation = Operation::from_model(&model);
+    let rock = RockSurface::from_model(&model);
+    let h = 1e-9;
+    let (before, after) = (operation.rock(&rock, 1.0 - h), operation.rock(&rock, 1.0));
+    // |Δs| ≤ max|ṡ| h = 0.01 · 12π · 1e-9 ≈ 4e-10 m.
+    assert!((after.displacement - before.displacement).abs() < 1e-9, "{before:?} {after:?}");
+    let phase = 6.0 * std::f64::consts::PI;
+    let jump = 0.01 * 6.0 * std::f64::consts::PI * phase.cos();
+    // Across h the velocity moves by |s̈| h ≈ 0.01 · (12π)² · 1e-9 ≈ 1.4e-8 m/s.
+    assert!(((after.velocity - before.velocity) - jump).abs() < 1e-7, "{} vs {jump}", after.velocity - before.velocity);
+    // Far from the step: the constant-RPM closed form with the accumulated phase.
+    let t = 3.3;
+    let phi = 3.0 * std::f64::consts::TAU / 60.0 * (60.0 * 1.0 + 120.0 * (t - 1.0));
+    assert!((operation.rock(&rock, t).displacement - 0.01 * phi.sin()).abs() < 1e-15);
+}
+
+/// The autodriller holds 80 kN of surface WOB (`HL_off_bottom − HL`,
+/// WOB0 − the rig force above static) while the bit drills a linear law
+/// ROP = (K/d_b) W, K/d_b = 5e-8 (m/s)/N, no excitation. In steady
+/// drilling the block runs at the ROP and the string's drag adds to the
+/// bit's WOB at the surface: W_surface = W_bit + v c L, v = (K/d_b) W_bit,
+/// so W_bit = T/(1 + (K/d_b) c L) = 80 kN/1.0025 and v = 3.99e-3 m/s.
+#[test]
+fn the_autodriller_holds_its_wob_target_at_the_rate_of_penetration() {
+    let model = model(
+        "50 N*s/m^2",
+        "rpm = 60\namplitude = \"0 m\"",
+        "[rop]\nlaw = \"bingham\"\ncoefficient = 1e-8\nwob_exponent = 1\nrpm_exponent = 0\nbit_diameter = \"0.2 m\"\n\
+         [autodriller]\ngain_p = \"1e-7 m/s/N\"\ngain_i = \"2e-8 m/s/N/s\"\nmax_velocity = \"0.01 m/s\"\nwob = \"80 kN\"\n",
+    );
+    let still = RockSurface::from_model(&model);
+    let (target, drag, rate) = (8e4, 50.0 * 1000.0, 5e-8);
+    let bit_wob = target / (1.0 + rate * drag);
+    let velocity = rate * bit_wob;
+    for (scheme, series) in [
+        ("explicit", follow(&mut explicit(&model, 50, still), 200.0)),
+        ("implicit", follow(&mut implicit(&model, 50, 2e-3, still), 200.0)),
+    ] {
+        let surface: Vec<f64> = series.rig.iter().map(|rig| 1e5 - rig).collect();
+        let held = mean_over(&series, &surface, 150.0, 200.0);
+        // The loop's time constant is ≈ 10 s (k_eff (k_p + K/d_b) ≈ 0.11 /s): 150 s
+        // leaves e^{-15} of the 20 kN start, so 1 % is the controller, not the transient.
+        assert!((held - target).abs() < 0.01 * target, "{scheme}: surface WOB {held} vs {target}");
+        let block = mean_over(&series, &series.block_velocity, 150.0, 200.0);
+        let bit = mean_over(&series, &series.contact_force, 150.0, 200.0);
+        assert!((block - velocity).abs() < 0.01 * velocity, "{scheme}: block {block} vs ROP {velocity}");
+        assert!((block - rate * bit).abs() < 0.01 * velocity, "{scheme}: block {block} vs law at the bit's WOB {bit}");
+        assert!((bit - bit_wob).abs() < 0.01 * bit_wob, "{scheme}: bit WOB {bit} vs {bit_wob}");
+    }
+}
