@@ -258,3 +258,42 @@ fn the_autodriller_holds_its_wob_target_at_the_rate_of_penetration() {
         assert!((bit - bit_wob).abs() < 0.01 * bit_wob, "{scheme}: bit WOB {bit} vs {bit_wob}");
     }
 }
+
+/// A slow RPM ramp (40 → 60 rpm over 100 s, 3 lobes, bonded) far from the
+/// string's resonances follows the frequency-domain steady state at the
+/// instantaneous RPM: the top's displacement envelope over one period is
+/// within 1 % of the analytic amplitude there (independent solution:
+/// transfer matrices, bitbounce-analytic). The amplitude itself changes by
+/// 27 % over the ramp (2.68 → 3.41 → 2.98 mm), so a constant would fail;
+/// measured worst error 0.34 %.
+#[test]
+fn a_slow_rpm_ramp_follows_the_steady_state_at_the_instantaneous_rpm() {
+    let text = "[string]\nyoungs_modulus = \"200 GPa\"\ndensity = \"7850 kg/m^3\"\n\
+         [[string.sections]]\nlength = \"1000 m\"\narea = \"40 cm^2\"\ndamping = \"200 N*s/m^2\"\n\
+         [rig]\nmass = \"5000 kg\"\nstiffness = \"1e7 N/m\"\ndamping = \"1e5 N*s/m\"\n\
+         [bit]\nlobes = 3\nwob = \"100 kN\"\namplitude = \"1 cm\"\n\
+         [schedule]\npoints = [{ time = \"0 s\", rpm = 40 }, { time = \"30 s\", rpm = 40 }, { time = \"130 s\", rpm = 60 }]\n\
+         [simulation]\nduration = \"1 s\"\n";
+    let model = load_str(text, "test.toml", &[]).unwrap().model;
+    let operation = Operation::from_model(&model);
+    let series = follow(&mut explicit(&model, 100, RockSurface::from_model(&model)), 135.0);
+    let mut worst: f64 = 0.0;
+    for t in [30.0, 50.0, 70.0, 90.0, 110.0, 130.0] {
+        let rpm = operation.rpm(t);
+        let omega = 3.0 * rpm * std::f64::consts::TAU / 60.0;
+        let period = std::f64::consts::TAU / omega;
+        let window: Vec<f64> = series
+            .time
+            .iter()
+            .zip(&series.top)
+            .filter(|(s, _)| (**s - t).abs() <= 0.5 * period)
+            .map(|(_, u)| *u)
+            .collect();
+        let envelope =
+            0.5 * (window.iter().copied().fold(f64::MIN, f64::max) - window.iter().copied().fold(f64::MAX, f64::min));
+        let analytic = bitbounce_analytic::steady_state(&model, omega).unwrap().amplitude_top();
+        worst = worst.max((envelope - analytic).abs() / analytic);
+        assert!((envelope - analytic).abs() < 0.01 * analytic, "t = {t} s, {rpm} rpm: {envelope} vs {analytic}");
+    }
+    eprintln!("worst envelope error {worst:.2e}");
+}
