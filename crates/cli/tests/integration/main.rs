@@ -7,6 +7,7 @@ mod check;
 mod drilling;
 mod implicit;
 mod interrupt;
+mod operations;
 mod plot;
 mod run;
 mod sweep;

@@ -1,0 +1,167 @@
+//! Operations through the binary: bad schedules exit 2 naming the point
+//! and key (or the cross-checked key) and write nothing; a schedule file
+//! is embedded in the run file's resolved config as inline points; the
+//! set points applied are stored every sample under `/schedule`, with the
+//! surface WOB under `/forces`.
+
+use super::{bitbounce, config, config_text};
+use bitbounce_store::RunReader;
+
+/// `[schedule]` (and more) spliced into the bonded seed config before
+/// `[simulation]`, with `bit.rpm` removed when `drop_rpm`.
+fn spliced(extra: &str, drop_rpm: bool) -> String {
+    let base = config_text("seed-table1.toml");
+    let base = if drop_rpm { base.replacen("rpm = 126", "", 1) } else { base };
+    base.replacen("[simulation]", &format!("{extra}\n[simulation]"), 1)
+}
+
+#[test]
+fn bad_schedules_exit_2_naming_the_point_and_key() {
+    let unilateral = |extra: &str| spliced(extra, true).replacen("contact = \"bonded\"", "contact = \"unilateral\"", 1);
+    let cases: Vec<(&str, String, Vec<&str>)> = vec![
+        (
+            "times not increasing",
+            spliced("[schedule]\npoints = [{ time = \"10 s\", rpm = 60 }, { time = \"5 s\", rpm = 90 }]", true),
+            vec!["schedule.points.1.time", "times must increase"],
+        ),
+        (
+            "unknown key in a point",
+            spliced("[schedule]\npoints = [{ time = \"0 s\", rpn = 60 }]", true),
+            vec!["schedule.points.0.rpn", "did you mean `schedule.points.0.rpm`"],
+        ),
+        (
+            "unit of the wrong dimension",
+            spliced("[schedule]\npoints = [{ time = \"0 s\", rpm = 60 }, { time = \"1 s\", block_velocity = \"3 kN\" }]", true),
+            vec!["schedule.points.1.block_velocity", "expected a velocity"],
+        ),
+        (
+            "block velocity with bonded contact",
+            spliced("[schedule]\npoints = [{ time = \"0 s\", rpm = 60 }, { time = \"1 s\", block_velocity = \"-0.3 m/s\" }]", true),
+            vec!["schedule.points.1.block_velocity", "unilateral"],
+        ),
+        (
+            "wob target without an autodriller",
+            unilateral("[schedule]\npoints = [{ time = \"0 s\", rpm = 60, wob = \"100 kN\" }]"),
+            vec!["schedule.points.0.wob", "[autodriller]"],
+        ),
+        (
+            "rpm in [bit] and in the schedule",
+            spliced("[schedule]\npoints = [{ time = \"0 s\", rpm = 60 }]", false),
+            vec!["bit.rpm", "schedule.points.0.rpm", "one place"],
+        ),
+        ("no rpm anywhere", spliced("", true), vec!["missing key `bit.rpm`", "[schedule]"]),
+        (
+            "autodriller with bonded contact",
+            spliced("[autodriller]\ngain_p = \"1e-7 m/s/N\"\nmax_velocity = \"0.01 m/s\"", false),
+            vec!["autodriller", "unilateral"],
+        ),
+        (
+            "autodriller gain of the wrong dimension",
+            unilateral("[autodriller]\ngain_p = \"1e-7 m/s\"\nmax_velocity = \"0.01 m/s\"\n[schedule]\npoints = [{ time = \"0 s\", rpm = 60 }]"),
+            vec!["autodriller.gain_p"],
+        ),
+        (
+            "unknown rig.top",
+            spliced("", false).replacen("[rig]", "[rig]\ntop = \"floating\"", 1),
+            vec!["rig.top", "drawworks"],
+        ),
+        (
+            "a fixed top with a moving block",
+            unilateral("[schedule]\npoints = [{ time = \"0 s\", rpm = 60, block_velocity = \"0.1 m/s\" }]")
+                .replacen("[rig]", "[rig]\ntop = \"fixed\"", 1),
+            vec!["rig.top", "fixed"],
+        ),
+        (
+            "a schedule file that is missing",
+            spliced("[schedule]\nfile = \"no-such-ops.csv\"", true),
+            vec!["schedule.file", "no-such-ops.csv"],
+        ),
+    ];
+    let mut failures = Vec::new();
+    for (name, text, expect) in &cases {
+        let dir = tempfile::tempdir().unwrap();
+        let cfg = dir.path().join("cfg.toml");
+        std::fs::write(&cfg, text).unwrap();
+        let output = bitbounce().arg("run").arg(&cfg).arg("-o").arg(dir.path().join("out.h5")).output().unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        let mut problems = Vec::new();
+        if output.status.code() != Some(2) {
+            problems.push(format!("exit {:?}", output.status.code()));
+        }
+        problems.extend(expect.iter().filter(|n| !stderr.contains(**n)).map(|n| format!("no {n:?}")));
+        if stderr.contains("panicked") {
+            problems.push("panicked".into());
+        }
+        if std::fs::read_dir(dir.path()).unwrap().count() != 1 {
+            problems.push("files left".into());
+        }
+        if !problems.is_empty() {
+            failures.push(format!("{name}: {} — stderr: {stderr}", problems.join(", ")));
+        }
+    }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+/// A CSV schedule (units in the header) runs, lands in the file's resolved
+/// config as inline SI points (the file is not needed to read the run
+/// back), and `/schedule/*` holds what was applied: the RPM of the CSV (held
+/// from the first row) and
+/// the block position in closed form (−0.3 m/s from t = 0.1 s: z(0.3 s) =
+/// −0.06 m).
+#[test]
+fn a_schedule_file_is_embedded_and_the_applied_set_points_are_stored() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("ops.csv"),
+        "time_s,rpm,block_velocity_m_per_s,hold\n0,60,0,true\n0.1,,-0.3,true\n0.2,90,,\n",
+    )
+    .unwrap();
+    let text = config_text("hoist-off-bottom.toml");
+    let start = text.find("[schedule]").unwrap();
+    let end = text.find("[fluid]").unwrap();
+    let text = format!("{}[schedule]\nfile = \"ops.csv\"\n\n{}", &text[..start], &text[end..]);
+    let cfg = dir.path().join("ops.toml");
+    std::fs::write(&cfg, text).unwrap();
+    let out = dir.path().join("ops.h5");
+    bitbounce()
+        .args(["run", "--quiet", "-o"])
+        .arg(&out)
+        .arg(&cfg)
+        .args(["--set", "simulation.duration=0.4 s", "--set", "simulation.elements=60"])
+        .assert()
+        .success();
+    let file = RunReader::open(&out).unwrap();
+    let resolved = file.root_attribute("config").unwrap();
+    assert!(!resolved.contains("ops.csv") && resolved.contains("points"), "{resolved}");
+    let reloaded = bitbounce_model::load_str(&resolved, "resolved", &[]).unwrap().model;
+    let original = bitbounce_model::load_file(&cfg, &[]).unwrap().model;
+    let (a, b) = (reloaded.schedule.unwrap(), original.schedule.unwrap());
+    for key in bitbounce_model::schedule::ScheduleKey::ALL {
+        assert_eq!(a.track(key), b.track(key), "{key:?}");
+    }
+    let time = file.series_f64("/time").unwrap();
+    let rpm = file.series_f64("/schedule/rpm").unwrap();
+    let block = file.series_f64("/schedule/block_position").unwrap();
+    let velocity = file.series_f64("/schedule/block_velocity").unwrap();
+    let surface_wob = file.series_f64("/forces/surface_wob").unwrap();
+    assert_eq!(file.units("/schedule/block_position").unwrap(), "m");
+    assert_eq!(file.units("/forces/surface_wob").unwrap(), "N");
+    for (i, t) in time.iter().enumerate() {
+        // `hold` on the first row holds every key it gives until that key's
+        // next point: 60 rpm until 0.2 s.
+        let expected_rpm = if *t < 0.2 { 60.0 } else { 90.0 };
+        assert!((rpm[i] - expected_rpm).abs() < 1e-9, "t = {t}: rpm {} vs {expected_rpm}", rpm[i]);
+        let expected_block = -0.3 * (t - 0.1).max(0.0);
+        assert!((block[i] - expected_block).abs() < 1e-12, "t = {t}: block {} vs {expected_block}", block[i]);
+        assert_eq!(velocity[i], if *t < 0.1 { 0.0 } else { -0.3 });
+    }
+    assert_eq!(surface_wob[0], 150e3, "at rest the rig reads WOB0");
+}
+
+/// The shipped operation examples pass `check`.
+#[test]
+fn the_shipped_operation_examples_check() {
+    for name in ["drill-off.toml", "run-up.toml", "connection.toml", "hoist-off-bottom.toml", "autodriller.toml"] {
+        bitbounce().arg("check").arg(config(name)).assert().success();
+    }
+}
