@@ -13,7 +13,7 @@ use crate::units::{display_unit, LengthScale};
 use crate::{Picture, Plan, PlotError, PlotOptions};
 
 /// Every `--what` of a run file, the default first.
-const WHATS: [&str; 9] = [
+const WHATS: [&str; 10] = [
     "forces",
     "wob",
     "hook_load",
@@ -23,6 +23,7 @@ const WHATS: [&str; 9] = [
     "velocity",
     "acceleration",
     "contact",
+    "operation",
 ];
 
 /// The probes of a run, with their names in words.
@@ -41,7 +42,7 @@ struct Trace {
 fn force(name: &str) -> Trace {
     let (title, short) = match name {
         "wob" => ("WOB, compression positive (seed eq. 10)", "WOB"),
-        "hook_load" => ("hook load at the deadline, HL0 + k·u(0) + c_r·u'(0)", "hook load"),
+        "hook_load" => ("hook load at the deadline, HL0 + k·(u(0) − z_d) + c_r·(u'(0) − z_d')", "hook load"),
         "hook_load_scenario1" => ("hook load, scenario 1: HL0 + N(L) (seed eq. 9)", "hook load"),
         _ => ("hook load, scenario 2: HL0 + N(L) + N(0) (seed eq. 11)", "hook load"),
     };
@@ -90,8 +91,27 @@ fn traces(what: &str) -> Option<(&'static str, Vec<Trace>)> {
                 static_value: None,
             }],
         ),
+        "operation" => ("Operation: RPM, block position, hook load and WOB", operation_traces()),
         _ => return None,
     })
+}
+
+/// The operation of a run with `[schedule]` or `[autodriller]` on one time
+/// axis: the RPM and block position applied, the hook load and the WOB.
+fn operation_traces() -> Vec<Trace> {
+    let plain = |dataset: &str, title: &str, name: &'static str, scale| Trace {
+        dataset: dataset.into(),
+        title: title.into(),
+        name,
+        scale,
+        static_value: None,
+    };
+    vec![
+        plain("/schedule/rpm", "RPM applied", "RPM", LengthScale::Geometry),
+        plain("/schedule/block_position", "block position z_d, down positive", "block position", LengthScale::Geometry),
+        force("hook_load"),
+        force("wob"),
+    ]
 }
 
 /// The `--what` values `source` has every dataset for.
