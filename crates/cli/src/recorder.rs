@@ -100,6 +100,9 @@ pub struct Recorder<'a> {
     pub rop: Option<RopTracker>,
     /// Whether `/schedule/*` is stored (a schedule or an autodriller).
     pub operation: bool,
+    /// The steady state is fitted from this time on (the last constant
+    /// stretch of a schedule), s.
+    pub steady_from: f64,
 }
 
 impl<'a> Recorder<'a> {
@@ -123,6 +126,7 @@ impl<'a> Recorder<'a> {
             contact: None,
             rop: None,
             operation: false,
+            steady_from: 0.0,
         }
     }
 
@@ -225,19 +229,21 @@ impl Observer for Recorder<'_> {
             if let Some(writer) = &mut self.writer {
                 writer.push(&row[..len])?;
             }
-            self.steady.push(
-                view.time,
-                &[
-                    row[1],
-                    row[4],
-                    accel_top,
-                    accel_bottom,
-                    forces.wob,
-                    forces.hook_load,
-                    forces.hook_load_scenario1,
-                    forces.hook_load_scenario2,
-                ],
-            );
+            if view.time >= self.steady_from {
+                self.steady.push(
+                    view.time,
+                    &[
+                        row[1],
+                        row[4],
+                        accel_top,
+                        accel_bottom,
+                        forces.wob,
+                        forces.hook_load,
+                        forces.hook_load_scenario1,
+                        forces.hook_load_scenario2,
+                    ],
+                );
+            }
             if let Some(flag) = self.settled_flag {
                 let periods = self.steady.whole_periods();
                 if periods != self.periods_checked {

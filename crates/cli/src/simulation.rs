@@ -48,6 +48,19 @@ impl Simulated {
     }
 }
 
+/// Where the last constant stretch of the operation begins, s: the
+/// schedule's last point (0 without a schedule). The steady state is
+/// fitted only after it.
+pub fn last_constant_stretch(model: &bitbounce_model::Model) -> f64 {
+    model.schedule.as_ref().map_or(0.0, |s| s.last_change())
+}
+
+/// Where the steady part of the bounce and ROP statistics begins, s: the
+/// second half of the run, and not before the last constant stretch.
+pub fn steady_part_start(model: &bitbounce_model::Model) -> f64 {
+    (0.5 * model.simulation.duration).max(last_constant_stretch(model))
+}
+
 /// How a simulation ends besides running its full duration.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Until<'a> {
@@ -146,9 +159,10 @@ fn simulate_with<S: Stepper>(
     }
     recorder.operation = crate::recorder::stores_operation(model);
     if model.bit.contact == Contact::Unilateral {
-        recorder.track_bounces(BitContact::from_model(model), 0.5 * model.simulation.duration);
+        recorder.track_bounces(BitContact::from_model(model), steady_part_start(model));
     }
-    recorder.rop = model.rop.as_ref().map(|r| RopTracker::new(*r, model.bit.rpm, 0.5 * model.simulation.duration));
+    recorder.rop = model.rop.as_ref().map(|r| RopTracker::new(*r, model.bit.rpm, steady_part_start(model)));
+    recorder.steady_from = last_constant_stretch(model);
     let mut progress = Progress::new(plan.steps, mesh.nodes(), quiet);
     let mut observers = vec![
         Scheduled { every: 1, observer: &mut recorder },

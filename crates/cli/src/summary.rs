@@ -141,8 +141,9 @@ pub fn steady_attributes(steady: &SteadyState) -> Vec<(String, AttrValue)> {
     attrs
 }
 
-/// One line on the steady state, or why there is none.
-pub fn print_steady_state(steady: &SteadyState, window: usize) {
+/// One line on the steady state, or why there is none; `from` (s) is where
+/// the last constant stretch of a schedule begins (0: no schedule).
+pub fn print_steady_state(steady: &SteadyState, window: usize, from: f64) {
     let amplitude = |name: &str| {
         STEADY_SERIES
             .iter()
@@ -151,12 +152,24 @@ pub fn print_steady_state(steady: &SteadyState, window: usize) {
             .map(|h| h.amplitude)
             .unwrap_or(f64::NAN)
     };
-    if steady.periods < 2 {
+    let stretch = if from > 0.0 {
+        format!(" of the schedule's last constant stretch (t ≥ {from:.3} s)")
+    } else {
+        String::new()
+    };
+    if steady.periods < 2 && from <= 0.0 {
         println!("steady state: the run is shorter than two excitation periods");
         return;
     }
+    if from > 0.0 && steady.periods < window.max(2) {
+        println!(
+            "steady state: none — {} periods whole{stretch}, fewer than the {window} asked (simulation.steady_periods); run longer after the last change",
+            steady.periods
+        );
+        return;
+    }
     println!(
-        "steady state over the last {} of {window} periods ({}; change {:.1e} per period): amplitude top {:.3} mm, \
+        "steady state over the last {} of {window} periods{stretch} ({}; change {:.1e} per period): amplitude top {:.3} mm, \
          collar bottom {:.3} mm, WOB ±{:.2} kN, hook load ±{:.2} kN",
         steady.periods,
         if steady.settled { "settled" } else { "NOT settled: run longer" },
@@ -203,11 +216,20 @@ pub fn write_events(writer: &mut RunWriter, bounce: &BounceTracker) -> Result<()
     writer.write_array("/events/peak_impact_force", "N", &column(|b| b.peak_impact_force))
 }
 
-/// The bounce lines of the printed summary.
-pub fn print_bounce(bounce: &BounceTracker, contact_residual: Option<f64>) {
+/// The steady part of a run's statistics in words (`from`, s, its start).
+pub fn steady_part(from: f64, duration: f64) -> String {
+    if from <= 0.5 * duration {
+        "second half of the run".into()
+    } else {
+        format!("t ≥ {from:.3} s, the schedule's last constant stretch")
+    }
+}
+
+/// The bounce lines of the printed summary; `part` says which part of the run.
+pub fn print_bounce(bounce: &BounceTracker, contact_residual: Option<f64>, part: &str) {
     let wob = &bounce.steady_wob;
     println!(
-        "bit bounce (unilateral contact, second half of the run): lift-off {:.2}% of the time, {:.3} bounces/s, {} lift-offs in all",
+        "bit bounce (unilateral contact, {part}): lift-off {:.2}% of the time, {:.3} bounces/s, {} lift-offs in all",
         100.0 * bounce.lift_off_fraction(),
         bounce.bounces_per_second(),
         bounce.bounces.len()
@@ -245,12 +267,12 @@ pub fn rop_attributes(rop: &RopTracker, static_wob: f64, feed: Option<f64>) -> V
 
 /// The ROP line of the printed summary (m/h), with the block's feed when
 /// the drilled depth advances the rock surface (unilateral contact).
-pub fn print_rop(rop: &RopTracker, static_wob: f64, feed: Option<f64>) {
+pub fn print_rop(rop: &RopTracker, static_wob: f64, feed: Option<f64>, part: &str) {
     let feed = feed.map_or(String::new(), |f| {
         format!("; the rock surface advanced with it, the block fed at {:.3} m/h", f * 3600.0)
     });
     println!(
-        "ROP (second half of the run): mean {:.3} m/h against {:.3} m/h at WOB0 ({:+.2}% reduction); drilled {:.4} m in all{feed}",
+        "ROP ({part}): mean {:.3} m/h against {:.3} m/h at WOB0 ({:+.2}% reduction); drilled {:.4} m in all{feed}",
         rop.steady.mean_rop() * 3600.0,
         rop.rop_at(static_wob) * 3600.0,
         rop.reduction_percent(static_wob),

@@ -7,7 +7,7 @@ use crate::recorder::run_series;
 use crate::simulation::{simulate, Simulated, Until};
 use crate::summary::{
     bounce_attributes, print_bounce, print_rop, print_steady_state, print_summary, print_tensile_wob, rop_attributes,
-    steady_attributes, summary_attributes, write_events,
+    steady_attributes, steady_part, summary_attributes, write_events,
 };
 use anyhow::anyhow;
 use bitbounce_coupling::bounce::BounceTracker;
@@ -77,14 +77,26 @@ pub fn run(
             report.path.display()
         );
         print_summary(&report.statistics, &prepared.statics, report.simulated);
+        let model = prepared.model();
+        let part = steady_part(crate::simulation::steady_part_start(model), model.simulation.duration);
+        if model.schedule.is_some() {
+            println!(
+                "  (the whole run, every change of the schedule included; the schedule is constant from t = {:.3} s)",
+                crate::simulation::last_constant_stretch(model)
+            );
+        }
         match &report.bounce {
-            Some(bounce) => print_bounce(bounce, report.contact_residual),
+            Some(bounce) => print_bounce(bounce, report.contact_residual, &part),
             None => print_tensile_wob(&report.statistics),
         }
         if let Some(rop) = &report.rop {
-            print_rop(rop, prepared.statics.wob, feed_rate(prepared.model()));
+            print_rop(rop, prepared.statics.wob, feed_rate(prepared.model()), &part);
         }
-        print_steady_state(&report.steady, prepared.model().simulation.steady_periods);
+        print_steady_state(
+            &report.steady,
+            prepared.model().simulation.steady_periods,
+            crate::simulation::last_constant_stretch(prepared.model()),
+        );
     }
     Ok(())
 }
@@ -118,6 +130,11 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
     let mut summary = summary_attributes(&statistics, &prepared.statics, &plan);
     summary.push(("simulated_time".into(), AttrValue::F64(simulated)));
     summary.extend(steady_attributes(&steady));
+    // Which part of the run the steady figures cover (the schedule's last
+    // constant stretch; without a schedule 0 and the second half).
+    let model = prepared.model();
+    summary.push(("steady_state_from".into(), AttrValue::F64(crate::simulation::last_constant_stretch(model))));
+    summary.push(("steady_part_from".into(), AttrValue::F64(crate::simulation::steady_part_start(model))));
     if let Some(bounce) = &bounce {
         summary.extend(bounce_attributes(bounce, contact_residual));
         write_events(&mut writer, bounce).runtime()?;
@@ -156,5 +173,9 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
 
 /// The block's feed when the drilled depth advances the rock surface, m/s.
 fn feed_rate(model: &bitbounce_model::Model) -> Option<f64> {
+    // A moving block (schedule or autodriller) is the feed itself: /schedule/block_velocity.
+    if model.block_moves() {
+        return None;
+    }
     bitbounce_integrator::Drilling::from_model(model).map(|d| d.feed_rate)
 }
