@@ -372,12 +372,12 @@ impl ExplicitStepper {
         self.rock_now = self.rock_next;
         self.block_prev = self.block_now;
         self.block_now = self.block_next;
-        let rpm = self.operation.scheduled_rpm(self.time());
+        let t = self.time();
         if let Some(bit) = self.bit.as_mut() {
             bit.prev = bit.now;
             bit.now = bit.next;
             if let Some(surface) = bit.surface.as_mut() {
-                surface.drilling.rpm = rpm.unwrap_or(surface.drilling.rpm);
+                surface.drilling.rpm = self.operation.scheduled_rpm(t).unwrap_or(surface.drilling.rpm);
                 surface.advance(bit.force, self.dt);
             }
         }

@@ -145,13 +145,19 @@ impl Operation {
             return RockMotion::of(rock, t);
         };
         let scale = f64::from(self.lobes) * TAU / 60.0;
-        let phase = schedule.excitation_phase(self.lobes, self.rpm, t);
-        let (rate, rate_slope) = match schedule.track(ScheduleKey::Rpm) {
-            Some(track) => (scale * track.value(t), scale * track.slope(t)),
-            None => (scale * self.rpm, 0.0),
+        // φ = scale · ∫ RPM dt, φ' = scale · RPM, φ'' = scale · dRPM/dt.
+        let (phase, rate, rate_slope) = match schedule.track(ScheduleKey::Rpm) {
+            Some(track) => {
+                let (rpm, slope, integral) = track.evaluate(t);
+                (scale * integral, scale * rpm, scale * slope)
+            }
+            None => (scale * self.rpm * t, scale * self.rpm, 0.0),
         };
         let (a0, a0_slope) = match schedule.track(ScheduleKey::Amplitude) {
-            Some(track) => (track.value(t), track.slope(t)),
+            Some(track) => {
+                let (a0, slope, _) = track.evaluate(t);
+                (a0, slope)
+            }
             None => (self.amplitude, 0.0),
         };
         let (r, dr, ddr) = rock.ramp_factor(t);
@@ -192,7 +198,8 @@ impl Operation {
             (_, _, TopBoundary::Fixed) | (None, _, _) | (_, false, _) => BlockMotion::default(),
             (Some(s), true, _) => {
                 let track = s.track(ScheduleKey::BlockVelocity).expect("the schedule moves the block");
-                BlockMotion { position: track.integral(t), velocity: track.value(t), acceleration: track.slope(t) }
+                let (velocity, acceleration, position) = track.evaluate(t);
+                BlockMotion { position, velocity, acceleration }
             }
         }
     }

@@ -532,11 +532,11 @@ impl ImplicitStepper {
     fn solve_contact(&mut self) {
         let GeneralizedAlpha { alpha_f, gamma, beta, .. } = self.params;
         let dt = self.dt;
-        let rpm = self.operation.scheduled_rpm(self.time());
+        let t = self.time();
         let Some(contact) = self.contact.as_mut() else { return };
         if let Some(surface) = contact.surface.as_mut() {
-            // Drilled at Fⁿ over the step: the surface at n+1.
-            surface.drilling.rpm = rpm.unwrap_or(surface.drilling.rpm);
+            // Drilled at Fⁿ over the step (at tⁿ's RPM): the surface at n+1.
+            surface.drilling.rpm = self.operation.scheduled_rpm(t).unwrap_or(surface.drilling.rpm);
             surface.advance(contact.force, dt);
         }
         let rock = shifted(&contact.surface, self.rock_next);

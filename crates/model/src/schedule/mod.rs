@@ -166,6 +166,29 @@ impl Track {
     }
 }
 
+impl Track {
+    /// `(value, slope, ∫₀ᵗ value dt)` at `t` with one segment search: what
+    /// a stepper needs of a track each step.
+    pub fn evaluate(&self, t: f64) -> (f64, f64, f64) {
+        let n = self.times.len();
+        match self.segment(t) {
+            Some(i) => {
+                let (t0, v0) = (self.times[i], self.values[i]);
+                let (value, slope) = if self.steps[i] {
+                    (v0, 0.0)
+                } else {
+                    let slope = (self.values[i + 1] - v0) / (self.times[i + 1] - t0);
+                    let w = (t - t0) / (self.times[i + 1] - t0);
+                    (v0 + w * (self.values[i + 1] - v0), slope)
+                };
+                (value, slope, self.cumulative[i] + segment_area(t0, t, v0, value, self.steps[i]))
+            }
+            None if t < self.times[0] => (self.values[0], 0.0, self.integral(t)),
+            None => (self.values[n - 1], 0.0, self.integral(t)),
+        }
+    }
+}
+
 /// Area under one segment from `(t0, v0)` to `(t1, v1)`: a trapezoid, or a
 /// rectangle at `v0` for a step.
 fn segment_area(t0: f64, t1: f64, v0: f64, v1: f64, step: bool) -> f64 {

@@ -193,3 +193,14 @@ fn bad_csv_files_name_the_row_and_the_column() {
         assert!(message.contains(words) && message.contains("schedule.file"), "{text:?}\n→ {message}");
     }
 }
+
+#[test]
+fn evaluate_is_value_slope_and_integral_in_one() {
+    let t = linear(&[(0.3, 1.0, false), (1.7, -2.0, false), (2.2, 4.0, true), (3.9, 0.5, false), (5.0, 0.0, false)]);
+    for time in [0.0, 0.3, 1.0, 1.7, 2.0, 2.2, 3.0, 3.9, 4.5, 5.0, 7.0] {
+        let (value, slope, integral) = t.evaluate(time);
+        assert_eq!(value, t.value(time), "value at {time}");
+        assert_eq!(slope, t.slope(time), "slope at {time}");
+        assert!((integral - t.integral(time)).abs() <= 1e-15 * t.integral(time).abs().max(1.0), "integral at {time}");
+    }
+}
