@@ -14,7 +14,11 @@ use std::path::{Path, PathBuf};
 
 fn base() -> String {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../configs/seed-table1-feet.toml");
-    std::fs::read_to_string(path).expect("shipped config").replacen("contact = \"bonded\"", "contact = \"unilateral\"", 1)
+    std::fs::read_to_string(path).expect("shipped config").replacen(
+        "contact = \"bonded\"",
+        "contact = \"unilateral\"",
+        1,
+    )
 }
 
 /// The same points twice per key so the tracks are evaluated as segments and holds.
@@ -37,7 +41,10 @@ fn schedule(c: &mut Criterion) {
     let dir = tempfile::tempdir().expect("temp dir");
     for (scheme, overrides) in [
         ("explicit_20s", &["simulation.duration=20 s"][..]),
-        ("implicit_60s", &["simulation.duration=60 s", "simulation.scheme=implicit", "simulation.time_step=0.5 ms"][..]),
+        (
+            "implicit_60s",
+            &["simulation.duration=60 s", "simulation.scheme=implicit", "simulation.time_step=0.5 ms"][..],
+        ),
     ] {
         let mut group = c.benchmark_group(format!("schedule_feet_unilateral_{scheme}"));
         group.sample_size(10);
