@@ -117,7 +117,14 @@ pub(crate) fn check_operations(model: &Model) -> Result<(), ConfigError> {
 
 /// Reads the bit's rpm and amplitude, which the schedule may give instead.
 pub(crate) fn bit_set_points(t: &mut TableReader, schedule: Option<&Schedule>) -> Result<(f64, f64), ConfigError> {
-    let rpm = t.optional_number("rpm")?;
+    let scheduled = |key| schedule.is_some_and(|s| s.track(key).is_some());
+    // Without the schedule's value the key is required: `number`/`quantity`
+    // report it missing, or the typo that looks like it.
+    let rpm = if scheduled(ScheduleKey::Rpm) {
+        t.optional_number("rpm")?
+    } else {
+        Some(t.number("rpm", "the rotary speed in RPM, e.g. rpm = 126 (or rpm set points in [schedule])")?)
+    };
     if let Some(rpm) = rpm {
         t.require("rpm", rpm >= 0.0, "must not be negative")?;
     }
@@ -128,7 +135,11 @@ pub(crate) fn bit_set_points(t: &mut TableReader, schedule: Option<&Schedule>) -
         ScheduleKey::Rpm,
         "the rotary speed in RPM, e.g. rpm = 126 (or rpm set points in [schedule])",
     )?;
-    let amplitude = t.optional_quantity("amplitude", D::LENGTH)?;
+    let amplitude = if scheduled(ScheduleKey::Amplitude) {
+        t.optional_quantity("amplitude", D::LENGTH)?
+    } else {
+        Some(t.quantity("amplitude", D::LENGTH)?)
+    };
     if let Some(a) = amplitude {
         t.require("amplitude", a >= 0.0, "must not be negative")?;
     }
