@@ -22,6 +22,10 @@
 //! and the bit together, a piecewise-linear scalar equation in the bit's new
 //! position solved exactly (the contact branch first, flight when that
 //! branch's force would be tensile), so k_r does not limit the step either.
+//!
+//! The operation ([`Operation`]): the rig spring's far end follows the
+//! block, `k (z_dⁿ⁺¹ + z_dⁿ⁻¹)/2 + c_r ż_dⁿ` on node 0 (averaged like the
+//! spring); a fixed or velocity top is a prescribed node, `u₀ⁿ⁺¹ = z_d(tⁿ⁺¹)`.
 
 use crate::boundary::{shifted, BitContact, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top};
 use crate::operation::{BlockMotion, Operation};

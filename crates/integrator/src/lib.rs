@@ -1,6 +1,8 @@
 //! Time integration of the discretised string: the boundary conditions of
 //! design.md §1 (drawworks mass–spring–dashpot on top; rigid or shock-sub
-//! bottom riding the moving rock surface), the explicit central-difference
+//! bottom riding the moving rock surface; the operation in time — scheduled
+//! RPM and amplitude, the moving drawworks block, a fixed or velocity-driven
+//! top, the autodriller — in [`operation`]), the explicit central-difference
 //! stepper, the implicit generalized-α stepper (faer sparse Cholesky), and
 //! the run loop that advances either and calls observers (output, progress,
 //! checks) on a schedule. The steppers do no I/O and allocate nothing per

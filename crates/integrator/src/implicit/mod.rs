@@ -31,6 +31,12 @@
 //! branch, or flight when that branch's force would be tensile. No
 //! iteration, no chattering; the residual of the contact law is tracked
 //! ([`ImplicitStepper::contact_residual`]).
+//!
+//! The operation ([`Operation`]): the moving block loads node 0 with
+//! `k z_d + c_r ż_d` at n+1−αf like any external force; a fixed or
+//! velocity top is prescribed like a rigid bottom — its row of `S` is
+//! decoupled (diagonal M₀, no off-diagonal) and its d, v, a are the block's
+//! after each step, its neighbour's spring seeing `(1−αf) z_dⁿ⁺¹ + αf z_dⁿ`.
 
 mod chain;
 mod linear;
