@@ -69,6 +69,9 @@ pub struct ExplicitStepper {
     block_prev: BlockMotion,
     block_now: BlockMotion,
     block_next: BlockMotion,
+    /// The RPM applied at levels n and n+1 (for observers).
+    rpm_now: f64,
+    rpm_next: f64,
 }
 
 /// The bit body of the unilateral contact: its contact law and three levels.
@@ -140,6 +143,8 @@ impl ExplicitStepper {
             block_prev: BlockMotion::default(),
             block_now: BlockMotion::default(),
             block_next: BlockMotion::default(),
+            rpm_now: 0.0,
+            rpm_next: 0.0,
         };
         let lumped_bit_mass = match (bottom, bit) {
             (Bottom::Rigid, Some(b)) => b.mass,
@@ -197,8 +202,8 @@ impl ExplicitStepper {
         self.operation = operation;
         let dt = self.dt;
         self.rock_prev = self.operation.rock(&self.rock, -dt);
-        self.rock_now = self.operation.rock(&self.rock, 0.0);
-        self.rock_next = self.operation.rock(&self.rock, dt);
+        (self.rock_now, self.rpm_now) = self.operation.rock_and_rpm(&self.rock, 0.0);
+        (self.rock_next, self.rpm_next) = self.operation.rock_and_rpm(&self.rock, dt);
         let last = self.u.len() - 1;
         if self.bottom == Bottom::Rigid && self.bit.is_none() {
             self.u_prev[last] = self.rock_prev.displacement;
@@ -261,7 +266,7 @@ impl ExplicitStepper {
                 &self.coef_prev[1..last],
             );
         }
-        self.rock_next = self.operation.rock(&self.rock, (self.step + 1) as f64 * self.dt);
+        (self.rock_next, self.rpm_next) = self.operation.rock_and_rpm(&self.rock, (self.step + 1) as f64 * self.dt);
         if self.bit.is_some() {
             self.compute_bit_next();
             return;
@@ -364,7 +369,7 @@ impl ExplicitStepper {
                 in_contact: b.in_contact,
                 drilled_depth: b.surface.map_or(0.0, |s| s.drilled),
             }),
-            operation: self.operation.view(self.time(), self.block_now),
+            operation: self.operation.view(self.time(), self.block_now, self.rpm_now),
         }
     }
 
@@ -376,6 +381,7 @@ impl ExplicitStepper {
         self.rock_now = self.rock_next;
         self.block_prev = self.block_now;
         self.block_now = self.block_next;
+        self.rpm_now = self.rpm_next;
         let t = self.time();
         if let Some(bit) = self.bit.as_mut() {
             bit.prev = bit.now;

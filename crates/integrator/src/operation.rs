@@ -141,8 +141,14 @@ impl Operation {
     /// integrated phase `φ = lobes · 2π/60 · ∫ RPM dt` under a schedule
     /// (m, m/s, m/s²), else the surface's own constant-frequency motion.
     pub fn rock(&self, rock: &RockSurface, t: f64) -> RockMotion {
+        self.rock_and_rpm(rock, t).0
+    }
+
+    /// [`Self::rock`] and the RPM applied at `t` (rpm), from one evaluation
+    /// of the RPM track.
+    pub fn rock_and_rpm(&self, rock: &RockSurface, t: f64) -> (RockMotion, f64) {
         let Some(schedule) = self.schedule.as_ref().filter(|_| self.scheduled_excitation) else {
-            return RockMotion::of(rock, t);
+            return (RockMotion::of(rock, t), self.rpm(t));
         };
         let scale = f64::from(self.lobes) * TAU / 60.0;
         // φ = scale · ∫ RPM dt, φ' = scale · RPM, φ'' = scale · dRPM/dt.
@@ -164,11 +170,12 @@ impl Operation {
         // A = r a0 (a0 piecewise linear: a0'' = 0).
         let (amp, amp1, amp2) = (r * a0, dr * a0 + r * a0_slope, ddr * a0 + 2.0 * dr * a0_slope);
         let (sin, cos) = phase.sin_cos();
-        RockMotion {
+        let motion = RockMotion {
             displacement: rock.offset + amp * sin,
             velocity: amp1 * sin + amp * rate * cos,
             acceleration: amp2 * sin + 2.0 * amp1 * rate * cos + amp * (rate_slope * cos - rate * rate * sin),
-        }
+        };
+        (motion, rate / scale)
     }
 
     /// The RPM applied at `t`, rpm.
@@ -224,8 +231,9 @@ impl Operation {
         Some(BlockMotion { position: state.position, velocity, acceleration: 0.0 })
     }
 
-    /// The operation at `t` with the block `block`, for observers.
-    pub fn view(&self, t: f64, block: BlockMotion) -> OperationView {
-        OperationView { top: self.top, block, rpm: self.rpm(t), wob_target: self.wob_target(t) }
+    /// The operation at `t` with the block `block` and the RPM `rpm`
+    /// applied there (from [`Self::rock_and_rpm`]), for observers.
+    pub fn view(&self, t: f64, block: BlockMotion, rpm: f64) -> OperationView {
+        OperationView { top: self.top, block, rpm, wob_target: self.wob_target(t) }
     }
 }

@@ -111,6 +111,9 @@ pub struct ImplicitStepper {
     /// The drawworks block at tⁿ and tⁿ⁺¹.
     block_now: BlockMotion,
     block_next: BlockMotion,
+    /// The RPM applied at tⁿ and tⁿ⁺¹ (for observers).
+    rpm_now: f64,
+    rpm_next: f64,
 }
 
 /// Nodes updated at a time before their right-hand side rows are computed:
@@ -206,6 +209,8 @@ impl ImplicitStepper {
             operation: Operation::default(),
             block_now: BlockMotion::default(),
             block_next: BlockMotion::default(),
+            rpm_now: 0.0,
+            rpm_next: 0.0,
         };
         stepper.set_influence();
         stepper.set_prescribed(stepper.rock_now);
@@ -243,8 +248,8 @@ impl ImplicitStepper {
     pub fn with_operation(mut self, operation: Operation) -> Result<Self, ImplicitError> {
         self.operation = operation;
         let (now, next) = (self.time(), self.time_of(self.step + 1));
-        self.rock_now = self.operation.rock(&self.rock, now);
-        self.rock_next = self.operation.rock(&self.rock, next);
+        (self.rock_now, self.rpm_now) = self.operation.rock_and_rpm(&self.rock, now);
+        (self.rock_next, self.rpm_next) = self.operation.rock_and_rpm(&self.rock, next);
         self.block_now = self.operation.scheduled_block(now);
         self.block_next = self.operation.scheduled_block(next);
         if self.operation.top_prescribed() {
@@ -346,7 +351,7 @@ impl ImplicitStepper {
         self.time_origin = self.time();
         self.origin_step = self.step;
         self.dt = dt;
-        self.rock_next = self.operation.rock(&self.rock, self.time_of(self.step + 1));
+        (self.rock_next, self.rpm_next) = self.operation.rock_and_rpm(&self.rock, self.time_of(self.step + 1));
         self.block_next = match self.operation.autodriller {
             Some(_) => {
                 BlockMotion { position: self.block_now.position + dt * self.block_next.velocity, ..self.block_next }
@@ -576,7 +581,8 @@ impl ImplicitStepper {
         self.solve_contact();
         self.step += 1;
         self.rock_now = self.rock_next;
-        self.rock_next = self.operation.rock(&self.rock, self.time_of(self.step + 1));
+        self.rpm_now = self.rpm_next;
+        (self.rock_next, self.rpm_next) = self.operation.rock_and_rpm(&self.rock, self.time_of(self.step + 1));
         self.block_now = self.block_next;
         self.block_next = self.operation.scheduled_block(self.time_of(self.step + 1));
         let GeneralizedAlpha { alpha_f, .. } = self.params;
@@ -711,7 +717,7 @@ impl Stepper for ImplicitStepper {
             node_damping: &self.node_damping,
             element_stiffness: &self.element_stiffness,
             bit: self.bit_view(),
-            operation: self.operation.view(self.time(), self.block_now),
+            operation: self.operation.view(self.time(), self.block_now, self.rpm_now),
         }
     }
 
