@@ -18,8 +18,9 @@ const HANDOVER_ROWS: usize = 8192;
 pub const PROBES: [&str; 3] = ["top", "collar_bottom", "bit"];
 
 /// The series of a run, in the order [`Recorder`] pushes them; with `[rop]`
-/// (`drilling`) also `/bit/drilled_depth`.
-pub fn run_series(mesh: &Mesh, drilling: bool) -> Vec<SeriesSpec> {
+/// (`drilling`) also `/bit/drilled_depth`; with a schedule or an
+/// autodriller (`operation`) the set points applied, `/schedule/*`.
+pub fn run_series(mesh: &Mesh, drilling: bool, operation: bool) -> Vec<SeriesSpec> {
     let f64_series = |path: &str, units: &str, attributes: Vec<(String, AttrValue)>| SeriesSpec {
         path: path.to_string(),
         units: units.to_string(),
@@ -34,7 +35,7 @@ pub fn run_series(mesh: &Mesh, drilling: bool) -> Vec<SeriesSpec> {
             series.push(f64_series(&format!("/probes/{probe}/{quantity}"), units, depth_attr));
         }
     }
-    for force in ["wob", "hook_load", "hook_load_scenario1", "hook_load_scenario2"] {
+    for force in ["wob", "hook_load", "hook_load_scenario1", "hook_load_scenario2", "surface_wob"] {
         series.push(f64_series(&format!("/forces/{force}"), "N", vec![]));
     }
     series.push(SeriesSpec {
@@ -46,8 +47,22 @@ pub fn run_series(mesh: &Mesh, drilling: bool) -> Vec<SeriesSpec> {
     if drilling {
         series.push(f64_series("/bit/drilled_depth", "m", vec![]));
     }
+    if operation {
+        for (name, units) in OPERATION_SERIES {
+            series.push(f64_series(&format!("/schedule/{name}"), units, vec![]));
+        }
+    }
     series
 }
+
+/// Whether a run of `model` stores `/schedule/*`.
+pub fn stores_operation(model: &bitbounce_model::Model) -> bool {
+    model.schedule.is_some() || model.autodriller.is_some()
+}
+
+/// The operation's series under `/schedule`, as applied at each sample.
+pub const OPERATION_SERIES: [(&str, &str); 4] =
+    [("rpm", "rpm"), ("block_position", "m"), ("block_velocity", "m/s"), ("wob_target", "N")];
 
 /// The series whose periodic steady state a run reports, in the order the
 /// recorder feeds them to its [`SteadyStateTracker`].
@@ -62,8 +77,8 @@ pub const STEADY_SERIES: [&str; 8] = [
     "hook_load_scenario2",
 ];
 
-/// Number of series in [`run_series`] with `[rop]` (without: one fewer).
-const SERIES: usize = 1 + 3 * 3 + 4 + 1 + 1;
+/// Most series in [`run_series`] (with `[rop]` and an operation).
+const SERIES: usize = 1 + 3 * 3 + 5 + 1 + 1 + OPERATION_SERIES.len();
 
 pub struct Recorder<'a> {
     /// `None`: statistics and steady state only, nothing stored.
@@ -86,6 +101,11 @@ pub struct Recorder<'a> {
     contact: Option<BitContact>,
     /// `[rop]`: ROP from the bit force each step, drilled depth.
     pub rop: Option<RopTracker>,
+    /// Whether `/schedule/*` is stored (a schedule or an autodriller).
+    pub operation: bool,
+    /// The steady state is fitted from this time on (the last constant
+    /// stretch of a schedule), s.
+    pub steady_from: f64,
 }
 
 impl<'a> Recorder<'a> {
@@ -109,6 +129,8 @@ impl<'a> Recorder<'a> {
             bounce: None,
             contact: None,
             rop: None,
+            operation: false,
+            steady_from: 0.0,
         }
     }
 
@@ -201,7 +223,7 @@ impl Observer for Recorder<'_> {
         if view.step == self.next_sample {
             self.next_sample += self.output_stride;
             self.stored += 1;
-            let row: [f64; SERIES] = [
+            let mut row: [f64; SERIES] = [
                 view.time,
                 view.displacement(0),
                 view.velocity(0),
@@ -216,6 +238,8 @@ impl Observer for Recorder<'_> {
                 forces.hook_load,
                 forces.hook_load_scenario1,
                 forces.hook_load_scenario2,
+                // HL_off_bottom − HL, the rig's WOB: the static hook load with WOB0 added back.
+                self.statics.hook_load + self.statics.wob - forces.hook_load,
                 contact,
                 // The surface's own drilled depth under unilateral contact (the stepper
                 // advances the rock with it), the reported one when bonded.
@@ -223,27 +247,44 @@ impl Observer for Recorder<'_> {
                     (Some(bit), Some(_)) => bit.drilled_depth,
                     (_, rop) => rop.map_or(0.0, |r| r.total.depth),
                 },
+                0.0,
+                0.0,
+                0.0,
+                0.0,
             ];
-            let stored = &row[..SERIES - usize::from(self.rop.is_none())];
-            if let Some(i) = stored.iter().position(|v| !v.is_finite()) {
-                return Err(non_finite(i, row[i]).into());
+            let mut len = SERIES - OPERATION_SERIES.len() - usize::from(self.rop.is_none());
+            if self.operation {
+                let op = view.operation;
+                for value in [op.rpm, op.block.position, op.block.velocity, op.wob_target] {
+                    row[len] = value;
+                    len += 1;
+                }
+            }
+            let stored = &row[..len];
+            // NaN is the documented "no target" of /schedule/wob_target (no
+            // autodriller); every other stored value must be finite.
+            let no_target = |i: usize, v: f64| self.operation && i == len - 1 && v.is_nan();
+            if let Some(i) = stored.iter().enumerate().position(|(i, &v)| !v.is_finite() && !no_target(i, v)) {
+                return Err(non_finite(i, row[i], self.rop.is_some()).into());
             }
             if let Some(writer) = &mut self.writer {
                 writer.push(stored)?;
             }
-            self.steady.push(
-                view.time,
-                &[
-                    row[1],
-                    row[4],
-                    accel_top,
-                    accel_bottom,
-                    forces.wob,
-                    forces.hook_load,
-                    forces.hook_load_scenario1,
-                    forces.hook_load_scenario2,
-                ],
-            );
+            if view.time >= self.steady_from {
+                self.steady.push(
+                    view.time,
+                    &[
+                        row[1],
+                        row[4],
+                        accel_top,
+                        accel_bottom,
+                        forces.wob,
+                        forces.hook_load,
+                        forces.hook_load_scenario1,
+                        forces.hook_load_scenario2,
+                    ],
+                );
+            }
             if let Some(flag) = self.settled_flag {
                 let periods = self.steady.whole_periods();
                 if periods != self.periods_checked {
@@ -259,8 +300,8 @@ impl Observer for Recorder<'_> {
     }
 }
 
-/// The row's series in order (as [`run_series`] names them).
-const ROW_SERIES: [&str; SERIES] = [
+/// The stored columns before the optional ones, in [`run_series`] order.
+const FIXED_SERIES: [&str; 16] = [
     "/time",
     "/probes/top/displacement",
     "/probes/top/velocity",
@@ -275,19 +316,36 @@ const ROW_SERIES: [&str; SERIES] = [
     "/forces/hook_load",
     "/forces/hook_load_scenario1",
     "/forces/hook_load_scenario2",
+    "/forces/surface_wob",
     "/bit/contact",
-    "/bit/drilled_depth",
 ];
+
+/// The dataset of stored column `index` ([`run_series`] order: the fixed
+/// series, `/bit/drilled_depth` when drilling, then `/schedule/…`).
+fn series_name(index: usize, drilling: bool) -> String {
+    if let Some(name) = FIXED_SERIES.get(index) {
+        return (*name).to_string();
+    }
+    let mut rest = index - FIXED_SERIES.len();
+    if drilling {
+        if rest == 0 {
+            return "/bit/drilled_depth".to_string();
+        }
+        rest -= 1;
+    }
+    OPERATION_SERIES.get(rest).map_or_else(|| format!("column {index}"), |(name, _)| format!("/schedule/{name}"))
+}
 
 /// A sample that is not a number stops the run, naming the series (and,
 /// for the drilled depth, the law that made it).
-fn non_finite(index: usize, value: f64) -> String {
-    let cause = if ROW_SERIES[index] == "/bit/drilled_depth" {
+fn non_finite(index: usize, value: f64, drilling: bool) -> String {
+    let name = series_name(index, drilling);
+    let cause = if name == "/bit/drilled_depth" {
         ": the [rop] law's rate overflows (rop.coefficient or an exponent far too large)"
     } else {
         ""
     };
-    format!("{} became {value}{cause}", ROW_SERIES[index])
+    format!("{name} became {value}{cause}")
 }
 
 // ---- state persistence (checkpoints): the sampling position and every accumulator ----

@@ -11,8 +11,8 @@ use bitbounce_coupling::bounce::BounceTracker;
 use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{RunStatistics, SteadyState, SteadyStateTracker};
 use bitbounce_integrator::{
-    run_span, BitContact, Bottom, Drilling, ExplicitStepper, ImplicitError, ImplicitStepper, RockSurface, RunError,
-    RunOutcome, Scheduled, Stepper, Top,
+    run_span, BitContact, Bottom, Drilling, ExplicitStepper, ImplicitError, ImplicitStepper, Operation, RockSurface,
+    RunError, RunOutcome, Scheduled, Stepper, Top,
 };
 use bitbounce_model::{Contact, Scheme};
 use bitbounce_state::{restore, scoped, Save, StateRecord};
@@ -54,6 +54,19 @@ impl Simulated {
             .and_then(|i| self.steady.harmonics[i])
             .map_or(f64::NAN, |h| h.amplitude)
     }
+}
+
+/// Where the last constant stretch of the operation begins, s: the
+/// schedule's last point (0 without a schedule). The steady state is
+/// fitted only after it.
+pub fn last_constant_stretch(model: &bitbounce_model::Model) -> f64 {
+    model.schedule.as_ref().map_or(0.0, |s| s.last_change())
+}
+
+/// Where the steady part of the bounce and ROP statistics begins, s: the
+/// second half of the run, and not before the last constant stretch.
+pub fn steady_part_start(model: &bitbounce_model::Model) -> f64 {
+    (0.5 * model.simulation.duration).max(last_constant_stretch(model))
 }
 
 /// How a simulation ends besides running its full duration.
@@ -99,6 +112,7 @@ pub fn implicit_stepper(prepared: &Prepared) -> Result<ImplicitStepper, Implicit
     )
     .and_then(|stepper| stepper.with_linear_solver(model.simulation.linear_solver))
     .map(|stepper| stepper.with_drilling(Drilling::from_model(model)))
+    .and_then(|stepper| stepper.with_operation(Operation::from_model(model)))
 }
 
 /// [`simulate`] with more observers beside the recorder and progress bar
@@ -133,7 +147,8 @@ pub fn simulate_persisted(
                 plan.dt,
                 BitContact::from_model(model),
             )
-            .with_drilling(Drilling::from_model(model));
+            .with_drilling(Drilling::from_model(model))
+            .with_operation(Operation::from_model(model));
             simulate_with(&mut stepper, prepared, writer, quiet, until, extra, persistence)
         }
         Scheme::Implicit => match implicit_stepper(prepared) {
@@ -198,7 +213,11 @@ fn simulate_with<S: Stepper>(
         Start::Initial(_) => (stepper.step_index(), stepper.time()),
         _ => (0, 0.0),
     };
-    let half = t0 + 0.5 * model.simulation.duration;
+    // The steady part of the bounce and ROP statistics: the second half of
+    // the run, and not before the schedule's last constant stretch.
+    let half = t0 + steady_part_start(model);
+    recorder.operation = crate::recorder::stores_operation(model);
+    recorder.steady_from = t0 + last_constant_stretch(model);
     if model.bit.contact == Contact::Unilateral {
         recorder.track_bounces(BitContact::from_model(model), half);
     }

@@ -9,6 +9,7 @@ mod error;
 #[cfg(test)]
 mod field_units;
 mod load;
+mod operations;
 mod overrides;
 mod problem;
 mod reader;
@@ -22,7 +23,8 @@ pub use error::ConfigError;
 pub use load::{load_file, load_str, load_str_in, LoadedConfig};
 pub use overrides::{apply_override, parse_override};
 pub use problem::{
-    Bit, Checkpoints, Contact, Fluid, LinearSolver, Model, Rig, RopModel, Scheme, Section, ShockSub, Simulation,
+    Autodriller, Bit, Checkpoints, Contact, Fluid, LinearSolver, Model, Rig, RopModel, Scheme, Section, ShockSub,
+    Simulation, TopBoundary,
 };
 pub use text_file::read_config_text;
 pub use units::STANDARD_GRAVITY;

@@ -11,7 +11,7 @@ use crate::recorder::run_series;
 use crate::simulation::{simulate_persisted, Persistence, Simulated, Until};
 use crate::summary::{
     bounce_attributes, print_bounce, print_rop, print_steady_state, print_summary, print_tensile_wob, rop_attributes,
-    steady_attributes, summary_attributes, write_events,
+    steady_attributes, steady_part, summary_attributes, write_events,
 };
 use anyhow::anyhow;
 use bitbounce_coupling::bounce::BounceTracker;
@@ -129,14 +129,26 @@ pub fn run(config: &Path, options: RunOptions) -> Result<(), Failure> {
             report.path.display()
         );
         print_summary(&report.statistics, &prepared.statics, report.simulated);
+        let model = prepared.model();
+        let part = steady_part(crate::simulation::steady_part_start(model), model.simulation.duration);
+        if model.schedule.is_some() {
+            println!(
+                "  (the whole run, every change of the schedule included; the schedule is constant from t = {:.3} s)",
+                crate::simulation::last_constant_stretch(model)
+            );
+        }
         match &report.bounce {
-            Some(bounce) => print_bounce(bounce, report.contact_residual),
+            Some(bounce) => print_bounce(bounce, report.contact_residual, &part),
             None => print_tensile_wob(&report.statistics),
         }
         if let Some(rop) = &report.rop {
-            print_rop(rop, prepared.statics.wob, feed_rate(prepared.model()));
+            print_rop(rop, prepared.statics.wob, feed_rate(prepared.model()), &part);
         }
-        print_steady_state(&report.steady, prepared.model().simulation.steady_periods);
+        print_steady_state(
+            &report.steady,
+            prepared.model().simulation.steady_periods,
+            crate::simulation::last_constant_stretch(prepared.model()),
+        );
     }
     Ok(())
 }
@@ -238,7 +250,7 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
 /// on, or a copy of a finished file to continue.
 fn open_writer(prepared: &Prepared, output: &Path, start: &StartFrom, overwrite: bool) -> Result<RunWriter, Failure> {
     let (mesh, model) = (&prepared.mesh, prepared.model());
-    let series = run_series(mesh, model.rop.is_some());
+    let series = run_series(mesh, model.rop.is_some(), crate::recorder::stores_operation(model));
     let fresh = || -> Result<RunWriter, Failure> {
         let root = crate::root_attributes(&prepared.config.resolved);
         let mut writer =
@@ -336,6 +348,11 @@ pub fn execute_from(
     let mut summary = summary_attributes(&statistics, &prepared.statics, &plan);
     summary.push(("simulated_time".into(), AttrValue::F64(simulated)));
     summary.extend(steady_attributes(&steady));
+    // Which part of the run the steady figures cover (the schedule's last
+    // constant stretch; without a schedule 0 and the second half).
+    let model = prepared.model();
+    summary.push(("steady_state_from".into(), AttrValue::F64(crate::simulation::last_constant_stretch(model))));
+    summary.push(("steady_part_from".into(), AttrValue::F64(crate::simulation::steady_part_start(model))));
     let closing = (|| -> Result<(), bitbounce_store::StoreError> {
         if let Some(bounce) = &bounce {
             summary.extend(bounce_attributes(bounce, contact_residual));
@@ -427,5 +444,9 @@ fn unclosed(output: &Path, newest: Option<(u64, f64)>) -> String {
 
 /// The block's feed when the drilled depth advances the rock surface, m/s.
 fn feed_rate(model: &bitbounce_model::Model) -> Option<f64> {
+    // A moving block (schedule or autodriller) is the feed itself: /schedule/block_velocity.
+    if model.block_moves() {
+        return None;
+    }
     bitbounce_integrator::Drilling::from_model(model).map(|d| d.feed_rate)
 }

@@ -31,8 +31,15 @@ fn assert_same_files(a: &Path, b: &Path, context: &str) {
 
 /// A run's arguments (config, settings) and the output it goes to.
 fn run_command(out: &Path, sets: &[&str], extra: &[&str]) -> Command {
+    run_config(FEET, out, sets, extra)
+}
+
+const FEET: &str = "seed-table1-feet.toml";
+
+/// [`run_command`] of another shipped config.
+fn run_config(config: &str, out: &Path, sets: &[&str], extra: &[&str]) -> Command {
     let mut cmd = Command::new(bitbounce_path());
-    cmd.args(["run", "--quiet", "-o"]).arg(out).arg(super::config("seed-table1-feet.toml"));
+    cmd.args(["run", "--quiet", "-o"]).arg(out).arg(super::config(config));
     for set in sets {
         cmd.args(["--set", set]);
     }
@@ -79,17 +86,29 @@ impl Random {
 /// Kills the run `kills` times at random moments after its first
 /// checkpoint, resumes each, and compares with the uninterrupted run.
 fn kill_and_resume(dir: &Path, name: &str, sets: &[&str], kills: usize, random: &mut Random) -> usize {
+    kill_and_resume_config(FEET, dir, name, sets, kills, random)
+}
+
+/// [`kill_and_resume`] of another shipped config.
+fn kill_and_resume_config(
+    config: &str,
+    dir: &Path,
+    name: &str,
+    sets: &[&str],
+    kills: usize,
+    random: &mut Random,
+) -> usize {
     let interval = ["--checkpoint-interval", "10 s"];
     let reference = dir.join(format!("{name}-reference.h5"));
     let started = Instant::now();
-    let out = finished(run_command(&reference, sets, &interval));
+    let out = finished(run_config(config, &reference, sets, &interval));
     assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
     let wall = started.elapsed();
     let mut killed_mid_run = 0;
     for k in 0..kills {
         let out = dir.join(format!("{name}-{k}.h5"));
         let checkpoint = dir.join(format!("{name}-{k}.h5.checkpoint"));
-        let mut child = run_command(&out, sets, &interval).spawn().expect("spawn");
+        let mut child = run_config(config, &out, sets, &interval).spawn().expect("spawn");
         let since = Instant::now();
         while !checkpoint.exists() && since.elapsed() < Duration::from_secs(60) {
             std::thread::sleep(Duration::from_millis(2));
@@ -100,7 +119,7 @@ fn kill_and_resume(dir: &Path, name: &str, sets: &[&str], kills: usize, random: 
         std::thread::sleep(delay);
         let _ = child.kill(); // SIGKILL
         let status = child.wait().expect("wait");
-        let resumed = finished(run_command(&out, sets, &[&interval[..], &["--resume"]].concat()));
+        let resumed = finished(run_config(config, &out, sets, &[&interval[..], &["--resume"]].concat()));
         let context = format!("{name} kill {k} after {delay:?} (exit {status:?})");
         assert!(resumed.status.success(), "{context}: {}", String::from_utf8_lossy(&resumed.stderr));
         assert!(!checkpoint.exists(), "{context}: the checkpoint outlived the finished file");
@@ -110,7 +129,8 @@ fn kill_and_resume(dir: &Path, name: &str, sets: &[&str], kills: usize, random: 
     killed_mid_run
 }
 
-/// 20 kills: explicit and implicit bonded, explicit and implicit unilateral with ROP.
+/// 24 kills: explicit and implicit bonded, explicit and implicit unilateral with ROP, and a
+/// scheduled run with the autodriller on both schemes.
 #[test]
 fn kill_9_at_random_moments_then_resume_gives_the_uninterrupted_file_bit_for_bit() {
     if !have_h5py() {
@@ -131,8 +151,14 @@ fn kill_9_at_random_moments_then_resume_gives_the_uninterrupted_file_bit_for_bit
     mid_run += kill_and_resume(dir.path(), "implicit", IMPLICIT, 4, &mut random);
     mid_run += kill_and_resume(dir.path(), "unilateral-explicit", &unilateral_explicit, 6, &mut random);
     mid_run += kill_and_resume(dir.path(), "unilateral-implicit", &unilateral_implicit, 4, &mut random);
+    // A schedule (an RPM change) and the autodriller's PI state, both schemes.
+    let autodriller = "autodriller.toml";
+    let implicit_autodriller = ["simulation.scheme=implicit", "simulation.time_step=1 ms", "bit.mass=1 g"];
+    mid_run += kill_and_resume_config(autodriller, dir.path(), "autodriller-explicit", &[], 2, &mut random);
+    mid_run +=
+        kill_and_resume_config(autodriller, dir.path(), "autodriller-implicit", &implicit_autodriller, 2, &mut random);
     // Most kills land mid-run (a kill after the end just finds a finished file).
-    assert!(mid_run >= 10, "only {mid_run} of 20 kills hit a running process (seed {seed})");
+    assert!(mid_run >= 12, "only {mid_run} of 24 kills hit a running process (seed {seed})");
 }
 
 /// A finished run continued in place to a longer duration equals a run of

@@ -8,6 +8,7 @@ mod checkpoint;
 mod drilling;
 mod implicit;
 mod interrupt;
+mod operations;
 mod output_files;
 mod plot;
 mod robustness;
