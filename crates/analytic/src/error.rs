@@ -35,6 +35,8 @@ pub enum AnalyticError {
     TooManyModes { requested: usize, available: usize },
     #[error("{nodes} free nodes is too many for the dense eigensolver (at most {limit}; use EigenSolver::Sturm)")]
     DenseTooLarge { nodes: usize, limit: usize },
+    #[error("the damped mode near {frequency_hz} Hz was lost while following it from the undamped root (Newton did not converge)")]
+    DampedModeNotFound { frequency_hz: f64 },
     #[error("the dense eigensolver did not converge")]
     EigenNoConvergence,
     #[error(transparent)]

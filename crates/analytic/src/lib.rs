@@ -13,6 +13,7 @@
 //! and `arg Q` is the phase lead over the rock motion.
 
 mod contact;
+mod decay;
 mod discrete;
 mod error;
 mod modes;
@@ -25,6 +26,7 @@ mod transfer;
 mod test_models;
 
 pub use contact::{contact_force, lift_off_onset_ratio};
+pub use decay::{damped_modes, slowest_decay_rate, DampedMode, DECAY_MODES};
 pub use discrete::{discrete_natural_frequencies, EigenSolver, LumpedChain, DENSE_LIMIT, DENSE_MAX};
 pub use error::{check_model, AnalyticError};
 pub use modes::{characteristic_function, critical_rpm, natural_frequencies, natural_frequencies_below, NaturalMode};
