@@ -17,6 +17,12 @@ pub struct Prepared {
     pub mesh: Mesh,
     pub plan: StepPlan,
     pub statics: StaticState,
+    /// The slowest decay rate of the damped, bit-held (bonded) model's
+    /// modes, 1/s ([`bitbounce_analytic::slowest_decay_rate`], computed once
+    /// per case): the steady state does not settle before the start-up
+    /// transient has decayed at this rate. `None` without an excitation or
+    /// where the root search failed (the period change alone then decides).
+    pub decay_rate: Option<f64>,
 }
 
 impl Prepared {
@@ -119,7 +125,8 @@ pub fn prepare_loaded_with(config: LoadedConfig, options: PrepareOptions) -> Res
     let mesh = Mesh::new(&model.sections, model.simulation.elements).bad_input()?;
     let plan = StepPlan::of(model, &mesh, options.force).bad_input()?;
     let statics = StaticState::from_model(model);
-    let prepared = Prepared { config, mesh, plan, statics };
+    let decay_rate = decay_rate(model);
+    let prepared = Prepared { config, mesh, plan, statics, decay_rate };
     if prepared.model().simulation.scheme == Scheme::Implicit {
         // Factorise once now, so a singular system is bad input before any file exists.
         implicit_stepper(&prepared).bad_input_with(format!(
@@ -128,6 +135,14 @@ pub fn prepare_loaded_with(config: LoadedConfig, options: PrepareOptions) -> Res
         ))?;
     }
     Ok(prepared)
+}
+
+/// [`Prepared::decay_rate`] of a model.
+pub fn decay_rate(model: &Model) -> Option<f64> {
+    let omega = model.bit.excitation_angular_frequency();
+    (omega > 0.0 && model.bit.amplitude != 0.0)
+        .then(|| bitbounce_analytic::slowest_decay_rate(model, omega).ok())
+        .flatten()
 }
 
 /// The implicit stepper holds about twice the explicit one's arrays per node

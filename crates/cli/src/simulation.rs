@@ -132,12 +132,16 @@ fn simulate_with<S: Stepper>(
     extra: &mut [Scheduled<'_>],
 ) -> Simulated {
     let (model, mesh, plan) = (prepared.model(), &prepared.mesh, prepared.plan);
-    let steady = SteadyStateTracker::new(
+    let mut steady = SteadyStateTracker::new(
         STEADY_SERIES.len(),
         model.bit.excitation_angular_frequency(),
         model.simulation.steady_periods,
         model.simulation.steady_tolerance,
-    );
+    )
+    .with_sample_interval(plan.output_interval());
+    if let Some(rate) = prepared.decay_rate {
+        steady = steady.with_transient_decay(rate, model.bit.ramp);
+    }
     let mut recorder = Recorder::new(writer, prepared.statics.clone(), plan.output_stride, steady);
     if until.settled {
         recorder.stop_when_settled(until.stop);

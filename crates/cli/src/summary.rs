@@ -4,7 +4,7 @@
 use crate::recorder::STEADY_SERIES;
 use bitbounce_coupling::bounce::BounceTracker;
 use bitbounce_coupling::rop::RopTracker;
-use bitbounce_coupling::{RunStatistics, SeriesStatistics, StaticState, SteadyState};
+use bitbounce_coupling::{RunStatistics, SeriesStatistics, StaticState, SteadyState, Verdict};
 use bitbounce_integrator::StepPlan;
 use bitbounce_model::STANDARD_GRAVITY;
 use bitbounce_store::{AttrValue, RunWriter, StoreError};
@@ -121,13 +121,15 @@ pub fn print_tensile_wob(stats: &RunStatistics) {
 }
 
 /// `/summary` attributes of the steady state: `steady_settled`,
-/// `steady_period_change`, `steady_periods`, and per series
+/// `steady_period_change`, `steady_periods`, `steady_verdict` (why (not)
+/// settled, one sentence), and per series
 /// `steady_<series>_{amplitude,phase,mean,peak}` (NaN where there is none).
 pub fn steady_attributes(steady: &SteadyState) -> Vec<(String, AttrValue)> {
     let mut attrs = vec![
         ("steady_settled".to_string(), AttrValue::Bool(steady.settled)),
         ("steady_period_change".to_string(), AttrValue::F64(steady.period_change)),
         ("steady_periods".to_string(), AttrValue::U64(steady.periods as u64)),
+        ("steady_verdict".to_string(), AttrValue::Str(steady.verdict.to_string())),
     ];
     for (name, harmonic) in STEADY_SERIES.iter().zip(&steady.harmonics) {
         let pick = |f: fn(&bitbounce_coupling::Harmonic) -> f64| harmonic.as_ref().map(f).unwrap_or(f64::NAN);
@@ -151,20 +153,23 @@ pub fn print_steady_state(steady: &SteadyState, window: usize) {
             .map(|h| h.amplitude)
             .unwrap_or(f64::NAN)
     };
-    if steady.periods < 2 {
-        println!("steady state: the run is shorter than two excitation periods");
-        return;
+    match steady.verdict {
+        Verdict::Undersampled { .. } | Verdict::TooShort { .. } => {
+            println!("steady state: {}", steady.verdict);
+            return;
+        }
+        _ => {}
     }
     println!(
-        "steady state over the last {} of {window} periods ({}; change {:.1e} per period): amplitude top {:.3} mm, \
-         collar bottom {:.3} mm, WOB ±{:.2} kN, hook load ±{:.2} kN",
+        "steady state over the last {} of {window} periods (change {:.1e} per period): amplitude top {:.3} mm, \
+         collar bottom {:.3} mm, WOB ±{:.2} kN, hook load ±{:.2} kN — {}",
         steady.periods,
-        if steady.settled { "settled" } else { "NOT settled: run longer" },
         steady.period_change,
         amplitude("displacement_top") * 1e3,
         amplitude("displacement_collar_bottom") * 1e3,
         amplitude("wob") / 1e3,
-        amplitude("hook_load") / 1e3
+        amplitude("hook_load") / 1e3,
+        steady.verdict
     );
 }
 

@@ -17,6 +17,6 @@ pub mod torque_drag;
 pub use forces::{CoupledForces, ForceInputs};
 pub use statics::{HookLoadModel, StaticState, StaticWarning};
 pub use statistics::{RunStatistics, SeriesStatistics};
-pub use steady::{Harmonic, SteadyState, SteadyStateTracker};
+pub use steady::{transient_decay_time, Harmonic, SteadyState, SteadyStateTracker, Verdict, MIN_SAMPLES_PER_PERIOD};
 pub use torque_drag::trajectory::{Trajectory, TrajectoryPoint};
 pub use torque_drag::{Mode, ModeProfile, NeutralPoint, StringProfile, TorqueDrag};

@@ -8,6 +8,16 @@
 //! the sampling, so stored samples need not line up with the period. Only
 //! running sums are kept — one set per period — so memory does not grow with
 //! the run.
+//!
+//! A period-to-period change alone is fooled by beats: near a natural
+//! frequency the start-up transient beats against the forced response at
+//! `|ω − ω_d|`, and from one period to the next the fitted amplitude barely
+//! moves while the envelope is still far off. So a run is settled only once
+//! the transient has also decayed: the tracker is given the model's slowest
+//! decay rate σ (the damped modes' `Im ω`, `bitbounce_analytic`) and settles
+//! no earlier than [`transient_decay_time`] — `T_ramp + ln(M/tol)/σ`, with a
+//! margin M on the transient's size relative to the response — and never
+//! for an undamped string. Every verdict names its cause ([`Verdict`]).
 
 use std::collections::VecDeque;
 use std::f64::consts::TAU;
@@ -103,6 +113,72 @@ pub struct Harmonic {
     pub peak: f64,
 }
 
+/// Samples per excitation period below which a steady state is not
+/// claimed: fewer cannot tell the first harmonic from the transient's and
+/// the higher harmonics' aliases.
+pub const MIN_SAMPLES_PER_PERIOD: f64 = 20.0;
+
+/// The start-up transient's largest size relative to the steady response
+/// that [`transient_decay_time`] allows for (from rest, at resonance, it is
+/// about 1; off resonance a quantity near its own anti-resonance can see a
+/// larger ratio).
+pub const TRANSIENT_MARGIN: f64 = 10.0;
+
+/// Time by which a start-up transient decaying at `decay_rate` (1/s) has
+/// fallen below `tolerance` of the response, s: `ramp + ln(M/tol)/σ` with
+/// M = [`TRANSIENT_MARGIN`] (the transient is made while the excitation
+/// ramps up and decays from there). ∞ for σ ≤ 0 (an undamped string's
+/// transient never decays).
+pub fn transient_decay_time(decay_rate: f64, ramp: f64, tolerance: f64) -> f64 {
+    if decay_rate > 0.0 {
+        ramp.max(0.0) + (TRANSIENT_MARGIN / tolerance).ln().max(0.0) / decay_rate
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// Why a run has, or has not, settled.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Verdict {
+    Settled,
+    /// Fewer than [`MIN_SAMPLES_PER_PERIOD`] samples per excitation period.
+    Undersampled { samples_per_period: f64 },
+    /// Fewer than two whole (sampled) excitation periods.
+    TooShort { periods: usize },
+    /// The start-up transient has not decayed: it needs `needed` s
+    /// ([`transient_decay_time`], ∞ when undamped) and the run has
+    /// `simulated` s; σ is the decay rate used (1/s).
+    TransientNotDecayed { needed: f64, simulated: f64, decay_rate: f64 },
+    /// The amplitudes still change by `change` per period (> tolerance).
+    StillChanging { change: f64, tolerance: f64 },
+}
+
+impl std::fmt::Display for Verdict {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Verdict::Settled => write!(f, "settled"),
+            Verdict::Undersampled { samples_per_period } => write!(
+                f,
+                "NOT settled: undersampled, {samples_per_period:.2} samples per excitation period (at least {MIN_SAMPLES_PER_PERIOD:.0} needed); lower simulation.output_interval"
+            ),
+            Verdict::TooShort { periods } => {
+                write!(f, "NOT settled: the run is shorter than two excitation periods ({periods} whole)")
+            }
+            Verdict::TransientNotDecayed { needed, simulated, decay_rate } if needed.is_finite() => write!(
+                f,
+                "NOT settled: the start-up transient (slowest decay rate {decay_rate:.3} 1/s) needs {needed:.1} s to fall below the tolerance, the run has {simulated:.1} s; run longer"
+            ),
+            Verdict::TransientNotDecayed { .. } => {
+                write!(f, "NOT settled: the string is undamped, so its start-up transient never decays")
+            }
+            Verdict::StillChanging { change, tolerance } => write!(
+                f,
+                "NOT settled: the amplitudes still change by {change:.1e} per period (tolerance {tolerance:.1e}); run longer"
+            ),
+        }
+    }
+}
+
 /// The steady state of every tracked series.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SteadyState {
@@ -116,8 +192,11 @@ pub struct SteadyState {
     pub period_changes: Vec<f64>,
     /// Whole periods in the window.
     pub periods: usize,
-    /// `period_change` ≤ the tolerance, over at least two whole periods.
+    /// `period_change` ≤ the tolerance, over at least two whole periods,
+    /// enough samples a period and the start-up transient decayed.
     pub settled: bool,
+    /// Why (not) settled.
+    pub verdict: Verdict,
 }
 
 /// Tracks the last whole excitation periods of several series.
@@ -134,6 +213,14 @@ pub struct SteadyStateTracker {
     finished: VecDeque<Vec<HarmonicSums>>,
     /// Whole periods completed since the start.
     completed: usize,
+    /// Samples per excitation period (∞ until given).
+    samples_per_period: f64,
+    /// Earliest time the run may settle ([`transient_decay_time`]), s, and
+    /// the decay rate behind it (NaN: not given, the period change alone).
+    settle_after: f64,
+    decay_rate: f64,
+    /// Time of the last sample, s.
+    last_time: f64,
 }
 
 impl SteadyStateTracker {
@@ -151,7 +238,33 @@ impl SteadyStateTracker {
             current: vec![HarmonicSums::empty(); series],
             finished: VecDeque::with_capacity(window.max(2) + 1),
             completed: 0,
+            samples_per_period: f64::INFINITY,
+            settle_after: 0.0,
+            decay_rate: f64::NAN,
+            last_time: f64::NEG_INFINITY,
         }
+    }
+
+    /// Samples arrive every `interval` s: below [`MIN_SAMPLES_PER_PERIOD`]
+    /// a period the run is not settled (undersampled).
+    pub fn with_sample_interval(mut self, interval: f64) -> Self {
+        if interval > 0.0 && self.period.is_finite() {
+            self.samples_per_period = self.period / interval;
+        }
+        self
+    }
+
+    /// The model's slowest decay rate (1/s) and excitation ramp (s): no
+    /// settling before [`transient_decay_time`].
+    pub fn with_transient_decay(mut self, decay_rate: f64, ramp: f64) -> Self {
+        self.decay_rate = decay_rate;
+        self.settle_after = transient_decay_time(decay_rate, ramp, self.tolerance);
+        self
+    }
+
+    /// The earliest time the run may settle, s (0 without a decay rate).
+    pub fn settle_after(&self) -> f64 {
+        self.settle_after
     }
 
     /// Adds one sample of every series at time `t`.
@@ -172,6 +285,7 @@ impl SteadyStateTracker {
             }
             self.current_period = period_index;
         }
+        self.last_time = t;
         let (sin, cos) = (self.omega * t).sin_cos();
         for (sums, &x) in self.current.iter_mut().zip(values) {
             sums.push(sin, cos, x);
@@ -204,12 +318,28 @@ impl SteadyStateTracker {
             }
         }
         let period_change = period_changes.iter().copied().fold(f64::NEG_INFINITY, f64::max).max(0.0);
+        let verdict = if self.samples_per_period < MIN_SAMPLES_PER_PERIOD {
+            Verdict::Undersampled { samples_per_period: self.samples_per_period }
+        } else if self.finished.len() < 2 {
+            Verdict::TooShort { periods: self.completed }
+        } else if !(self.last_time >= self.settle_after) {
+            Verdict::TransientNotDecayed {
+                needed: self.settle_after,
+                simulated: self.last_time.max(0.0),
+                decay_rate: self.decay_rate,
+            }
+        } else if period_change > self.tolerance {
+            Verdict::StillChanging { change: period_change, tolerance: self.tolerance }
+        } else {
+            Verdict::Settled
+        };
         SteadyState {
             harmonics,
             period_change,
             period_changes,
             periods: self.finished.len(),
-            settled: self.finished.len() >= 2 && period_change <= self.tolerance,
+            settled: verdict == Verdict::Settled,
+            verdict,
         }
     }
 }
@@ -264,6 +394,68 @@ mod tests {
         let result = tracker.result();
         assert!(result.settled, "{result:?}");
         assert!((result.harmonics[0].unwrap().amplitude - 1.0).abs() < 1e-6);
+    }
+
+    /// A forced response beating against a slowly decaying transient near
+    /// resonance, `sin ωt − e^{−σt} sin ω_d t` with `|ω − ω_d| = 0.6 rad/s`,
+    /// σ = 0.4 1/s (the Table 1 case): the period-to-period change
+    /// drops below 1e-3 while the envelope is still percents off, so the
+    /// change alone settles falsely; given σ the tracker never says settled
+    /// while the amplitude is further than the tolerance from its final 1.
+    #[test]
+    fn beats_do_not_fool_the_decay_criterion() {
+        let (omega, omega_d, sigma, tol) = (38.3, 38.9, 0.4, 1e-3);
+        let series = |t: f64| (omega * t).sin() - (-sigma * t).exp() * (omega_d * t).sin();
+        let h = 1e-3;
+        let mut plain = SteadyStateTracker::new(1, omega, 5, tol).with_sample_interval(h);
+        let mut decay = SteadyStateTracker::new(1, omega, 5, tol).with_sample_interval(h).with_transient_decay(sigma, 0.0);
+        let (mut fooled, mut settled_at) = (false, None);
+        let mut periods = 0;
+        for i in 0..(60.0 / h) as usize {
+            let t = i as f64 * h;
+            plain.push(t, &[series(t)]);
+            decay.push(t, &[series(t)]);
+            if decay.whole_periods() == periods {
+                continue;
+            }
+            periods = decay.whole_periods();
+            let (p, d) = (plain.result(), decay.result());
+            let error = |r: &SteadyState| (r.harmonics[0].map_or(f64::NAN, |h| h.amplitude) - 1.0).abs();
+            fooled |= p.settled && error(&p) > 10.0 * tol;
+            if d.settled {
+                assert!(error(&d) <= tol, "settled at t = {t} with the amplitude {:.2e} off", error(&d));
+                settled_at.get_or_insert(t);
+            } else if t > 1.0 {
+                assert!(matches!(d.verdict, Verdict::TransientNotDecayed { .. } | Verdict::StillChanging { .. }));
+            }
+        }
+        assert!(fooled, "the period change alone should have been fooled by the beat");
+        // ln(10/1e-3)/0.4 = 23.0 s.
+        let settled_at = settled_at.expect("settles once the transient has decayed");
+        assert!((23.0..24.0).contains(&settled_at), "{settled_at}");
+    }
+
+    /// Two samples a period fit nothing trustworthy: the verdict says so.
+    #[test]
+    fn undersampled_run_names_the_cause() {
+        let omega = 100.0;
+        let interval = TAU / omega / 4.0;
+        let mut tracker = SteadyStateTracker::new(1, omega, 3, 1e-3).with_sample_interval(interval);
+        for i in 0..400 {
+            let t = i as f64 * interval;
+            tracker.push(t, &[(omega * t).sin()]);
+        }
+        let result = tracker.result();
+        assert!(!result.settled);
+        assert_eq!(result.verdict, Verdict::Undersampled { samples_per_period: 4.0 });
+        assert!(result.verdict.to_string().contains("undersampled"));
+    }
+
+    #[test]
+    fn undamped_transient_never_settles() {
+        assert_eq!(transient_decay_time(0.0, 1.0, 1e-3), f64::INFINITY);
+        // ramp + ln(10/1e-3)/σ
+        assert!((transient_decay_time(0.5, 2.0, 1e-3) - (2.0 + (1e4f64).ln() / 0.5)).abs() < 1e-12);
     }
 
     #[test]

@@ -113,6 +113,8 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
     let mut summary = summary_attributes(&statistics, &prepared.statics, &plan);
     summary.push(("simulated_time".into(), AttrValue::F64(simulated)));
     summary.extend(steady_attributes(&steady));
+    // The transient's decay rate behind the verdict (NaN: none was found).
+    summary.push(("steady_decay_rate".into(), AttrValue::F64(prepared.decay_rate.unwrap_or(f64::NAN))));
     if let Some(bounce) = &bounce {
         summary.extend(bounce_attributes(bounce, contact_residual));
         write_events(&mut writer, bounce).runtime()?;

@@ -49,9 +49,14 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
     if !(tolerance > 0.0 && tolerance.is_finite()) {
         return Err(anyhow!("--tolerance {tolerance}: must be a positive number")).bad_input();
     }
-    let settings = SweepSettings { max_duration, tolerance, analytic: request.analytic };
+    let settings = SweepSettings {
+        max_duration,
+        extend_to_decay: request.max_duration.is_none(),
+        tolerance,
+        analytic: request.analytic,
+    };
     let case_sets: Vec<Vec<String>> = (0..count).map(|i| case_overrides(&varied, i)).collect();
-    let prepared = prepare_cases(load_cases(request.config, request.overrides, &case_sets, &settings)?)?;
+    let prepared = prepare_cases(load_cases(request.config, request.overrides, &case_sets, &settings)?, &settings)?;
     // Refuse an unwritable output before hours of computing.
     check_writable(&request.output)?;
 

@@ -10,6 +10,8 @@ pub mod spec;
 
 use crate::failure::{Classify, Failure};
 use crate::prepare::{prepare_loaded, Prepared};
+use bitbounce_coupling::{transient_decay_time, MIN_SAMPLES_PER_PERIOD};
+use bitbounce_integrator::StepPlan;
 use crate::simulation::{simulate, Until};
 use bitbounce_analytic::steady_state;
 use bitbounce_integrator::{RunError, RunOutcome};
@@ -19,7 +21,7 @@ use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
 /// The time-domain figures of a case, with their units, in column order.
-pub const QUANTITIES: [(&str, &str); 16] = [
+pub const QUANTITIES: [(&str, &str); 18] = [
     ("amplitude_top", "m"),
     ("amplitude_collar_bottom", "m"),
     ("amplitude_bit", "m"),
@@ -36,6 +38,8 @@ pub const QUANTITIES: [(&str, &str); 16] = [
     ("rop_mean", "m/s"),
     ("rop_static", "m/s"),
     ("rop_reduction_percent", "%"),
+    ("decay_rate", "1/s"),
+    ("transient_decay_time", "s"),
 ];
 
 /// The analytic figures, with their units, in column order.
@@ -54,6 +58,9 @@ pub const ANALYTIC_QUANTITIES: [(&str, &str); 7] = [
 pub struct SweepSettings {
     /// Longest a case may run, s.
     pub max_duration: f64,
+    /// No `--max-duration` given: a bonded case runs at least until its
+    /// start-up transient has decayed (past `max_duration` if need be).
+    pub extend_to_decay: bool,
     /// Period-to-period change at which a case has settled.
     pub tolerance: f64,
     pub analytic: bool,
@@ -93,15 +100,39 @@ pub fn load_cases(
                 }
                 Scheme::Implicit => simulation.time_step.unwrap_or(0.0),
             };
-            loaded.model.simulation.output_interval = simulation.output_interval.max(dt);
+            // At least MIN_SAMPLES_PER_PERIOD samples an excitation period, so the fit is trusted.
+            let omega = loaded.model.bit.excitation_angular_frequency();
+            let fine = if omega > 0.0 { std::f64::consts::TAU / omega / MIN_SAMPLES_PER_PERIOD } else { f64::INFINITY };
+            loaded.model.simulation.output_interval = simulation.output_interval.min(fine).max(dt);
             Ok(loaded)
         })
         .collect()
 }
 
-/// Mesh and plan of every case (bad input again fails before any run).
-pub fn prepare_cases(cases: Vec<LoadedConfig>) -> Result<Vec<Prepared>, Failure> {
-    cases.into_iter().map(prepare_loaded).collect()
+/// Mesh and plan of every case (bad input again fails before any run);
+/// with [`SweepSettings::extend_to_decay`] a bonded case's duration is
+/// raised to its [`transient_decay_time`] plus the fit window and two
+/// periods, so it can settle.
+pub fn prepare_cases(cases: Vec<LoadedConfig>, settings: &SweepSettings) -> Result<Vec<Prepared>, Failure> {
+    cases
+        .into_iter()
+        .map(|case| {
+            let mut prepared = prepare_loaded(case)?;
+            let model = prepared.model();
+            let omega = model.bit.excitation_angular_frequency();
+            if settings.extend_to_decay && model.bit.contact == Contact::Bonded && model.rop.is_none() && omega > 0.0 {
+                if let Some(rate) = prepared.decay_rate {
+                    let periods = (model.simulation.steady_periods + 2) as f64 * std::f64::consts::TAU / omega;
+                    let needed = transient_decay_time(rate, model.bit.ramp, settings.tolerance) + periods;
+                    if needed.is_finite() && needed > model.simulation.duration {
+                        prepared.config.model.simulation.duration = needed;
+                        prepared.plan = StepPlan::of(prepared.model(), &prepared.mesh, false).bad_input()?;
+                    }
+                }
+            }
+            Ok(prepared)
+        })
+        .collect()
 }
 
 /// Runs one case to its steady state (bonded), or for its whole maximum
@@ -149,6 +180,8 @@ pub fn run_case(prepared: &Prepared, settings: &SweepSettings) -> CaseResult {
             Some(rop) if failure.is_none() => rop.reduction_percent(wob_mean),
             _ => f64::NAN,
         },
+        prepared.decay_rate.unwrap_or(f64::NAN),
+        prepared.decay_rate.map_or(f64::NAN, |rate| transient_decay_time(rate, model.bit.ramp, settings.tolerance)),
     ];
     let analytic = settings.analytic.then(|| {
         let omega = model.bit.excitation_angular_frequency();
