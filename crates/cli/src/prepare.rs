@@ -6,7 +6,7 @@
 use crate::failure::{Classify, Failure};
 use crate::simulation::implicit_stepper;
 use anyhow::anyhow;
-use bitbounce_coupling::StaticState;
+use bitbounce_coupling::{StaticState, MIN_SAMPLES_PER_PERIOD};
 use bitbounce_integrator::StepPlan;
 use bitbounce_mesh::{memory_estimate, Mesh};
 use bitbounce_model::{load_file, LoadedConfig, Model, Scheme};
@@ -42,16 +42,24 @@ impl Prepared {
                 "`simulation.time_step` = {dt:.4e} s is ignored by the explicit scheme, whose step is courant · min(dx/a) = {:.4e} s; set simulation.scheme = \"implicit\" to use it",
                 self.plan.dt
             )),
-            (Scheme::Implicit, _) => {
-                if let Some(steps) = self.steps_per_excitation_period().filter(|&n| n < COARSE_STEPS_PER_PERIOD) {
-                    warnings.push(format!(
-                        "the time step resolves the excitation period with only {steps:.1} steps: its phase is off by about (2π/{steps:.0})²/12 = {:.1e} a radian; 100 steps a period give 1e-3 accuracy",
-                        (std::f64::consts::TAU / steps).powi(2) / 12.0
-                    ));
-                }
-            }
-            (Scheme::Explicit, None) => {}
+            _ => {}
         }
+        if let Some(steps) = self.steps_per_excitation_period().filter(|&n| n < COARSE_STEPS_PER_PERIOD) {
+            // Phase error per radian: generalized-α ≈ (ω dt)²/12, central differences (ω dt)²/24.
+            let (scheme, divisor, remedy) = match model.simulation.scheme {
+                Scheme::Implicit => ("implicit", 12.0, "100 steps a period give 1e-3 accuracy"),
+                Scheme::Explicit => (
+                    "explicit",
+                    24.0,
+                    "refine simulation.elements or lower simulation.courant (the explicit step is wave-limited)",
+                ),
+            };
+            warnings.push(format!(
+                "the {scheme} time step resolves the excitation period with only {steps:.1} steps (fewer than {COARSE_STEPS_PER_PERIOD:.0}): its phase is off by about (2π/{steps:.1})²/{divisor:.0} = {:.1e} a radian; {remedy}",
+                (std::f64::consts::TAU / steps).powi(2) / divisor
+            ));
+        }
+        warnings.extend(self.sampling_warning());
         if let Some(advice) = self.unresolved_implicit_contact() {
             let ringing = if model.simulation.rho_infinity == 1.0 {
                 "; with rho_infinity = 1 (the trapezoidal rule) the contact force also rings undamped"
@@ -84,6 +92,40 @@ impl Prepared {
         })
     }
 
+    /// Stored samples per excitation period `2π/(ω·interval)`, if there is
+    /// an excitation.
+    pub fn samples_per_excitation_period(&self) -> Option<f64> {
+        let omega = self.model().bit.excitation_angular_frequency();
+        (omega > 0.0).then(|| std::f64::consts::TAU / (omega * self.plan.output_interval()))
+    }
+
+    /// The output interval against the excitation: fewer than
+    /// [`MIN_SAMPLES_PER_PERIOD`] samples a period are warned about (the
+    /// steady state is then not claimed), fewer than two alias the
+    /// excitation to a false frequency.
+    pub fn sampling_warning(&self) -> Option<String> {
+        let samples = self.samples_per_excitation_period().filter(|&n| n < MIN_SAMPLES_PER_PERIOD)?;
+        let model = self.model();
+        let excitation = model.bit.excitation_angular_frequency() / std::f64::consts::TAU;
+        let interval = self.plan.output_interval();
+        let rate = 1.0 / interval;
+        let alias = if samples < 2.0 {
+            // The frequency the samples show: the excitation folded into 0 … rate/2.
+            let folded = (excitation - rate * (excitation / rate).round()).abs();
+            format!(
+                ": the {:.4} ms samples ({rate:.1} Hz, Nyquist {:.1} Hz) alias the {excitation:.1} Hz excitation, which shows as {folded:.2} Hz",
+                interval * 1e3,
+                rate / 2.0
+            )
+        } else {
+            String::new()
+        };
+        Some(format!(
+            "simulation.output_interval = {interval:.4e} s gives {samples:.2} samples per excitation period ({excitation:.2} Hz; at least {MIN_SAMPLES_PER_PERIOD:.0} needed){alias}; the steady state is not fitted from so few; use simulation.output_interval ≤ {:.3e} s",
+            1.0 / (excitation * MIN_SAMPLES_PER_PERIOD)
+        ))
+    }
+
     /// Time steps per excitation period `2π/(ω dt)`, if there is an excitation.
     pub fn steps_per_excitation_period(&self) -> Option<f64> {
         let omega = self.model().bit.excitation_angular_frequency();
@@ -91,8 +133,8 @@ impl Prepared {
     }
 }
 
-/// Below this many steps per excitation period an implicit run is warned
-/// about: the phase error (2π/N)²/12 passes 1 % a radian.
+/// Below this many steps per excitation period a run is warned about: the
+/// phase error (2π/N)²/12 (implicit; half that explicit) passes 1 % a radian.
 pub const COARSE_STEPS_PER_PERIOD: f64 = 20.0;
 
 /// What a command lets through that would otherwise be refused.
