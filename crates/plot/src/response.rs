@@ -60,7 +60,18 @@ pub(crate) fn plan(sources: &[Source], options: &PlotOptions) -> Result<Plan, Pl
         }
         let unit = display_unit(&source.units(&dataset)?, scale, options.units);
         panel.y_label = unit.axis_label(&name);
-        let points: Vec<(f64, f64)> = rpm.iter().zip(&values).map(|(&r, &v)| (r, unit.show(v))).collect();
+        let mut points: Vec<(f64, f64)> = rpm.iter().zip(&values).map(|(&r, &v)| (r, unit.show(v))).collect();
+        // The file's own fine grid (`/frequency_response/dense/`): the curve and its
+        // peaks from it, the table's points as markers on it.
+        let dense = format!("{GROUP}dense/{what}");
+        let dense_rpm = format!("{GROUP}dense/rpm");
+        if source.has(&dense) && source.has(&dense_rpm) {
+            let (x, y) = (source.series(&dense_rpm)?, source.series(&dense)?);
+            if x.len() == y.len() && x.len() > points.len() {
+                let markers = std::mem::replace(&mut points, x.iter().zip(&y).map(|(&r, &v)| (r, unit.show(v))).collect());
+                panel.series.push(Series { points: markers, colour: Colour::Series(k), mark: Mark::Markers });
+            }
+        }
         let mark = if points.len() == 1 { Mark::Markers } else { Mark::Line };
         if sources.len() == 1 {
             for note in peak_notes(&points, &unit.label) {

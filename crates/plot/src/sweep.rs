@@ -212,6 +212,22 @@ fn quantity(source: &Source, what: &str, cases: usize) -> Result<Values, PlotErr
     Ok(Values { time_domain: td, analytic: an, units })
 }
 
+/// Where a rotary-speed sweep keeps its analytic curve on a fine grid.
+const DENSE: &str = "/sweep/analytic/dense/";
+
+/// The dense analytic curve of `what` against `key` (SI), when the file has one.
+fn dense_curve(source: &Source, key: &str, what: &str) -> Result<Option<Vec<(f64, f64)>>, PlotError> {
+    let (x, y) = (format!("{DENSE}{key}"), format!("{DENSE}{what}"));
+    if !(source.has(&x) && source.has(&y)) {
+        return Ok(None);
+    }
+    let (xs, ys) = (source.series(&x)?, source.series(&y)?);
+    if xs.len() != ys.len() {
+        return Err(malformed(source, format!("{y} has {} values, {x} {}", ys.len(), xs.len())));
+    }
+    Ok(Some(xs.into_iter().zip(ys).filter(|(x, _)| x.is_finite()).collect()))
+}
+
 /// The parameter on the x axis: `--x`, or the one with the most numeric values.
 fn x_parameter(table: &Table, source: &Source, options: &PlotOptions) -> Result<usize, PlotError> {
     if let Some(key) = &options.x {
@@ -351,7 +367,14 @@ fn lines(
             };
             let mut reference = Vec::new();
             if let Some(values) = &an {
-                let (finite, other) = points(values);
+                let (mut finite, other) = points(values);
+                // A rotary-speed sweep's analytic curve from its own fine grid
+                // (`/sweep/analytic/dense/`), so coarse steps do not cut the peaks.
+                if group_list.len() == 1 {
+                    if let Some(dense) = dense_curve(source, key, what)? {
+                        finite = dense.into_iter().map(|(x, y)| (xu.show(x), yu.show(y))).collect();
+                    }
+                }
                 panel.series.push(Series { points: finite, colour, mark: Mark::Line });
                 reference = other;
                 any_an = true;

@@ -3,8 +3,8 @@
 
 use crate::failure::{Classify, Failure};
 use anyhow::anyhow;
-use bitbounce_analytic::{frequency_response, ResponsePoint};
-use bitbounce_model::load_file;
+use bitbounce_analytic::{critical_rpm, frequency_response, natural_frequencies_below, ResponsePoint};
+use bitbounce_model::{load_file, Model};
 use bitbounce_store::{write_table_file, AttrValue, Column};
 use std::path::{Path, PathBuf};
 
@@ -43,6 +43,41 @@ pub fn parse_rpm_range(text: &str) -> Result<Vec<f64>, Failure> {
     }
 }
 
+/// Intervals of the dense grid the analytic curve is drawn from.
+pub const DENSE_INTERVALS: usize = 4000;
+
+/// The analytic curve on a fine grid of its own over `min … max` RPM:
+/// [`DENSE_INTERVALS`] even intervals plus every undamped critical speed in
+/// range (a damped peak's half-power width, `2σ/ω` of its RPM, is wider than
+/// the spacing for any band a sweep or a table covers, so the plotted peak is
+/// the curve's). `None` for an empty range.
+pub fn dense_response(model: &Model, min: f64, max: f64) -> Option<Vec<ResponsePoint>> {
+    if !(max > min && min >= 0.0 && max.is_finite()) {
+        return None;
+    }
+    let mut rpms: Vec<f64> =
+        (0..=DENSE_INTERVALS).map(|i| min + (max - min) * i as f64 / DENSE_INTERVALS as f64).collect();
+    let top_hz = max * f64::from(model.bit.lobes) / 60.0;
+    if let Ok(modes) = natural_frequencies_below(model, top_hz) {
+        rpms.extend(modes.iter().map(|m| critical_rpm(m.frequency, model.bit.lobes)).filter(|r| *r > min && *r < max));
+    }
+    rpms.sort_by(f64::total_cmp);
+    frequency_response(model, &rpms).ok()
+}
+
+/// The columns of `points` under `prefix` (`/frequency_response/`).
+fn response_columns(points: &[ResponsePoint], prefix: &str) -> Vec<Column> {
+    ResponsePoint::COLUMNS
+        .iter()
+        .enumerate()
+        .map(|(i, (name, units))| Column {
+            path: format!("{prefix}{name}"),
+            units: units.to_string(),
+            values: points.iter().map(|p| p.values()[i]).collect(),
+        })
+        .collect()
+}
+
 pub fn analytic(
     config: &Path,
     overrides: &[String],
@@ -54,15 +89,12 @@ pub fn analytic(
     let loaded = load_file(config, overrides).bad_input()?;
     let points = frequency_response(&loaded.model, &rpms).bad_input()?;
     if let Some(output) = output {
-        let columns: Vec<Column> = ResponsePoint::COLUMNS
-            .iter()
-            .enumerate()
-            .map(|(i, (name, units))| Column {
-                path: format!("/frequency_response/{name}"),
-                units: units.to_string(),
-                values: points.iter().map(|p| p.values()[i]).collect(),
-            })
-            .collect();
+        let mut columns = response_columns(&points, "/frequency_response/");
+        // The curve on a fine grid of its own, so a coarse --rpm step does not cut its peaks.
+        let (min, max) = (rpms[0], rpms[rpms.len() - 1]);
+        if let Some(dense) = dense_response(&loaded.model, min, max) {
+            columns.extend(response_columns(&dense, "/frequency_response/dense/"));
+        }
         let root = crate::root_attributes(&loaded.resolved);
         let kind = [("/".to_string(), vec![("kind".to_string(), AttrValue::Str("frequency_response".into()))])];
         write_table_file(&output, &root, &columns, &kind)

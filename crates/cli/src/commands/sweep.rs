@@ -7,6 +7,7 @@ use crate::sweep::onset::{onset_grid, onset_ratio, OnsetGrid, GRID_DOC, RATIO_DO
 use crate::sweep::spec::{case_count, case_indices, case_overrides, parse_vary, Varied};
 use crate::sweep::{load_cases, prepare_cases, run_case, CaseResult, SweepSettings, ANALYTIC_QUANTITIES, QUANTITIES};
 use anyhow::anyhow;
+use bitbounce_analytic::ResponsePoint;
 use bitbounce_model::{load_file, Contact};
 use bitbounce_store::{write_table_file, AttrValue, Column};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -89,7 +90,17 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
         Onset { ratios, grid }
     });
 
-    write_sweep(&request.output, &base.resolved, &varied, &results, onset.as_ref())?;
+    // One varied rotary speed with --analytic: the analytic curve on a fine grid of its own.
+    let dense = match varied.as_slice() {
+        [v] if request.analytic && v.key == "bit.rpm" => {
+            let (si, _) = v.si_values();
+            let finite = si.iter().copied().filter(|x| x.is_finite());
+            let (min, max) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+            crate::commands::analytic::dense_response(&base.model, min, max)
+        }
+        _ => None,
+    };
+    write_sweep(&request.output, &base.resolved, &varied, &results, onset.as_ref(), dense.as_deref())?;
     if !request.quiet {
         print_table(&varied, &results, onset.as_ref());
         println!("{count} cases → {}", request.output.display());
@@ -169,6 +180,9 @@ fn onset_columns(onset: &Onset, columns: &mut Vec<Column>, attrs: &mut Attrs) {
     attrs.push((ratio, vec![doc(RATIO_DOC)]));
 }
 
+/// Where a rotary-speed sweep with `--analytic` keeps its dense analytic curve.
+pub const DENSE: &str = "/sweep/analytic/dense/";
+
 /// The table: `/sweep/parameters/<key>`, `/sweep/<quantity>`, `/sweep/analytic/<quantity>`.
 fn write_sweep(
     output: &Path,
@@ -176,8 +190,34 @@ fn write_sweep(
     varied: &[Varied],
     results: &[CaseResult],
     onset: Option<&Onset>,
+    dense: Option<&[ResponsePoint]>,
 ) -> Result<(), Failure> {
     let mut columns = Vec::new();
+    if let Some(points) = dense {
+        // `/sweep/analytic/dense/bit.rpm` and the analytic quantities under their sweep names.
+        columns.push(Column {
+            path: format!("{DENSE}bit.rpm"),
+            units: "rpm".into(),
+            values: points.iter().map(|p| p.rpm).collect(),
+        });
+        let pick: [(&str, fn(&ResponsePoint) -> f64); 7] = [
+            ("amplitude_top", |p| p.amplitude_top),
+            ("amplitude_collar_bottom", |p| p.amplitude_collar_bottom),
+            ("wob_fluctuation", |p| p.wob_amplitude),
+            ("hook_load_fluctuation", |p| p.hook_load_amplitude),
+            ("hook_load_scenario1_fluctuation", |p| p.hook_load_scenario1_amplitude),
+            ("hook_load_scenario2_fluctuation", |p| p.hook_load_scenario2_amplitude),
+            ("acceleration_top", |p| p.acceleration_top),
+        ];
+        for ((name, value), (check, units)) in pick.iter().zip(ANALYTIC_QUANTITIES) {
+            debug_assert_eq!(*name, check);
+            columns.push(Column {
+                path: format!("{DENSE}{name}"),
+                units: units.to_string(),
+                values: points.iter().map(value).collect(),
+            });
+        }
+    }
     let count = results.len();
     for (k, v) in varied.iter().enumerate() {
         let (si, units) = v.si_values();
