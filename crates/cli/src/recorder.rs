@@ -2,7 +2,7 @@
 //! hook loads and updates the run statistics; every output stride it stores
 //! one sample of every series of the HDF5 layout (design.md §3).
 
-use bitbounce_coupling::bounce::{BounceTracker, ContactSample};
+use bitbounce_coupling::bounce::{BounceTracker, ContactSample, SubstepContact};
 use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{CoupledForces, ForceInputs, RunStatistics, StaticState, SteadyStateTracker};
 use bitbounce_integrator::{BitContact, Observer, ObserverError, StateView};
@@ -148,6 +148,11 @@ impl Observer for Recorder<'_> {
                 gap,
                 closing_velocity: bit.velocity - rock_velocity,
                 in_contact: bit.in_contact,
+                substeps: bit.substeps.map(|sub| SubstepContact {
+                    flight_fraction: sub.flight_time / view.dt,
+                    lift_offs: sub.lift_offs,
+                    force_max: sub.force_max,
+                }),
             });
             (rock, rock_velocity, rock_acceleration) = (bit.displacement, bit.velocity, bit.acceleration);
         }
@@ -164,6 +169,12 @@ impl Observer for Recorder<'_> {
         stats.acceleration_top.push(accel_top);
         stats.acceleration_collar_bottom.push(accel_bottom);
         stats.acceleration_bit.push(rock_acceleration);
+        // A sub-cycled bit's peaks between the string's levels.
+        if let Some(sub) = view.bit.and_then(|b| b.substeps) {
+            stats.wob.include(sub.force_max);
+            stats.acceleration_bit.include(sub.acceleration_min);
+            stats.acceleration_bit.include(sub.acceleration_max);
+        }
 
         if view.step == self.next_sample {
             self.next_sample += self.output_stride;

@@ -39,6 +39,20 @@ pub struct ContactSample {
     /// Bit velocity minus rock velocity, m/s (positive: closing in).
     pub closing_velocity: f64,
     pub in_contact: bool,
+    /// A bit with a step of its own: what its sub-steps saw between this
+    /// sample and the next (`None`: the sample says all).
+    pub substeps: Option<SubstepContact>,
+}
+
+/// The contact between two samples, at a sub-cycled bit's own steps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SubstepContact {
+    /// Fraction of the interval in flight.
+    pub flight_fraction: f64,
+    /// Lift-offs in the interval.
+    pub lift_offs: u32,
+    /// Largest contact force in the interval, N.
+    pub force_max: f64,
 }
 
 /// Follows the contact step by step, recording every bounce and the
@@ -48,9 +62,11 @@ pub struct BounceTracker {
     steady_from: f64,
     pub bounces: Vec<Bounce>,
     in_contact: bool,
-    /// Steps and time in the steady part, and in flight there.
+    /// Steps in the steady part, the steps' worth in flight there, and the
+    /// lift-offs there (at a sub-cycled bit's own steps where given).
     steady_steps: u64,
-    steady_flight_steps: u64,
+    steady_flight_steps: f64,
+    steady_lift_offs: u64,
     first_steady_time: Option<f64>,
     last_time: f64,
     /// Contact force (the WOB of a bit that can lift off) over the steady part.
@@ -64,7 +80,8 @@ impl BounceTracker {
             bounces: Vec::new(),
             in_contact: true,
             steady_steps: 0,
-            steady_flight_steps: 0,
+            steady_flight_steps: 0.0,
+            steady_lift_offs: 0,
             first_steady_time: None,
             last_time: 0.0,
             steady_wob: SeriesStatistics::default(),
@@ -91,16 +108,32 @@ impl BounceTracker {
             } else if flight.landing_time.is_finite() {
                 flight.peak_impact_force = flight.peak_impact_force.max(sample.force);
             }
+            if let Some(sub) = sample.substeps.filter(|_| flight.landing_time.is_finite()) {
+                flight.peak_impact_force = flight.peak_impact_force.max(sub.force_max);
+            }
         }
+        let lifted = self.in_contact && !sample.in_contact;
         self.in_contact = sample.in_contact;
         self.last_time = sample.time;
         if sample.time >= self.steady_from {
             self.first_steady_time.get_or_insert(sample.time);
             self.steady_steps += 1;
-            if !sample.in_contact {
-                self.steady_flight_steps += 1;
-            }
             self.steady_wob.push(sample.force);
+            match sample.substeps {
+                Some(sub) => {
+                    self.steady_flight_steps += sub.flight_fraction;
+                    self.steady_lift_offs += u64::from(sub.lift_offs);
+                    self.steady_wob.include(sub.force_max);
+                }
+                None => {
+                    if !sample.in_contact {
+                        self.steady_flight_steps += 1.0;
+                    }
+                    if lifted {
+                        self.steady_lift_offs += 1;
+                    }
+                }
+            }
         }
     }
 
@@ -109,7 +142,7 @@ impl BounceTracker {
         if self.steady_steps == 0 {
             return f64::NAN;
         }
-        self.steady_flight_steps as f64 / self.steady_steps as f64
+        self.steady_flight_steps / self.steady_steps as f64
     }
 
     /// Lift-offs per second in the steady part.
@@ -119,7 +152,7 @@ impl BounceTracker {
         if span <= 0.0 {
             return f64::NAN;
         }
-        self.steady_bounces().count() as f64 / span
+        self.steady_lift_offs as f64 / span
     }
 
     /// Bounces that lifted off in the steady part.
@@ -134,7 +167,7 @@ mod tests {
     use super::*;
 
     fn sample(time: f64, in_contact: bool, force: f64, gap: f64, closing_velocity: f64) -> ContactSample {
-        ContactSample { time, force, gap, closing_velocity, in_contact }
+        ContactSample { time, force, gap, closing_velocity, in_contact, substeps: None }
     }
 
     /// A made-up contact history: contact, a flight with a peak gap, landing

@@ -27,6 +27,13 @@ impl SeriesStatistics {
         self.count += 1;
     }
 
+    /// Widens the extremes to `value` without counting it in the mean (a
+    /// peak between samples, e.g. at a sub-cycled bit's own steps).
+    pub fn include(&mut self, value: f64) {
+        self.min = self.min.min(value);
+        self.max = self.max.max(value);
+    }
+
     pub fn mean(&self) -> f64 {
         self.sum / self.count as f64
     }

@@ -229,6 +229,27 @@ pub struct BitView {
     pub in_contact: bool,
     /// D, the depth drilled so far (0 without `[rop]`), m
     pub drilled_depth: f64,
+    /// A sub-cycled bit ([`ExplicitStepper`](crate::ExplicitStepper)): what
+    /// happened between this level and the next, at the bit's own step
+    /// (`None`: the bit moves with the string's step, the level says all).
+    pub substeps: Option<BitSubsteps>,
+}
+
+/// The sub-cycled bit over one string step `[tⁿ, tⁿ⁺¹)`: extremes and
+/// contact history at its own sub-steps, which the string's levels miss.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BitSubsteps {
+    /// Sub-steps per string step.
+    pub count: u32,
+    /// Largest contact force, N.
+    pub force_max: f64,
+    /// Smallest and largest bit acceleration, m/s².
+    pub acceleration_min: f64,
+    pub acceleration_max: f64,
+    /// Time in flight, s (of the string's dt).
+    pub flight_time: f64,
+    /// Contact → flight transitions.
+    pub lift_offs: u32,
 }
 
 impl Top {

@@ -22,8 +22,27 @@
 //! and the bit together, a piecewise-linear scalar equation in the bit's new
 //! position solved exactly (the contact branch first, flight when that
 //! branch's force would be tensile), so k_r does not limit the step either.
+//!
+//! Sub-cycling (below a shock sub): where the string's step does not
+//! resolve the bit's own oscillation (`dt` above a tenth of
+//! `2√(m_b/(k_r + K))`), the bit body advances with a step of its own,
+//! `h = dt/M`, M sub-steps per string step chosen so that `2√(m_b/(k_r + K))`
+//! spans at least [`SUBSTEPS_PER_CONTACT_STEP`] of them. Each sub-step is the
+//! same averaged central-difference equation as the unsplit step: the shock
+//! sub's K and c_s averaged over the sub-levels `j±1`, the collar bottom
+//! interpolated linearly across the string's step, the rock's motion
+//! between levels the cubic Hermite interpolant of s and ṡ, the contact
+//! solved exactly ([`contact_step`]). The string sees the bit at its own
+//! levels (the shock sub's force on the collar bottom from `uⁿ_bit`, `u̇ⁿ_bit`,
+//! the collar node averaged over n±1 as before), so the string's step is
+//! unchanged. The split is no longer the single exactly energy-balanced
+//! step: its energy account closes to O(dt²) like the continuous one (the
+//! energy-balance tests, 1e-3 of the input work); `M = 1`
+//! ([`ExplicitStepper::with_bit_substeps`]) is exactly the coupled step.
 
-use crate::boundary::{shifted, BitContact, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top};
+use crate::boundary::{
+    shifted, BitContact, BitSubsteps, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top,
+};
 use crate::run::Stepper;
 use crate::state::{Rates, StateView};
 use bitbounce_mesh::Mesh;
@@ -58,6 +77,15 @@ pub struct ExplicitStepper {
     bit: Option<BitBody>,
 }
 
+/// Sub-steps the bit body's own contact step `2√(m/(k_r + κ))` spans at
+/// least when sub-cycled.
+pub const SUBSTEPS_PER_CONTACT_STEP: f64 = 20.0;
+
+/// Most sub-steps per string step (a bit body so light and a rock so stiff
+/// that more would be needed is refused as bad input long before: its
+/// contact step is below 1e-9 s).
+pub const MAX_SUBSTEPS: u32 = 100_000;
+
 /// The bit body of the unilateral contact: its contact law and three levels.
 #[derive(Debug, Clone, Copy)]
 struct BitBody {
@@ -71,6 +99,30 @@ struct BitBody {
     in_contact: bool,
     /// `[rop]`: the rock surface advanced by the drilled depth.
     surface: Option<DrilledSurface>,
+    /// Sub-steps per string step (1: the bit moves with the string's step,
+    /// solved with the collar-bottom node).
+    substeps: u32,
+    /// u_bit at the sub-levels next to level n, `tⁿ − h` and `tⁿ + h`, and at
+    /// `tⁿ⁺¹ − h` (the next level's `sub_prev`), m.
+    sub_prev: f64,
+    sub_next: f64,
+    sub_before_next: f64,
+    /// Whether the last sub-level was in contact (for lift-off counts).
+    sub_in_contact: bool,
+    /// The bit's acceleration at level n, m/s² (from its own equation).
+    acceleration: f64,
+    /// What the sub-steps of `[tⁿ, tⁿ⁺¹)` saw.
+    interval: BitSubsteps,
+}
+
+/// The sub-cycled bit body: mass m, damping to ground, and the spring κ
+/// and dashpot η that tie it to the string's end point `x(t)`.
+#[derive(Debug, Clone, Copy)]
+struct SubcycledBody {
+    mass: f64,
+    ground_damping: f64,
+    spring: f64,
+    dashpot: f64,
 }
 
 impl ExplicitStepper {
@@ -121,6 +173,13 @@ impl ExplicitStepper {
                 force: contact.static_wob,
                 in_contact: true,
                 surface: None,
+                substeps: 1,
+                sub_prev: 0.0,
+                sub_next: 0.0,
+                sub_before_next: 0.0,
+                sub_in_contact: true,
+                acceleration: 0.0,
+                interval: BitSubsteps::default(),
             }),
         };
         let lumped_bit_mass = match (bottom, bit) {
@@ -152,6 +211,10 @@ impl ExplicitStepper {
                 stepper.bottom_force_scale = 1.0 / denominator;
             }
         }
+        let body = stepper.subcycled_body();
+        if let (Some(b), Some(body)) = (stepper.bit.as_mut(), body) {
+            b.substeps = substeps_for(dt, body.mass, b.contact.rock_stiffness + body.spring);
+        }
         if bottom == Bottom::Rigid && bit.is_none() {
             // Prescribed node: its history is the rock's (u⁻¹ = s(−dt)).
             stepper.u_prev[last] = stepper.rock_prev.displacement;
@@ -167,6 +230,39 @@ impl ExplicitStepper {
             bit.surface = drilling.map(DrilledSurface::new);
         }
         self
+    }
+
+    /// Sets the bit's sub-steps per string step (1: no sub-cycling, the
+    /// bit and the collar bottom solved together at the string's step).
+    /// The default is the fewest for [`SUBSTEPS_PER_CONTACT_STEP`].
+    pub fn with_bit_substeps(mut self, substeps: u32) -> Self {
+        if let Some(bit) = self.bit.as_mut() {
+            bit.substeps = substeps.clamp(1, MAX_SUBSTEPS);
+        }
+        self
+    }
+
+    /// The bit's sub-steps per string step (1 without a sub-cycled bit).
+    pub fn bit_substeps(&self) -> u32 {
+        self.bit.map_or(1, |b| b.substeps)
+    }
+
+    /// The body a sub-cycled bit is: the bit below a shock sub (its mass,
+    /// the shock sub K, c_s to the collar bottom). A bit lumped with the
+    /// collar bottom is not sub-cycled: its contact oscillation is the last
+    /// node's on the last element and the rock together, and the last
+    /// element is as stiff as the rock (EA/dx ≈ 1.3e9 N/m in the feet
+    /// collars): sub-cycling the node against its interpolated neighbour, or
+    /// with the element's force as an impulse, made the Courant-1 landings
+    /// chatter (+15 % and +38 % bounces a second on the feet case).
+    fn subcycled_body(&self) -> Option<SubcycledBody> {
+        let bit = self.bit?;
+        match self.bottom {
+            Bottom::ShockSub { stiffness, damping } => {
+                Some(SubcycledBody { mass: bit.contact.mass, ground_damping: 0.0, spring: stiffness, dashpot: damping })
+            }
+            Bottom::Rigid => None,
+        }
     }
 
     pub fn dt(&self) -> f64 {
@@ -207,8 +303,12 @@ impl ExplicitStepper {
             );
         }
         self.rock_next = RockMotion::of(&self.rock, (self.step + 1) as f64 * self.dt);
-        if self.bit.is_some() {
-            self.compute_bit_next();
+        if let Some(bit) = self.bit {
+            if bit.substeps > 1 {
+                self.compute_subcycled_bit_next();
+            } else {
+                self.compute_bit_next();
+            }
             return;
         }
         match self.bottom {
@@ -265,10 +365,93 @@ impl ExplicitStepper {
         bit.next = y;
         bit.force = force;
         bit.in_contact = force > 0.0;
+        bit.sub_next = y;
+        bit.sub_before_next = bit.now;
+        bit.acceleration = (y - 2.0 * bit.now + bit.prev) * inv_dt2;
         self.u_next[last] = match collar {
             None => y,
             Some((a, b)) => a + b * y,
         };
+    }
+
+    /// Unilateral contact below a shock sub, sub-cycled: the collar bottom
+    /// first (under the shock sub's force from the bit at level n), then the
+    /// bit body over M sub-steps of `h = dt/M` to n+1.
+    ///
+    /// Each sub-step solves `α y = R − (F(y) − WOB0)` for the body's next
+    /// sub-level y: `m (y⁺ − 2y + y⁻)/h² + (c₀ + η)(y⁺ − y⁻)/(2h) +
+    /// κ ((y⁺ + y⁻)/2 − x) − η ẋ = −(F − WOB0)`, F the contact law at the
+    /// averaged penetration, exactly as the unsplit step ([`contact_step`]).
+    fn compute_subcycled_bit_next(&mut self) {
+        let last = self.u.len() - 1;
+        let Some(body) = self.subcycled_body() else { return };
+        let dt = self.dt;
+        let Some(bit) = self.bit.as_mut() else { return };
+        let m_sub = bit.substeps;
+        let h = dt / f64::from(m_sub);
+        // The collar bottom first, under the shock sub's force from the bit at level n.
+        let Bottom::ShockSub { stiffness, damping: dashpot } = self.bottom else { return };
+        let bit_velocity = (bit.now - bit.sub_prev) / h;
+        let left = if last > 0 { self.coef_left[last] * self.u[last - 1] } else { 0.0 };
+        self.u_next[last] = self.coef_self[last] * self.u[last] + left - self.coef_prev[last] * self.u_prev[last]
+            + self.bottom_force_scale * (stiffness * bit.now + dashpot * bit_velocity);
+        let (x0, x1) = (self.u[last], self.u_next[last]);
+        let x_rate = (x1 - x0) / dt;
+        let c = bit.contact;
+        let (offset, offset_rate) = bit.surface.map_or((0.0, 0.0), |s| (s.offset(), s.rate));
+        let (rock0, rock1) = (self.rock_now, self.rock_next);
+        let (inv_h2, half_inv_h) = (1.0 / (h * h), 0.5 / h);
+        let damping = body.ground_damping + body.dashpot;
+        let alpha = body.mass * inv_h2 + damping * half_inv_h + 0.5 * body.spring;
+        let f1 = 0.5 * c.rock_stiffness + c.rock_damping * half_inv_h;
+        let (mut y_prev, mut y) = (bit.sub_prev, bit.now);
+        let mut interval = BitSubsteps {
+            count: m_sub,
+            force_max: f64::NEG_INFINITY,
+            acceleration_min: f64::INFINITY,
+            acceleration_max: f64::NEG_INFINITY,
+            flight_time: 0.0,
+            lift_offs: 0,
+        };
+        let mut in_contact = bit.sub_in_contact;
+        for j in 0..m_sub {
+            let tau = f64::from(j) / f64::from(m_sub);
+            let x = x0 + tau * (x1 - x0);
+            let (s, s_rate, s_accel) = hermite(rock0, rock1, dt, tau);
+            // (s(t+h) + s(t−h))/2 = s + h² s̈/2 to O(h⁴).
+            let rock_mean = s + 0.5 * h * h * s_accel + offset;
+            let rock_velocity = s_rate + offset_rate;
+            let rhs = body.mass * inv_h2 * (2.0 * y - y_prev) + (damping * half_inv_h - 0.5 * body.spring) * y_prev
+                + body.spring * x
+                + body.dashpot * x_rate;
+            let f0 = c.static_wob + c.rock_stiffness * (0.5 * y_prev - rock_mean)
+                - c.rock_damping * (y_prev * half_inv_h + rock_velocity);
+            let (y_next, force) = contact_step(alpha, rhs, c.static_wob, f0, f1);
+            let acceleration = (y_next - 2.0 * y + y_prev) * inv_h2;
+            interval.force_max = interval.force_max.max(force);
+            interval.acceleration_min = interval.acceleration_min.min(acceleration);
+            interval.acceleration_max = interval.acceleration_max.max(acceleration);
+            let touching = force > 0.0;
+            if !touching {
+                interval.flight_time += h;
+                if in_contact {
+                    interval.lift_offs += 1;
+                }
+            }
+            in_contact = touching;
+            if j == 0 {
+                bit.force = force;
+                bit.in_contact = touching;
+                bit.sub_next = y_next;
+                bit.acceleration = acceleration;
+            }
+            y_prev = y;
+            y = y_next;
+        }
+        bit.sub_in_contact = in_contact;
+        bit.sub_before_next = y_prev;
+        bit.next = y;
+        bit.interval = interval;
     }
 
     /// The state at the current level n, with its neighbours n−1 and n+1
@@ -286,13 +469,18 @@ impl ExplicitStepper {
             node_mass: &self.node_mass,
             node_damping: &self.node_damping,
             element_stiffness: &self.element_stiffness,
-            bit: self.bit.map(|b| BitView {
-                displacement: b.now,
-                velocity: (b.next - b.prev) / (2.0 * self.dt),
-                acceleration: (b.next - 2.0 * b.now + b.prev) / (self.dt * self.dt),
-                contact_force: b.force,
-                in_contact: b.in_contact,
-                drilled_depth: b.surface.map_or(0.0, |s| s.drilled),
+            bit: self.bit.map(|b| {
+                // Central differences at the bit's own step (the string's when not sub-cycled).
+                let h = self.dt / f64::from(b.substeps);
+                BitView {
+                    displacement: b.now,
+                    velocity: (b.sub_next - b.sub_prev) / (2.0 * h),
+                    acceleration: b.acceleration,
+                    contact_force: b.force,
+                    in_contact: b.in_contact,
+                    drilled_depth: b.surface.map_or(0.0, |s| s.drilled),
+                    substeps: (b.substeps > 1).then_some(b.interval),
+                }
             }),
         }
     }
@@ -306,6 +494,7 @@ impl ExplicitStepper {
         if let Some(bit) = self.bit.as_mut() {
             bit.prev = bit.now;
             bit.now = bit.next;
+            bit.sub_prev = bit.sub_before_next;
             if let Some(surface) = bit.surface.as_mut() {
                 surface.advance(bit.force, self.dt);
             }
@@ -393,6 +582,34 @@ impl Stepper for ExplicitStepper {
     fn complete(&mut self) {
         self.rotate();
     }
+}
+
+/// The fewest sub-steps of `dt` (s) for which the contact step
+/// `2√(mass/stiffness)` (kg, N/m) spans [`SUBSTEPS_PER_CONTACT_STEP`] of
+/// them; 1 when dt already does.
+pub fn substeps_for(dt: f64, mass: f64, stiffness: f64) -> u32 {
+    if !(stiffness > 0.0 && mass > 0.0) {
+        return 1;
+    }
+    let wanted = dt * SUBSTEPS_PER_CONTACT_STEP / (2.0 * (mass / stiffness).sqrt());
+    if wanted.is_finite() {
+        (wanted.ceil().max(1.0) as u32).min(MAX_SUBSTEPS)
+    } else {
+        MAX_SUBSTEPS
+    }
+}
+
+/// The rock surface between levels n (`a`, at τ = 0) and n+1 (`b`, τ = 1) of
+/// a step dt (s): the cubic Hermite interpolant of s and ṡ, with its rate,
+/// and s̈ interpolated linearly (m, m/s, m/s²).
+#[inline]
+fn hermite(a: RockMotion, b: RockMotion, dt: f64, tau: f64) -> (f64, f64, f64) {
+    let (t2, t3) = (tau * tau, tau * tau * tau);
+    let (h00, h10, h01, h11) = (2.0 * t3 - 3.0 * t2 + 1.0, t3 - 2.0 * t2 + tau, -2.0 * t3 + 3.0 * t2, t3 - t2);
+    let (d00, d10, d01, d11) = (6.0 * t2 - 6.0 * tau, 3.0 * t2 - 4.0 * tau + 1.0, -6.0 * t2 + 6.0 * tau, 3.0 * t2 - 2.0 * tau);
+    let s = h00 * a.displacement + h10 * dt * a.velocity + h01 * b.displacement + h11 * dt * b.velocity;
+    let rate = (d00 * a.displacement + d01 * b.displacement) / dt + d10 * a.velocity + d11 * b.velocity;
+    (s, rate, a.acceleration + tau * (b.acceleration - a.acceleration))
 }
 
 /// The bit's new position y and contact force F from the piecewise-linear

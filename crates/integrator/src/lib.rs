@@ -18,7 +18,7 @@ pub mod state;
 pub mod thomas;
 
 pub use alpha::{AlphaError, GeneralizedAlpha};
-pub use boundary::{BitContact, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top};
+pub use boundary::{BitContact, BitSubsteps, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top};
 pub use cholesky::{FactorizationError, SparseCholesky};
 pub use explicit::ExplicitStepper;
 pub use implicit::{ImplicitError, ImplicitStepper};

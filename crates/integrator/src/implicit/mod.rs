@@ -542,6 +542,7 @@ impl ImplicitStepper {
             contact_force: c.force,
             in_contact: c.force > 0.0,
             drilled_depth: c.surface.map_or(0.0, |s| s.drilled),
+            substeps: None,
         })
     }
 }
