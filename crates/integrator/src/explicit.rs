@@ -404,6 +404,7 @@ impl ExplicitStepper {
         let damping = body.ground_damping + body.dashpot;
         let alpha = body.mass * inv_h2 + damping * half_inv_h + 0.5 * body.spring;
         let f1 = 0.5 * c.rock_stiffness + c.rock_damping * half_inv_h;
+        let (inv_contact, inv_alpha) = (1.0 / (alpha + f1), 1.0 / alpha);
         let (mut y_prev, mut y) = (bit.sub_prev, bit.now);
         let mut interval = BitSubsteps {
             count: m_sub,
@@ -426,7 +427,14 @@ impl ExplicitStepper {
                 + body.dashpot * x_rate;
             let f0 = c.static_wob + c.rock_stiffness * (0.5 * y_prev - rock_mean)
                 - c.rock_damping * (y_prev * half_inv_h + rock_velocity);
-            let (y_next, force) = contact_step(alpha, rhs, c.static_wob, f0, f1);
+            // `contact_step` with its two divisions hoisted out of the chain of sub-steps.
+            let contact_y = (rhs + c.static_wob - f0) * inv_contact;
+            let contact_force = f0 + f1 * contact_y;
+            let (y_next, force) = if contact_force >= 0.0 {
+                (contact_y, contact_force)
+            } else {
+                ((rhs + c.static_wob) * inv_alpha, 0.0)
+            };
             let acceleration = (y_next - 2.0 * y + y_prev) * inv_h2;
             interval.force_max = interval.force_max.max(force);
             interval.acceleration_min = interval.acceleration_min.min(acceleration);

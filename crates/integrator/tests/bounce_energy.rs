@@ -311,6 +311,9 @@ struct Case {
     /// a0, m
     amplitude: f64,
     courant: f64,
+    /// The bit's sub-steps per string step (`None`: the stepper's choice,
+    /// sub-cycled below the shock sub where dt does not resolve the contact).
+    substeps: Option<u32>,
 }
 
 impl Case {
@@ -320,7 +323,11 @@ impl Case {
         // A one-period smooth start: no jump of the rock's velocity at t = 0.
         let rock = RockSurface { amplitude: self.amplitude, angular_frequency: OMEGA, ramp: TAU / OMEGA, offset: 0.0 };
         let steps = (PERIODS * TAU / OMEGA / dt).round() as u64;
-        (ExplicitStepper::with_bit(&mesh, TOP, self.bottom, rock, dt, Some(LAW)), steps)
+        let stepper = ExplicitStepper::with_bit(&mesh, TOP, self.bottom, rock, dt, Some(LAW));
+        (match self.substeps {
+            Some(m) => stepper.with_bit_substeps(m),
+            None => stepper,
+        }, steps)
     }
 
     /// The same case on the implicit scheme, dt the same multiple of the wave limit.
@@ -353,7 +360,7 @@ impl Observer for MinimumForce {
 /// the amplitude (lift-off when it reaches WOB0).
 fn onset_amplitude(bottom: Bottom) -> f64 {
     let probe = 1e-4;
-    let (mut stepper, steps) = Case { bottom, amplitude: probe, courant: COURANT }.stepper();
+    let (mut stepper, steps) = Case { bottom, amplitude: probe, courant: COURANT, substeps: None }.stepper();
     let mut minimum = MinimumForce(f64::INFINITY);
     run(&mut stepper, steps, &mut [Scheduled { every: 1, observer: &mut minimum }], None).expect("a stable run");
     assert!(minimum.0 > 0.0, "the probe run must stay in contact");
@@ -361,7 +368,7 @@ fn onset_amplitude(bottom: Bottom) -> f64 {
 }
 
 fn bouncing(bottom: Bottom) -> Case {
-    Case { bottom, amplitude: ABOVE_ONSET * onset_amplitude(bottom), courant: COURANT }
+    Case { bottom, amplitude: ABOVE_ONSET * onset_amplitude(bottom), courant: COURANT, substeps: None }
 }
 
 fn assert_balanced(name: &str, case: Case) {
@@ -421,13 +428,14 @@ fn a_wrong_account_breaks_the_balance() {
 
 /// The imbalance is the account's O(dt²), not a fault of the stepper: four
 /// times finer a step cuts it by 4² = 16 at second order; ≥ 8 (order ≥ 1.5)
-/// is asked, as the bounces' timing moves a little with dt.
+/// is asked, as the bounces' timing moves a little with dt. This is the
+/// unsplit scheme (`M = 1`); the sub-cycled one is below.
 #[test]
 fn imbalance_falls_at_second_order_with_the_step() {
     for bottom in [SHOCK_SUB, Bottom::Rigid] {
         let amplitude = bouncing(bottom).amplitude;
-        let coarse = Case { bottom, amplitude, courant: 0.5 }.account(None);
-        let fine = Case { bottom, amplitude, courant: 0.125 }.account(None);
+        let coarse = Case { bottom, amplitude, courant: 0.5, substeps: Some(1) }.account(None);
+        let fine = Case { bottom, amplitude, courant: 0.125, substeps: Some(1) }.account(None);
         let ratio = coarse.imbalance() / fine.imbalance();
         eprintln!(
             "{bottom:?}: imbalance {:.3e} at Courant 0.5, {:.3e} at 0.125: ratio {ratio:.1}",
@@ -435,6 +443,34 @@ fn imbalance_falls_at_second_order_with_the_step() {
             fine.imbalance()
         );
         assert!(ratio >= 8.0, "{bottom:?}: ratio {ratio}: {} / {}", coarse.summary(), fine.summary());
+    }
+}
+
+/// The sub-cycled bit (below the shock sub, at the production Courant
+/// number 1: 9 sub-steps, each a 20th of the 1.41 ms contact step) balances
+/// the continuous account better than the unsplit step at the same dt. At
+/// Courant 1 the account itself is the limit — its trapezoid rule on the
+/// string's levels sees some 7 levels a contact period (the unsplit scheme:
+/// 3e-3 of W_in, see `LAW`'s note), so the bound there is 2e-3, not 1e-3;
+/// at Courant 0.25 ([`bouncing`], 2 sub-steps) the 1e-3 of the other tests
+/// holds. The split couples string and bit at the string's levels, an O(dt)
+/// exchange at impacts (measured 1.9e-4 at Courant 0.5, 8.7e-5 at 0.125),
+/// so finer steps stay inside 3e-4.
+#[test]
+fn subcycled_bit_balances_energy() {
+    let case = Case { courant: 1.0, ..bouncing(SHOCK_SUB) };
+    let (stepper, _) = case.stepper();
+    assert!(stepper.bit_substeps() > 1, "the contact is unresolved at Courant 1: sub-cycled");
+    let account = case.account(None);
+    let unsplit = Case { substeps: Some(1), ..case }.account(None);
+    eprintln!("sub-cycled, Courant 1, {} sub-steps: {}", stepper.bit_substeps(), account.summary());
+    eprintln!("unsplit, Courant 1: {}", unsplit.summary());
+    assert!(account.lift_offs >= 10 && account.flight_fraction() > 0.2, "{}", account.summary());
+    assert!(account.imbalance() <= 2e-3 && account.imbalance() < unsplit.imbalance(), "{}", account.summary());
+    for courant in [0.5, 0.125] {
+        let finer = Case { courant, ..case }.account(None);
+        eprintln!("sub-cycled, Courant {courant}: imbalance {:.2e}", finer.imbalance());
+        assert!(finer.imbalance() <= 3e-4, "Courant {courant}: {}", finer.summary());
     }
 }
 
@@ -502,7 +538,8 @@ impl Observer for DiscreteAccount {
 #[test]
 fn explicit_scheme_balances_its_discrete_energy_to_rounding() {
     for bottom in [SHOCK_SUB, Bottom::Rigid] {
-        let case = Case { courant: 1.0, ..bouncing(bottom) };
+        // The unsplit scheme (M = 1): the sub-cycled bit's split is not this balance.
+        let case = Case { courant: 1.0, substeps: Some(1), ..bouncing(bottom) };
         let (mut stepper, steps) = case.stepper();
         let mut discrete = DiscreteAccount::default();
         run(&mut stepper, steps, &mut [Scheduled { every: 1, observer: &mut discrete }], None).expect("stable");
