@@ -92,6 +92,21 @@ impl Prepared {
         })
     }
 
+    /// Sub-steps per string step of the explicit scheme's bit body (1: not
+    /// sub-cycled — bonded, implicit, lumped with the collar bottom, resolved
+    /// by dt already, or quasi-static beyond the sub-step cap).
+    pub fn bit_substeps(&self) -> u32 {
+        let model = self.model();
+        match (&model.shock_sub, model.bit.contact, model.simulation.scheme) {
+            (Some(sub), bitbounce_model::Contact::Unilateral, Scheme::Explicit) => bitbounce_integrator::substeps_for(
+                self.plan.dt,
+                model.bit.mass,
+                model.bit.rock_stiffness + sub.stiffness,
+            ),
+            _ => 1,
+        }
+    }
+
     /// Stored samples per excitation period `2π/(ω·interval)`, if there is
     /// an excitation.
     pub fn samples_per_excitation_period(&self) -> Option<f64> {

@@ -81,10 +81,13 @@ pub struct ExplicitStepper {
 /// least when sub-cycled.
 pub const SUBSTEPS_PER_CONTACT_STEP: f64 = 20.0;
 
-/// Most sub-steps per string step (a bit body so light and a rock so stiff
-/// that more would be needed is refused as bad input long before: its
-/// contact step is below 1e-9 s).
-pub const MAX_SUBSTEPS: u32 = 100_000;
+/// Most sub-steps per string step. A bit whose contact step would need more
+/// (`2√(m_b/(k_r + K))` below a third of dt: a bit body of grams on the
+/// rock, quasi-static at the string's step) is not sub-cycled — the unsplit
+/// step is stable at any k_r and such a bit's own oscillation carries no
+/// momentum worth resolving — which keeps a sub-step's cost bounded (about
+/// 5 ns each, against ~0.7 ns per string node).
+pub const MAX_SUBSTEPS: u32 = 64;
 
 /// The bit body of the unilateral contact: its contact law and three levels.
 #[derive(Debug, Clone, Copy)]
@@ -237,7 +240,7 @@ impl ExplicitStepper {
     /// The default is the fewest for [`SUBSTEPS_PER_CONTACT_STEP`].
     pub fn with_bit_substeps(mut self, substeps: u32) -> Self {
         if let Some(bit) = self.bit.as_mut() {
-            bit.substeps = substeps.clamp(1, MAX_SUBSTEPS);
+            bit.substeps = substeps.max(1);
         }
         self
     }
@@ -594,16 +597,17 @@ impl Stepper for ExplicitStepper {
 
 /// The fewest sub-steps of `dt` (s) for which the contact step
 /// `2√(mass/stiffness)` (kg, N/m) spans [`SUBSTEPS_PER_CONTACT_STEP`] of
-/// them; 1 when dt already does.
+/// them; 1 when dt already does, or when more than [`MAX_SUBSTEPS`] would
+/// be needed (a quasi-static bit).
 pub fn substeps_for(dt: f64, mass: f64, stiffness: f64) -> u32 {
     if !(stiffness > 0.0 && mass > 0.0) {
         return 1;
     }
-    let wanted = dt * SUBSTEPS_PER_CONTACT_STEP / (2.0 * (mass / stiffness).sqrt());
-    if wanted.is_finite() {
-        (wanted.ceil().max(1.0) as u32).min(MAX_SUBSTEPS)
+    let wanted = (dt * SUBSTEPS_PER_CONTACT_STEP / (2.0 * (mass / stiffness).sqrt())).ceil();
+    if wanted.is_finite() && wanted <= f64::from(MAX_SUBSTEPS) {
+        wanted.max(1.0) as u32
     } else {
-        MAX_SUBSTEPS
+        1
     }
 }
 

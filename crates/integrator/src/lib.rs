@@ -20,7 +20,7 @@ pub mod thomas;
 pub use alpha::{AlphaError, GeneralizedAlpha};
 pub use boundary::{BitContact, BitSubsteps, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top};
 pub use cholesky::{FactorizationError, SparseCholesky};
-pub use explicit::ExplicitStepper;
+pub use explicit::{substeps_for, ExplicitStepper, MAX_SUBSTEPS, SUBSTEPS_PER_CONTACT_STEP};
 pub use implicit::{ImplicitError, ImplicitStepper};
 pub use partitioned::PartitionedLdlt;
 pub use plan::{PlanError, StepPlan};

@@ -217,7 +217,14 @@ fn print_report(p: &Prepared, resolution: &TimeResolution) {
         );
         // Stable at any step, but resolved only with several steps per contact period π√(m_b/k_r)·2.
         // (The implicit scheme's own warning on this is among the prepared ones.)
-        if bit.contact_stable_step() < 10.0 * p.plan.dt && model.simulation.scheme == Scheme::Explicit {
+        let substeps = p.bit_substeps();
+        if substeps > 1 {
+            println!(
+                "bit sub-cycled: {substeps} sub-steps of {:.4e} s per string step (2√(m_b/(k_r + K)) spans at least {:.0})",
+                p.plan.dt / f64::from(substeps),
+                bitbounce_integrator::SUBSTEPS_PER_CONTACT_STEP
+            );
+        } else if bit.contact_stable_step() < 10.0 * p.plan.dt && model.simulation.scheme == Scheme::Explicit {
             println!(
                 "warning: dt = {:.4e} s is more than a tenth of 2√(m_b/k_r): the bit's contact oscillation is not resolved, so the count and timing of short bounces depend on dt (refine the mesh, raise bit.mass or soften the rock to resolve them)",
                 p.plan.dt

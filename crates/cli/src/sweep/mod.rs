@@ -86,27 +86,33 @@ pub fn load_cases(
         .iter()
         .map(|case| {
             let all: Vec<String> = base.iter().chain(case).cloned().collect();
-            let mut loaded = load_file(config, &all).bad_input_with(format!("sweep case {}", case.join(" ")))?;
-            loaded.model.simulation.duration = settings.max_duration;
-            loaded.model.simulation.steady_tolerance = settings.tolerance;
-            // A sweep stores no series: the output interval only samples the
-            // steady-state fit, so where a case's step (a deeper string, a
-            // coarser mesh) exceeds it, it takes the step instead of failing.
-            let simulation = &loaded.model.simulation;
-            let dt = match simulation.scheme {
-                Scheme::Explicit => {
-                    let mesh = Mesh::new(&loaded.model.sections, simulation.elements).bad_input()?;
-                    simulation.courant * mesh.wave_time_step()
-                }
-                Scheme::Implicit => simulation.time_step.unwrap_or(0.0),
-            };
-            // At least MIN_SAMPLES_PER_PERIOD samples an excitation period, so the fit is trusted.
-            let omega = loaded.model.bit.excitation_angular_frequency();
-            let fine = if omega > 0.0 { std::f64::consts::TAU / omega / MIN_SAMPLES_PER_PERIOD } else { f64::INFINITY };
-            loaded.model.simulation.output_interval = simulation.output_interval.min(fine).max(dt);
-            Ok(loaded)
+            let loaded = load_file(config, &all).bad_input_with(format!("sweep case {}", case.join(" ")))?;
+            sweep_case(loaded, settings)
         })
         .collect()
+}
+
+/// A loaded config as a sweep case: `max_duration`, the tolerance, and an
+/// output interval that samples the steady-state fit at least
+/// [`MIN_SAMPLES_PER_PERIOD`] times a period (never below the step).
+pub fn sweep_case(mut loaded: LoadedConfig, settings: &SweepSettings) -> Result<LoadedConfig, Failure> {
+    loaded.model.simulation.duration = settings.max_duration;
+    loaded.model.simulation.steady_tolerance = settings.tolerance;
+    // A sweep stores no series: the output interval only samples the
+    // steady-state fit, so where a case's step (a deeper string, a
+    // coarser mesh) exceeds it, it takes the step instead of failing.
+    let simulation = &loaded.model.simulation;
+    let dt = match simulation.scheme {
+        Scheme::Explicit => {
+            let mesh = Mesh::new(&loaded.model.sections, simulation.elements).bad_input()?;
+            simulation.courant * mesh.wave_time_step()
+        }
+        Scheme::Implicit => simulation.time_step.unwrap_or(0.0),
+    };
+    let omega = loaded.model.bit.excitation_angular_frequency();
+    let fine = if omega > 0.0 { std::f64::consts::TAU / omega / MIN_SAMPLES_PER_PERIOD } else { f64::INFINITY };
+    loaded.model.simulation.output_interval = simulation.output_interval.min(fine).max(dt);
+    Ok(loaded)
 }
 
 /// Mesh and plan of every case (bad input again fails before any run);

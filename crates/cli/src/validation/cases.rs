@@ -28,10 +28,10 @@ pub struct Case {
     pub duration: f64,
 }
 
-const SEED_INCHES: &str = include_str!("../../../../configs/seed-table1.toml");
-const SEED_INCHES_RIGID: &str = include_str!("../../../../configs/seed-table1-no-shock-sub.toml");
+pub(crate) const SEED_INCHES: &str = include_str!("../../../../configs/seed-table1.toml");
+pub(crate) const SEED_INCHES_RIGID: &str = include_str!("../../../../configs/seed-table1-no-shock-sub.toml");
 const SEED_FEET: &str = include_str!("../../../../configs/seed-table1-feet.toml");
-const THREE_MATERIALS: &str = include_str!("../../../../validation/three-materials.toml");
+pub(crate) const THREE_MATERIALS: &str = include_str!("../../../../validation/three-materials.toml");
 
 /// The excitation ramp every case uses, s: a smooth start excites little
 /// transient, so the steady state comes sooner.
