@@ -179,8 +179,13 @@ pub fn validate(quick: bool, report: Option<&Path>) -> Result<(), Failure> {
     let implicit = crate::validation::implicit::validate_implicit(quick)?;
     passed += implicit.passed;
     failed += implicit.failed;
+    // Dense sweeps through the resonances, as `sweep --analytic` runs them.
+    let resonance = crate::validation::resonance::validate_resonance_sweeps(quick)?;
+    passed += resonance.passed;
+    failed += resonance.failed;
     let mut tables = vec![&steady_table, &refinement_table, &modes_table, &seed_table];
     tables.extend(&implicit.tables);
+    tables.extend(&resonance.tables);
     for &table in &tables {
         println!("{}", table.to_text());
     }

@@ -30,7 +30,7 @@ pub struct Case {
 
 pub(crate) const SEED_INCHES: &str = include_str!("../../../../configs/seed-table1.toml");
 pub(crate) const SEED_INCHES_RIGID: &str = include_str!("../../../../configs/seed-table1-no-shock-sub.toml");
-const SEED_FEET: &str = include_str!("../../../../configs/seed-table1-feet.toml");
+pub(crate) const SEED_FEET: &str = include_str!("../../../../configs/seed-table1-feet.toml");
 pub(crate) const THREE_MATERIALS: &str = include_str!("../../../../validation/three-materials.toml");
 
 /// The excitation ramp every case uses, s: a smooth start excites little

@@ -8,6 +8,7 @@
 pub mod cases;
 pub mod implicit;
 pub mod report;
+pub mod resonance;
 
 use crate::failure::{Classify, Failure};
 use crate::prepare::prepare_loaded;
