@@ -183,9 +183,15 @@ pub fn validate(quick: bool, report: Option<&Path>) -> Result<(), Failure> {
     let resonance = crate::validation::resonance::validate_resonance_sweeps(quick)?;
     passed += resonance.passed;
     failed += resonance.failed;
+    // Bounce statistics at the default step against their dt → 0 limit.
+    let (contact_table, contact_passed, contact_failed) =
+        crate::validation::contact::validate_contact_convergence(quick)?;
+    passed += contact_passed;
+    failed += contact_failed;
     let mut tables = vec![&steady_table, &refinement_table, &modes_table, &seed_table];
     tables.extend(&implicit.tables);
     tables.extend(&resonance.tables);
+    tables.push(&contact_table);
     for &table in &tables {
         println!("{}", table.to_text());
     }

@@ -6,6 +6,7 @@
 //! continuum's. Every comparison carries its tolerance and verdict.
 
 pub mod cases;
+pub mod contact;
 pub mod implicit;
 pub mod report;
 pub mod resonance;

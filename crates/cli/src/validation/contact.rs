@@ -1,0 +1,179 @@
+//! Contact convergence: the bounce statistics of unilateral runs at the
+//! default step (Courant 1) against their dt → 0 limit. Each case runs at
+//! Courant 1, 0.5, 0.25 and 0.125; the limit is Richardson's from the three
+//! finer steps where they converge monotonically (`q∞ = q₃ + (q₃ − q₂)/(r − 1)`,
+//! `r = (q₁ − q₂)/(q₂ − q₃)`), else — a chaotic bouncing orbit, whose
+//! statistics over a finite window move by a few % with any change of the
+//! step — the mean of the three, with their spread. The default step must be
+//! within 2 % of the limit, or, for a chaotic case, within its spread.
+//! Statistics a case cannot be expected to converge in are shown, not
+//! counted, with the reason.
+
+use super::cases::SEED_FEET;
+use super::report::{verdict, Table};
+use crate::failure::{Classify, Failure};
+use crate::prepare::prepare_loaded;
+use crate::simulation::{simulate, Until};
+use bitbounce_model::load_str;
+use rayon::prelude::*;
+
+/// Default step vs the dt → 0 limit.
+pub const TOLERANCE: f64 = 0.02;
+/// The Courant numbers run: the default first.
+pub const COURANTS: [f64; 4] = [1.0, 0.5, 0.25, 0.125];
+/// The statistics compared.
+pub const STATISTICS: [&str; 4] =
+    ["bounces per second", "lift-off fraction", "peak contact force (N)", "peak bit acceleration (m/s²)"];
+
+const ISSUE_CASE: &str = include_str!("../../../../validation/bounce-issue11.toml");
+
+/// One unilateral case.
+#[derive(Debug, Clone)]
+pub struct ContactCase {
+    pub name: &'static str,
+    pub config: &'static str,
+    pub origin: &'static str,
+    pub overrides: Vec<String>,
+    /// Statistics (by index of [`STATISTICS`]) shown but not checked, and why.
+    pub unchecked: Vec<(usize, &'static str)>,
+}
+
+/// The cases: the issue's (300 lbm bit below a shock sub), the shipped feet
+/// config bouncing (chaotic), and a bit lumped with the collar bottom (no
+/// shock sub: not sub-cycled).
+pub fn contact_cases(quick: bool) -> Vec<ContactCase> {
+    let issue = ContactCase {
+        name: "issue 11: 300 lbm bit, shock sub, 120 RPM, a0 = 1.5 in, 60 s",
+        config: ISSUE_CASE,
+        origin: "validation/bounce-issue11.toml",
+        overrides: vec![],
+        unchecked: vec![],
+    };
+    if quick {
+        return vec![issue];
+    }
+    let strings = |items: &[&str]| items.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    vec![
+        issue,
+        ContactCase {
+            name: "seed-table1-feet unilateral (100 kg bit, shock sub), 126 RPM, a0 = 1 in, 600 s",
+            config: SEED_FEET,
+            origin: "configs/seed-table1-feet.toml",
+            overrides: strings(&["bit.contact=unilateral", "simulation.duration=600 s"]),
+            unchecked: vec![],
+        },
+        ContactCase {
+            name: "seed-table1-feet lumped bit (no shock sub), 126 RPM, a0 = 0.3 in, 60 s",
+            config: SEED_FEET,
+            origin: "configs/seed-table1-feet.toml",
+            overrides: strings(&[
+                "bit.contact=unilateral",
+                "shock_sub.stiffness=rigid",
+                "bit.amplitude=0.3 in",
+                "simulation.duration=60 s",
+            ]),
+            unchecked: vec![(
+                3,
+                "not met: a bit lumped with the collar bottom is not sub-cycled (its last element is as stiff as the rock)",
+            )],
+        },
+    ]
+}
+
+/// The four statistics of one run (steady part: the second half).
+pub fn bounce_statistics(case: &ContactCase, courant: f64) -> Result<[f64; 4], Failure> {
+    let mut overrides = case.overrides.clone();
+    overrides.push(format!("simulation.courant={courant}"));
+    overrides.push("simulation.output_interval=10 ms".into());
+    let prepared = prepare_loaded(load_str(case.config, case.origin, &overrides).bad_input()?)?;
+    let simulated = simulate(&prepared, None, true, Until::default());
+    if let Err(error) = &simulated.outcome {
+        return Err(anyhow::anyhow!("{}: {error}", case.name)).runtime();
+    }
+    let bounce = simulated.bounce.as_ref().ok_or_else(|| anyhow::anyhow!("{}: not unilateral", case.name)).runtime()?;
+    Ok([
+        bounce.bounces_per_second(),
+        bounce.lift_off_fraction(),
+        simulated.statistics.wob.max,
+        simulated.statistics.acceleration_bit.peak_magnitude(),
+    ])
+}
+
+/// The dt → 0 limit of `q` at the Courant numbers [`COURANTS`], and whether
+/// it is Richardson's (else the chaotic mean), with the spread of the three
+/// finer values.
+pub fn limit(q: &[f64; 4]) -> (f64, bool, f64) {
+    let (q1, q2, q3) = (q[1], q[2], q[3]);
+    let (d1, d2) = (q1 - q2, q2 - q3);
+    let spread = q1.max(q2).max(q3) - q1.min(q2).min(q3);
+    if d2 != 0.0 && d1 * d2 > 0.0 && d1.abs() > d2.abs() {
+        let r = d1 / d2;
+        (q3 + (q3 - q2) / (r - 1.0), true, spread)
+    } else if d2 == 0.0 && d1 == 0.0 {
+        (q3, true, 0.0)
+    } else {
+        ((q1 + q2 + q3) / 3.0, false, spread)
+    }
+}
+
+/// Runs every case at every Courant number (in parallel) and tabulates.
+pub fn validate_contact_convergence(quick: bool) -> Result<(Table, usize, usize), Failure> {
+    let cases = contact_cases(quick);
+    let jobs: Vec<(usize, usize)> = (0..cases.len()).flat_map(|c| (0..COURANTS.len()).map(move |k| (c, k))).collect();
+    let values: Vec<[f64; 4]> =
+        jobs.par_iter().map(|&(c, k)| bounce_statistics(&cases[c], COURANTS[k])).collect::<Result<_, _>>()?;
+    let mut table = Table::new(
+        "Contact convergence: bounce statistics at Courant 1 (default) against the dt → 0 limit",
+        &["case", "statistic", "C = 1", "C = 0.5", "C = 0.25", "C = 0.125", "limit", "C = 1 vs limit", ""],
+    );
+    let (mut passed, mut failed) = (0, 0);
+    for (c, case) in cases.iter().enumerate() {
+        for (s, statistic) in STATISTICS.iter().enumerate() {
+            let q: [f64; 4] = std::array::from_fn(|k| values[c * COURANTS.len() + k][s]);
+            let (lim, richardson, spread) = limit(&q);
+            let error = q[0] / lim - 1.0;
+            let ok = if richardson { error.abs() <= TOLERANCE } else { (q[0] - lim).abs() <= spread.max(TOLERANCE * lim) };
+            let unchecked = case.unchecked.iter().find(|(i, _)| *i == s).map(|(_, why)| *why);
+            let mark = match unchecked {
+                Some(why) => format!("{} ({why})", if ok { "ok" } else { "✗" }),
+                None => {
+                    if ok {
+                        passed += 1;
+                    } else {
+                        failed += 1;
+                    }
+                    verdict(ok)
+                }
+            };
+            let kind = if richardson { String::new() } else { format!(" (chaotic: mean, spread ±{:.1} %)", 50.0 * spread / lim) };
+            table.push(vec![
+                case.name.into(),
+                statistic.to_string(),
+                format!("{:.5}", q[0]),
+                format!("{:.5}", q[1]),
+                format!("{:.5}", q[2]),
+                format!("{:.5}", q[3]),
+                format!("{lim:.5}{kind}"),
+                format!("{:+.2} %", 100.0 * error),
+                mark,
+            ]);
+        }
+    }
+    Ok((table, passed, failed))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Second-order data q = 1 + h² at h = 1, ½, ¼, ⅛: the limit is 1.
+    #[test]
+    fn richardson_recovers_the_limit_of_second_order_data() {
+        let q = [2.0, 1.25, 1.0625, 1.015625];
+        let (lim, richardson, _) = limit(&q);
+        assert!(richardson && (lim - 1.0).abs() < 1e-12, "{lim}");
+        // Non-monotone (chaotic) data: the mean.
+        let (lim, richardson, spread) = limit(&[1.0, 1.1, 0.9, 1.0]);
+        assert!(!richardson && (lim - 1.0).abs() < 1e-12 && (spread - 0.2).abs() < 1e-12);
+    }
+}
