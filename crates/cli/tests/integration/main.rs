@@ -9,6 +9,7 @@ mod implicit;
 mod interrupt;
 mod plot;
 mod run;
+mod settling;
 mod sweep;
 mod torque_drag;
 
