@@ -37,12 +37,11 @@ impl Prepared {
         if model.bit.rpm == 0.0 || model.bit.amplitude == 0.0 {
             warnings.push("the excitation is zero (bit.rpm or bit.amplitude is 0): the string stays at rest".into());
         }
-        match (model.simulation.scheme, model.simulation.time_step) {
-            (Scheme::Explicit, Some(dt)) => warnings.push(format!(
+        if let (Scheme::Explicit, Some(dt)) = (model.simulation.scheme, model.simulation.time_step) {
+            warnings.push(format!(
                 "`simulation.time_step` = {dt:.4e} s is ignored by the explicit scheme, whose step is courant · min(dx/a) = {:.4e} s; set simulation.scheme = \"implicit\" to use it",
                 self.plan.dt
-            )),
-            _ => {}
+            ));
         }
         if let Some(steps) = self.steps_per_excitation_period().filter(|&n| n < COARSE_STEPS_PER_PERIOD) {
             // Phase error per radian: generalized-α ≈ (ω dt)²/12, central differences (ω dt)²/24.

@@ -142,15 +142,26 @@ pub fn transient_decay_time(decay_rate: f64, ramp: f64, tolerance: f64) -> f64 {
 pub enum Verdict {
     Settled,
     /// Fewer than [`MIN_SAMPLES_PER_PERIOD`] samples per excitation period.
-    Undersampled { samples_per_period: f64 },
+    Undersampled {
+        samples_per_period: f64,
+    },
     /// Fewer than two whole (sampled) excitation periods.
-    TooShort { periods: usize },
+    TooShort {
+        periods: usize,
+    },
     /// The start-up transient has not decayed: it needs `needed` s
     /// ([`transient_decay_time`], ∞ when undamped) and the run has
     /// `simulated` s; σ is the decay rate used (1/s).
-    TransientNotDecayed { needed: f64, simulated: f64, decay_rate: f64 },
+    TransientNotDecayed {
+        needed: f64,
+        simulated: f64,
+        decay_rate: f64,
+    },
     /// The amplitudes still change by `change` per period (> tolerance).
-    StillChanging { change: f64, tolerance: f64 },
+    StillChanging {
+        change: f64,
+        tolerance: f64,
+    },
 }
 
 impl std::fmt::Display for Verdict {
@@ -322,7 +333,7 @@ impl SteadyStateTracker {
             Verdict::Undersampled { samples_per_period: self.samples_per_period }
         } else if self.finished.len() < 2 {
             Verdict::TooShort { periods: self.completed }
-        } else if !(self.last_time >= self.settle_after) {
+        } else if self.last_time < self.settle_after || self.settle_after.is_nan() {
             Verdict::TransientNotDecayed {
                 needed: self.settle_after,
                 simulated: self.last_time.max(0.0),
@@ -408,7 +419,8 @@ mod tests {
         let series = |t: f64| (omega * t).sin() - (-sigma * t).exp() * (omega_d * t).sin();
         let h = 1e-3;
         let mut plain = SteadyStateTracker::new(1, omega, 5, tol).with_sample_interval(h);
-        let mut decay = SteadyStateTracker::new(1, omega, 5, tol).with_sample_interval(h).with_transient_decay(sigma, 0.0);
+        let mut decay =
+            SteadyStateTracker::new(1, omega, 5, tol).with_sample_interval(h).with_transient_decay(sigma, 0.0);
         let (mut fooled, mut settled_at) = (false, None);
         let mut periods = 0;
         for i in 0..(60.0 / h) as usize {

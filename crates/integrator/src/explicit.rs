@@ -425,7 +425,8 @@ impl ExplicitStepper {
             // (s(t+h) + s(t−h))/2 = s + h² s̈/2 to O(h⁴).
             let rock_mean = s + 0.5 * h * h * s_accel + offset;
             let rock_velocity = s_rate + offset_rate;
-            let rhs = body.mass * inv_h2 * (2.0 * y - y_prev) + (damping * half_inv_h - 0.5 * body.spring) * y_prev
+            let rhs = body.mass * inv_h2 * (2.0 * y - y_prev)
+                + (damping * half_inv_h - 0.5 * body.spring) * y_prev
                 + body.spring * x
                 + body.dashpot * x_rate;
             let f0 = c.static_wob + c.rock_stiffness * (0.5 * y_prev - rock_mean)
@@ -433,11 +434,8 @@ impl ExplicitStepper {
             // `contact_step` with its two divisions hoisted out of the chain of sub-steps.
             let contact_y = (rhs + c.static_wob - f0) * inv_contact;
             let contact_force = f0 + f1 * contact_y;
-            let (y_next, force) = if contact_force >= 0.0 {
-                (contact_y, contact_force)
-            } else {
-                ((rhs + c.static_wob) * inv_alpha, 0.0)
-            };
+            let (y_next, force) =
+                if contact_force >= 0.0 { (contact_y, contact_force) } else { ((rhs + c.static_wob) * inv_alpha, 0.0) };
             let acceleration = (y_next - 2.0 * y + y_prev) * inv_h2;
             interval.force_max = interval.force_max.max(force);
             interval.acceleration_min = interval.acceleration_min.min(acceleration);
@@ -618,7 +616,8 @@ pub fn substeps_for(dt: f64, mass: f64, stiffness: f64) -> u32 {
 fn hermite(a: RockMotion, b: RockMotion, dt: f64, tau: f64) -> (f64, f64, f64) {
     let (t2, t3) = (tau * tau, tau * tau * tau);
     let (h00, h10, h01, h11) = (2.0 * t3 - 3.0 * t2 + 1.0, t3 - 2.0 * t2 + tau, -2.0 * t3 + 3.0 * t2, t3 - t2);
-    let (d00, d10, d01, d11) = (6.0 * t2 - 6.0 * tau, 3.0 * t2 - 4.0 * tau + 1.0, -6.0 * t2 + 6.0 * tau, 3.0 * t2 - 2.0 * tau);
+    let (d00, d10, d01, d11) =
+        (6.0 * t2 - 6.0 * tau, 3.0 * t2 - 4.0 * tau + 1.0, -6.0 * t2 + 6.0 * tau, 3.0 * t2 - 2.0 * tau);
     let s = h00 * a.displacement + h10 * dt * a.velocity + h01 * b.displacement + h11 * dt * b.velocity;
     let rate = (d00 * a.displacement + d01 * b.displacement) / dt + d10 * a.velocity + d11 * b.velocity;
     (s, rate, a.acceleration + tau * (b.acceleration - a.acceleration))

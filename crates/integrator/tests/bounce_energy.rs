@@ -324,10 +324,13 @@ impl Case {
         let rock = RockSurface { amplitude: self.amplitude, angular_frequency: OMEGA, ramp: TAU / OMEGA, offset: 0.0 };
         let steps = (PERIODS * TAU / OMEGA / dt).round() as u64;
         let stepper = ExplicitStepper::with_bit(&mesh, TOP, self.bottom, rock, dt, Some(LAW));
-        (match self.substeps {
-            Some(m) => stepper.with_bit_substeps(m),
-            None => stepper,
-        }, steps)
+        (
+            match self.substeps {
+                Some(m) => stepper.with_bit_substeps(m),
+                None => stepper,
+            },
+            steps,
+        )
     }
 
     /// The same case on the implicit scheme, dt the same multiple of the wave limit.

@@ -68,7 +68,8 @@ pub(crate) fn plan(sources: &[Source], options: &PlotOptions) -> Result<Plan, Pl
         if source.has(&dense) && source.has(&dense_rpm) {
             let (x, y) = (source.series(&dense_rpm)?, source.series(&dense)?);
             if x.len() == y.len() && x.len() > points.len() {
-                let markers = std::mem::replace(&mut points, x.iter().zip(&y).map(|(&r, &v)| (r, unit.show(v))).collect());
+                let markers =
+                    std::mem::replace(&mut points, x.iter().zip(&y).map(|(&r, &v)| (r, unit.show(v))).collect());
                 panel.series.push(Series { points: markers, colour: Colour::Series(k), mark: Mark::Markers });
             }
         }

@@ -180,6 +180,9 @@ fn onset_columns(onset: &Onset, columns: &mut Vec<Column>, attrs: &mut Attrs) {
     attrs.push((ratio, vec![doc(RATIO_DOC)]));
 }
 
+/// One analytic quantity of a [`ResponsePoint`].
+type Pick = fn(&ResponsePoint) -> f64;
+
 /// Where a rotary-speed sweep with `--analytic` keeps its dense analytic curve.
 pub const DENSE: &str = "/sweep/analytic/dense/";
 
@@ -200,7 +203,7 @@ fn write_sweep(
             units: "rpm".into(),
             values: points.iter().map(|p| p.rpm).collect(),
         });
-        let pick: [(&str, fn(&ResponsePoint) -> f64); 7] = [
+        let pick: [(&str, Pick); 7] = [
             ("amplitude_top", |p| p.amplitude_top),
             ("amplitude_collar_bottom", |p| p.amplitude_collar_bottom),
             ("wob_fluctuation", |p| p.wob_amplitude),

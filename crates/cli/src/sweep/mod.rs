@@ -10,10 +10,10 @@ pub mod spec;
 
 use crate::failure::{Classify, Failure};
 use crate::prepare::{prepare_loaded, Prepared};
-use bitbounce_coupling::{transient_decay_time, MIN_SAMPLES_PER_PERIOD};
-use bitbounce_integrator::StepPlan;
 use crate::simulation::{simulate, Until};
 use bitbounce_analytic::steady_state;
+use bitbounce_coupling::{transient_decay_time, MIN_SAMPLES_PER_PERIOD};
+use bitbounce_integrator::StepPlan;
 use bitbounce_integrator::{RunError, RunOutcome};
 use bitbounce_mesh::Mesh;
 use bitbounce_model::{load_file, Contact, LoadedConfig, Scheme};

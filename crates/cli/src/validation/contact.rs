@@ -132,7 +132,8 @@ pub fn validate_contact_convergence(quick: bool) -> Result<(Table, usize, usize)
             let q: [f64; 4] = std::array::from_fn(|k| values[c * COURANTS.len() + k][s]);
             let (lim, richardson, spread) = limit(&q);
             let error = q[0] / lim - 1.0;
-            let ok = if richardson { error.abs() <= TOLERANCE } else { (q[0] - lim).abs() <= spread.max(TOLERANCE * lim) };
+            let ok =
+                if richardson { error.abs() <= TOLERANCE } else { (q[0] - lim).abs() <= spread.max(TOLERANCE * lim) };
             let unchecked = case.unchecked.iter().find(|(i, _)| *i == s).map(|(_, why)| *why);
             let mark = match unchecked {
                 Some(why) => format!("{} ({why})", if ok { "ok" } else { "✗" }),
@@ -145,7 +146,11 @@ pub fn validate_contact_convergence(quick: bool) -> Result<(Table, usize, usize)
                     verdict(ok)
                 }
             };
-            let kind = if richardson { String::new() } else { format!(" (chaotic: mean, spread ±{:.1} %)", 50.0 * spread / lim) };
+            let kind = if richardson {
+                String::new()
+            } else {
+                format!(" (chaotic: mean, spread ±{:.1} %)", 50.0 * spread / lim)
+            };
             table.push(vec![
                 case.name.into(),
                 statistic.to_string(),

@@ -105,7 +105,7 @@ pub fn validate_resonance_sweeps(quick: bool) -> Result<ResonanceValidation, Fai
                     let ok = e.abs() <= TOLERANCE;
                     tally(&mut outcome, ok);
                     all_ok &= ok;
-                    if !(e.abs() <= worst[k]) {
+                    if e.abs() > worst[k] || e.is_nan() {
                         worst[k] = e.abs();
                         if k == 0 || e.abs() > TOLERANCE {
                             worst_rpm = *rpm;

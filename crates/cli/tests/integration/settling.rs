@@ -47,8 +47,9 @@ fn resonance_sweep_at_defaults_matches_the_analytic_peak() {
     let model = prepare(&config("seed-table1-no-shock-sub.toml"), &[]).unwrap().config.model;
     let sigma = slowest_decay_rate(&model, model.bit.excitation_angular_frequency()).unwrap();
     let needed = model.bit.ramp + (10.0f64 / 1e-3).ln() / sigma;
-    for (rate, (t, simulated)) in
-        read("/sweep/decay_rate").iter().zip(read("/sweep/transient_decay_time").iter().zip(read("/sweep/simulated_time")))
+    for (rate, (t, simulated)) in read("/sweep/decay_rate")
+        .iter()
+        .zip(read("/sweep/transient_decay_time").iter().zip(read("/sweep/simulated_time")))
     {
         assert!((rate - sigma).abs() < 1e-12 && (t - needed).abs() < 1e-9, "{rate} {t}");
         assert!(simulated >= needed, "stopped at {simulated} s before the transient's {needed} s");
@@ -166,7 +167,13 @@ fn frequency_response_file_has_a_dense_curve() {
     let exact = max(&scan);
     assert!(max(&coarse) < 0.8 * exact, "the coarse table misses the peak");
     assert!((max(&dense) - exact).abs() < 1e-4 * exact, "dense peak {} vs {exact}", max(&dense));
-    bitbounce().args(["plot"]).arg(&out).args(["--what", "wob_amplitude", "-o"]).arg(dir.path().join("fr.png")).assert().success();
+    bitbounce()
+        .args(["plot"])
+        .arg(&out)
+        .args(["--what", "wob_amplitude", "-o"])
+        .arg(dir.path().join("fr.png"))
+        .assert()
+        .success();
 }
 
 /// Bounce statistics at the default step (Courant 1) within 2 % of a step
@@ -202,7 +209,9 @@ fn bounce_statistics_converge_at_the_default_step() {
     };
     let ((m, coarse), (_, fine)) = (stats(1.0), stats(0.25));
     assert!(m > 1, "the default step does not resolve the contact: sub-cycled");
-    for (name, (c, f)) in ["bounces/s", "lift-off", "peak force", "peak acceleration"].iter().zip(coarse.iter().zip(&fine)) {
+    for (name, (c, f)) in
+        ["bounces/s", "lift-off", "peak force", "peak acceleration"].iter().zip(coarse.iter().zip(&fine))
+    {
         assert!(((c - f) / f).abs() <= 0.02, "{name}: Courant 1 {c} vs 0.25 {f}");
     }
 }
