@@ -2,7 +2,7 @@
 //! default step (Courant 1) against their dt → 0 limit. Each case runs at
 //! Courant 1, 0.5, 0.25 and 0.125; the limit is Richardson's from the three
 //! finer steps where they converge monotonically (`q∞ = q₃ + (q₃ − q₂)/(r − 1)`,
-//! `r = (q₁ − q₂)/(q₂ − q₃)`), else — a chaotic bouncing orbit, whose
+//! `r = (q₁ − q₂)/(q₂ − q₃)` between 1.5 and 16), else — a chaotic bouncing orbit, whose
 //! statistics over a finite window move by a few % with any change of the
 //! step — the mean of the three, with their spread. The default step must be
 //! within 2 % of the limit, or, for a chaotic case, within its spread.
@@ -106,8 +106,11 @@ pub fn limit(q: &[f64; 4]) -> (f64, bool, f64) {
     let (q1, q2, q3) = (q[1], q[2], q[3]);
     let (d1, d2) = (q1 - q2, q2 - q3);
     let spread = q1.max(q2).max(q3) - q1.min(q2).min(q3);
-    if d2 != 0.0 && d1 * d2 > 0.0 && d1.abs() > d2.abs() {
-        let r = d1 / d2;
+    let r = d1 / d2;
+    // Richardson only in the asymptotic range: an observed order between
+    // 0.58 and 4 (r = 2^p in 1.5 … 16); a ratio near 1 is a drift, not
+    // convergence, and its extrapolation would be meaningless.
+    if d2 != 0.0 && (1.5..=16.0).contains(&r) {
         (q3 + (q3 - q2) / (r - 1.0), true, spread)
     } else if d2 == 0.0 && d1 == 0.0 {
         (q3, true, 0.0)
@@ -180,5 +183,8 @@ mod tests {
         // Non-monotone (chaotic) data: the mean.
         let (lim, richardson, spread) = limit(&[1.0, 1.1, 0.9, 1.0]);
         assert!(!richardson && (lim - 1.0).abs() < 1e-12 && (spread - 0.2).abs() < 1e-12);
+        // A steady drift (r ≈ 1) is not extrapolated either.
+        let (lim, richardson, _) = limit(&[222.2, 219.4, 222.1, 224.7]);
+        assert!(!richardson && (lim - 222.0667).abs() < 1e-3, "{lim}");
     }
 }
