@@ -116,6 +116,10 @@ struct BitBody {
     acceleration: f64,
     /// What the sub-steps of `[tⁿ, tⁿ⁺¹)` saw.
     interval: BitSubsteps,
+    /// Sub-cycled with `[rop]`: the drilled surface at n+1, advanced at
+    /// every sub-step by its own contact force (the string's levels would
+    /// sample the bit's fast oscillation and bias the drilled depth).
+    surface_next: Option<DrilledSurface>,
 }
 
 /// The sub-cycled bit body: mass m, damping to ground, and the spring κ
@@ -183,6 +187,7 @@ impl ExplicitStepper {
                 sub_in_contact: true,
                 acceleration: 0.0,
                 interval: BitSubsteps::default(),
+                surface_next: None,
             }),
         };
         let lumped_bit_mass = match (bottom, bit) {
@@ -401,7 +406,7 @@ impl ExplicitStepper {
         let (x0, x1) = (self.u[last], self.u_next[last]);
         let x_rate = (x1 - x0) / dt;
         let c = bit.contact;
-        let (offset, offset_rate) = bit.surface.map_or((0.0, 0.0), |s| (s.offset(), s.rate));
+        let mut surface = bit.surface;
         let (rock0, rock1) = (self.rock_now, self.rock_next);
         let (inv_h2, half_inv_h) = (1.0 / (h * h), 0.5 / h);
         let damping = body.ground_damping + body.dashpot;
@@ -423,6 +428,7 @@ impl ExplicitStepper {
             let x = x0 + tau * (x1 - x0);
             let (s, s_rate, s_accel) = hermite(rock0, rock1, dt, tau);
             // (s(t+h) + s(t−h))/2 = s + h² s̈/2 to O(h⁴).
+            let (offset, offset_rate) = surface.map_or((0.0, 0.0), |s| (s.offset(), s.rate));
             let rock_mean = s + 0.5 * h * h * s_accel + offset;
             let rock_velocity = s_rate + offset_rate;
             let rhs = body.mass * inv_h2 * (2.0 * y - y_prev)
@@ -440,6 +446,9 @@ impl ExplicitStepper {
             interval.force_max = interval.force_max.max(force);
             interval.acceleration_min = interval.acceleration_min.min(acceleration);
             interval.acceleration_max = interval.acceleration_max.max(acceleration);
+            if let Some(drilled) = surface.as_mut() {
+                drilled.advance(force, h);
+            }
             let touching = force > 0.0;
             if !touching {
                 interval.flight_time += h;
@@ -461,6 +470,7 @@ impl ExplicitStepper {
         bit.sub_before_next = y_prev;
         bit.next = y;
         bit.interval = interval;
+        bit.surface_next = surface;
     }
 
     /// The state at the current level n, with its neighbours n−1 and n+1
@@ -504,7 +514,9 @@ impl ExplicitStepper {
             bit.prev = bit.now;
             bit.now = bit.next;
             bit.sub_prev = bit.sub_before_next;
-            if let Some(surface) = bit.surface.as_mut() {
+            if bit.substeps > 1 {
+                bit.surface = bit.surface_next;
+            } else if let Some(surface) = bit.surface.as_mut() {
                 surface.advance(bit.force, self.dt);
             }
         }
