@@ -407,13 +407,19 @@ impl ExplicitStepper {
         let x_rate = (x1 - x0) / dt;
         let c = bit.contact;
         let mut surface = bit.surface;
-        let (rock0, rock1) = (self.rock_now, self.rock_next);
+        let rock_cubic = RockCubic::new(self.rock_now, self.rock_next, dt);
         let (inv_h2, half_inv_h) = (1.0 / (h * h), 0.5 / h);
         let damping = body.ground_damping + body.dashpot;
         let alpha = body.mass * inv_h2 + damping * half_inv_h + 0.5 * body.spring;
         let f1 = 0.5 * c.rock_stiffness + c.rock_damping * half_inv_h;
         let (inv_contact, inv_alpha) = (1.0 / (alpha + f1), 1.0 / alpha);
+        // The equation's weights on y and y⁻ (inertia, dashpots, the averaged
+        // shock sub) and the averaged contact's on y⁻.
+        let y_weight = 2.0 * body.mass * inv_h2;
+        let prev_weight = -body.mass * inv_h2 + damping * half_inv_h - 0.5 * body.spring;
+        let rock_weight = 0.5 * c.rock_stiffness - c.rock_damping * half_inv_h;
         let (mut y_prev, mut y) = (bit.sub_prev, bit.now);
+        let inv_count = 1.0 / f64::from(m_sub);
         let mut interval = BitSubsteps {
             count: m_sub,
             force_max: f64::NEG_INFINITY,
@@ -424,24 +430,25 @@ impl ExplicitStepper {
         };
         let mut in_contact = bit.sub_in_contact;
         for j in 0..m_sub {
-            let tau = f64::from(j) / f64::from(m_sub);
+            let tau = f64::from(j) * inv_count;
             let x = x0 + tau * (x1 - x0);
-            let (s, s_rate, s_accel) = hermite(rock0, rock1, dt, tau);
+            let (s, s_rate, s_accel) = rock_cubic.at(tau);
             // (s(t+h) + s(t−h))/2 = s + h² s̈/2 to O(h⁴).
             let (offset, offset_rate) = surface.map_or((0.0, 0.0), |s| (s.offset(), s.rate));
             let rock_mean = s + 0.5 * h * h * s_accel + offset;
             let rock_velocity = s_rate + offset_rate;
-            let rhs = body.mass * inv_h2 * (2.0 * y - y_prev)
-                + (damping * half_inv_h - 0.5 * body.spring) * y_prev
-                + body.spring * x
-                + body.dashpot * x_rate;
-            let f0 = c.static_wob + c.rock_stiffness * (0.5 * y_prev - rock_mean)
-                - c.rock_damping * (y_prev * half_inv_h + rock_velocity);
-            // `contact_step` with its two divisions hoisted out of the chain of sub-steps.
-            let contact_y = (rhs + c.static_wob - f0) * inv_contact;
-            let contact_force = f0 + f1 * contact_y;
-            let (y_next, force) =
-                if contact_force >= 0.0 { (contact_y, contact_force) } else { ((rhs + c.static_wob) * inv_alpha, 0.0) };
+            // `contact_step`, regrouped so that only `free` waits on the
+            // previous sub-step (the drive and the rock's terms do not) and
+            // with its divisions hoisted: the sub-steps are a chain, and its
+            // latency is their cost.
+            let drive = body.spring * x + body.dashpot * x_rate + c.static_wob;
+            let rock_term = c.static_wob - c.rock_stiffness * rock_mean - c.rock_damping * rock_velocity;
+            let free = y_weight * y + prev_weight * y_prev;
+            let contact_y = (free - rock_weight * y_prev + (drive - rock_term)) * inv_contact;
+            let contact_force = rock_term + rock_weight * y_prev + f1 * contact_y;
+            let flight_y = (free + drive) * inv_alpha;
+            let touching = contact_force >= 0.0;
+            let (y_next, force) = if touching { (contact_y, contact_force) } else { (flight_y, 0.0) };
             let acceleration = (y_next - 2.0 * y + y_prev) * inv_h2;
             interval.force_max = interval.force_max.max(force);
             interval.acceleration_min = interval.acceleration_min.min(acceleration);
@@ -449,7 +456,7 @@ impl ExplicitStepper {
             if let Some(drilled) = surface.as_mut() {
                 drilled.advance(force, h);
             }
-            let touching = force > 0.0;
+            let touching = touching && force > 0.0;
             if !touching {
                 interval.flight_time += h;
                 if in_contact {
@@ -622,17 +629,32 @@ pub fn substeps_for(dt: f64, mass: f64, stiffness: f64) -> u32 {
 }
 
 /// The rock surface between levels n (`a`, at τ = 0) and n+1 (`b`, τ = 1) of
-/// a step dt (s): the cubic Hermite interpolant of s and ṡ, with its rate,
-/// and s̈ interpolated linearly (m, m/s, m/s²).
-#[inline]
-fn hermite(a: RockMotion, b: RockMotion, dt: f64, tau: f64) -> (f64, f64, f64) {
-    let (t2, t3) = (tau * tau, tau * tau * tau);
-    let (h00, h10, h01, h11) = (2.0 * t3 - 3.0 * t2 + 1.0, t3 - 2.0 * t2 + tau, -2.0 * t3 + 3.0 * t2, t3 - t2);
-    let (d00, d10, d01, d11) =
-        (6.0 * t2 - 6.0 * tau, 3.0 * t2 - 4.0 * tau + 1.0, -6.0 * t2 + 6.0 * tau, 3.0 * t2 - 2.0 * tau);
-    let s = h00 * a.displacement + h10 * dt * a.velocity + h01 * b.displacement + h11 * dt * b.velocity;
-    let rate = (d00 * a.displacement + d01 * b.displacement) / dt + d10 * a.velocity + d11 * b.velocity;
-    (s, rate, a.acceleration + tau * (b.acceleration - a.acceleration))
+/// a step dt (s): the cubic Hermite interpolant of s and ṡ as power-series
+/// coefficients in τ (m), and s̈ at both ends (m/s²), evaluated by
+/// [`RockCubic::at`].
+#[derive(Debug, Clone, Copy)]
+struct RockCubic {
+    c: [f64; 4],
+    dt: f64,
+    accel: (f64, f64),
+}
+
+impl RockCubic {
+    fn new(a: RockMotion, b: RockMotion, dt: f64) -> Self {
+        let (s0, s1, v0, v1) = (a.displacement, b.displacement, dt * a.velocity, dt * b.velocity);
+        // s(τ) = s0 h00 + v0 h10 + s1 h01 + v1 h11, regrouped by powers of τ.
+        let c = [s0, v0, 3.0 * (s1 - s0) - 2.0 * v0 - v1, 2.0 * (s0 - s1) + v0 + v1];
+        RockCubic { c, dt, accel: (a.acceleration, b.acceleration) }
+    }
+
+    /// s, ṡ and s̈ (linear between the levels) at τ (m, m/s, m/s²).
+    #[inline]
+    fn at(&self, tau: f64) -> (f64, f64, f64) {
+        let c = &self.c;
+        let s = c[0] + tau * (c[1] + tau * (c[2] + tau * c[3]));
+        let rate = (c[1] + tau * (2.0 * c[2] + tau * 3.0 * c[3])) / self.dt;
+        (s, rate, self.accel.0 + tau * (self.accel.1 - self.accel.0))
+    }
 }
 
 /// The bit's new position y and contact force F from the piecewise-linear
@@ -670,5 +692,37 @@ fn interior_update(
     for i in 0..m {
         u_next[i] =
             coef_self[i] * centre[i] + coef_left[i] * left[i] + coef_right[i] * right[i] - coef_prev[i] * u_prev[i];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The rock's cubic between two levels meets both levels' s and ṡ, and
+    /// reproduces a cubic exactly (s = t³ over [1, 1.5]).
+    #[test]
+    fn rock_cubic_interpolates_the_levels() {
+        let motion = |t: f64| RockMotion { displacement: t * t * t, velocity: 3.0 * t * t, acceleration: 6.0 * t };
+        let (dt, t0) = (0.5, 1.0);
+        let cubic = RockCubic::new(motion(t0), motion(t0 + dt), dt);
+        for tau in [0.0, 0.3, 0.5, 1.0] {
+            let (s, rate, accel) = cubic.at(tau);
+            let exact = motion(t0 + tau * dt);
+            assert!((s - exact.displacement).abs() < 1e-14, "{tau}: {s}");
+            assert!((rate - exact.velocity).abs() < 1e-13, "{tau}: {rate}");
+            // s̈ is linear for a cubic, so exact too.
+            assert!((accel - exact.acceleration).abs() < 1e-13, "{tau}: {accel}");
+        }
+    }
+
+    /// Sub-steps: the fewest for 20 per contact step, 1 when resolved or
+    /// beyond the cap.
+    #[test]
+    fn substeps_resolve_the_contact_step() {
+        // 2√(136/1e9) = 0.7378 ms; dt = 0.6 ms → ceil(0.6·20/0.7378) = 17.
+        assert_eq!(substeps_for(0.6e-3, 136.0, 1e9), 17);
+        assert_eq!(substeps_for(1e-5, 136.0, 1e9), 1);
+        assert_eq!(substeps_for(0.6e-3, 1e-3, 1e11), 1);
     }
 }

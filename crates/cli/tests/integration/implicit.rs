@@ -150,7 +150,10 @@ fn force_lets_a_step_above_a_quarter_period_through_with_warnings() {
     let forced =
         bitbounce().arg("check").arg(config("seed-table1-feet.toml")).args(coarse).arg("--force").assert().success();
     let stdout = String::from_utf8_lossy(&forced.get_output().stdout).to_string();
-    assert!(stdout.contains("warning: the implicit time step resolves the excitation period with only 3.2 steps"), "{stdout}");
+    assert!(
+        stdout.contains("warning: the implicit time step resolves the excitation period with only 3.2 steps"),
+        "{stdout}"
+    );
     // A forced run is stable however coarse: 10 s at 50 ms finishes with finite forces.
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("coarse.h5");
