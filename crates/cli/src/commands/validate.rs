@@ -236,6 +236,18 @@ fn write_report(
          seed does not say how its 126 RPM was found (its Figure 3b is sampled coarsely), so the 3 % \
          difference is not resolved here.\n\n",
     );
+    text.push_str(
+        "The resonance sweeps run every 0.5 RPM within ±3 % of the first two critical speeds as \
+         `bitbounce sweep --analytic` runs them at its defaults: each case from rest until it settles, which \
+         it may not before its start-up transient has decayed (`T_ramp + ln(10/tol)/σ`, σ the slowest damped \
+         mode's decay rate, in the table); every point's top amplitude, WOB and hook-load fluctuation is \
+         compared with the analytic one (1e-3) and must say it settled. The contact convergence runs \
+         unilateral cases at Courant 1 (the default), 0.5, 0.25 and 0.125; the dt → 0 limit is Richardson's \
+         from the three finer steps where they converge (an observed order between 0.58 and 4), else — a \
+         chaotic bouncing orbit, whose statistics over a finite window move by a few % with any change of \
+         the step, even of rounding — the mean of the three, and Courant 1 must lie within 2 % or their \
+         spread. A row marked ✗ with a reason is a known limit, shown and not counted.\n\n",
+    );
     for table in tables {
         text.push_str(&table.to_markdown());
         text.push('\n');
