@@ -36,12 +36,13 @@ fn shard_startup(c: &mut Criterion) {
             let count = case_count(&varied).expect("count");
             assert_eq!(count, 1_000_000);
             let base = load_file(&config(), &overrides).expect("config");
-            let settings = SweepSettings { max_duration: 30.0, tolerance: 1e-4, analytic: false };
+            let settings =
+                SweepSettings { max_duration: 30.0, extend_to_decay: false, tolerance: 1e-4, analytic: false };
             black_box(fingerprint(&base.resolved, &varied, &settings))
         })
     });
     let varied: Vec<_> = MAP.iter().map(|v| parse_vary(v).expect("vary")).collect();
-    let settings = SweepSettings { max_duration: 30.0, tolerance: 1e-4, analytic: false };
+    let settings = SweepSettings { max_duration: 30.0, extend_to_decay: false, tolerance: 1e-4, analytic: false };
     // Shard 4321 of 10⁴: cases 432100…432199.
     let cases: Vec<Vec<String>> = shard_range(4321, 10_000, 1_000_000).map(|i| case_overrides(&varied, i)).collect();
     group.sample_size(10);

@@ -6,7 +6,7 @@
 use crate::failure::{Classify, Failure};
 use crate::simulation::implicit_stepper;
 use anyhow::anyhow;
-use bitbounce_coupling::StaticState;
+use bitbounce_coupling::{StaticState, MIN_SAMPLES_PER_PERIOD};
 use bitbounce_integrator::StepPlan;
 use bitbounce_mesh::{memory_estimate, Mesh};
 use bitbounce_model::{load_file, LoadedConfig, Model, Scheme};
@@ -17,6 +17,12 @@ pub struct Prepared {
     pub mesh: Mesh,
     pub plan: StepPlan,
     pub statics: StaticState,
+    /// The slowest decay rate of the damped, bit-held (bonded) model's
+    /// modes, 1/s ([`bitbounce_analytic::slowest_decay_rate`], computed once
+    /// per case): the steady state does not settle before the start-up
+    /// transient has decayed at this rate. `None` without an excitation or
+    /// where the root search failed (the period change alone then decides).
+    pub decay_rate: Option<f64>,
 }
 
 impl Prepared {
@@ -31,21 +37,28 @@ impl Prepared {
         if model.bit.rpm == 0.0 || model.bit.amplitude == 0.0 {
             warnings.push("the excitation is zero (bit.rpm or bit.amplitude is 0): the string stays at rest".into());
         }
-        match (model.simulation.scheme, model.simulation.time_step) {
-            (Scheme::Explicit, Some(dt)) => warnings.push(format!(
+        if let (Scheme::Explicit, Some(dt)) = (model.simulation.scheme, model.simulation.time_step) {
+            warnings.push(format!(
                 "`simulation.time_step` = {dt:.4e} s is ignored by the explicit scheme, whose step is courant · min(dx/a) = {:.4e} s; set simulation.scheme = \"implicit\" to use it",
                 self.plan.dt
-            )),
-            (Scheme::Implicit, _) => {
-                if let Some(steps) = self.steps_per_excitation_period().filter(|&n| n < COARSE_STEPS_PER_PERIOD) {
-                    warnings.push(format!(
-                        "the time step resolves the excitation period with only {steps:.1} steps: its phase is off by about (2π/{steps:.0})²/12 = {:.1e} a radian; 100 steps a period give 1e-3 accuracy",
-                        (std::f64::consts::TAU / steps).powi(2) / 12.0
-                    ));
-                }
-            }
-            (Scheme::Explicit, None) => {}
+            ));
         }
+        if let Some(steps) = self.steps_per_excitation_period().filter(|&n| n < COARSE_STEPS_PER_PERIOD) {
+            // Phase error per radian: generalized-α ≈ (ω dt)²/12, central differences (ω dt)²/24.
+            let (scheme, divisor, remedy) = match model.simulation.scheme {
+                Scheme::Implicit => ("implicit", 12.0, "100 steps a period give 1e-3 accuracy"),
+                Scheme::Explicit => (
+                    "explicit",
+                    24.0,
+                    "refine simulation.elements or lower simulation.courant (the explicit step is wave-limited)",
+                ),
+            };
+            warnings.push(format!(
+                "the {scheme} time step resolves the excitation period with only {steps:.1} steps (fewer than {COARSE_STEPS_PER_PERIOD:.0}): its phase is off by about (2π/{steps:.1})²/{divisor:.0} = {:.1e} a radian; {remedy}",
+                (std::f64::consts::TAU / steps).powi(2) / divisor
+            ));
+        }
+        warnings.extend(self.sampling_warning());
         if let Some(advice) = self.unresolved_implicit_contact() {
             let ringing = if model.simulation.rho_infinity == 1.0 {
                 "; with rho_infinity = 1 (the trapezoidal rule) the contact force also rings undamped"
@@ -78,6 +91,55 @@ impl Prepared {
         })
     }
 
+    /// Sub-steps per string step of the explicit scheme's bit body (1: not
+    /// sub-cycled — bonded, implicit, lumped with the collar bottom, resolved
+    /// by dt already, or quasi-static beyond the sub-step cap).
+    pub fn bit_substeps(&self) -> u32 {
+        let model = self.model();
+        match (&model.shock_sub, model.bit.contact, model.simulation.scheme) {
+            (Some(sub), bitbounce_model::Contact::Unilateral, Scheme::Explicit) => bitbounce_integrator::substeps_for(
+                self.plan.dt,
+                model.bit.mass,
+                model.bit.rock_stiffness + sub.stiffness,
+            ),
+            _ => 1,
+        }
+    }
+
+    /// Stored samples per excitation period `2π/(ω·interval)`, if there is
+    /// an excitation.
+    pub fn samples_per_excitation_period(&self) -> Option<f64> {
+        let omega = self.model().bit.excitation_angular_frequency();
+        (omega > 0.0).then(|| std::f64::consts::TAU / (omega * self.plan.output_interval()))
+    }
+
+    /// The output interval against the excitation: fewer than
+    /// [`MIN_SAMPLES_PER_PERIOD`] samples a period are warned about (the
+    /// steady state is then not claimed), fewer than two alias the
+    /// excitation to a false frequency.
+    pub fn sampling_warning(&self) -> Option<String> {
+        let samples = self.samples_per_excitation_period().filter(|&n| n < MIN_SAMPLES_PER_PERIOD)?;
+        let model = self.model();
+        let excitation = model.bit.excitation_angular_frequency() / std::f64::consts::TAU;
+        let interval = self.plan.output_interval();
+        let rate = 1.0 / interval;
+        let alias = if samples < 2.0 {
+            // The frequency the samples show: the excitation folded into 0 … rate/2.
+            let folded = (excitation - rate * (excitation / rate).round()).abs();
+            format!(
+                ": the {:.4} ms samples ({rate:.1} Hz, Nyquist {:.1} Hz) alias the {excitation:.1} Hz excitation, which shows as {folded:.2} Hz",
+                interval * 1e3,
+                rate / 2.0
+            )
+        } else {
+            String::new()
+        };
+        Some(format!(
+            "simulation.output_interval = {interval:.4e} s gives {samples:.2} samples per excitation period ({excitation:.2} Hz; at least {MIN_SAMPLES_PER_PERIOD:.0} needed){alias}; the steady state is not fitted from so few; use simulation.output_interval ≤ {:.3e} s",
+            1.0 / (excitation * MIN_SAMPLES_PER_PERIOD)
+        ))
+    }
+
     /// Time steps per excitation period `2π/(ω dt)`, if there is an excitation.
     pub fn steps_per_excitation_period(&self) -> Option<f64> {
         let omega = self.model().bit.excitation_angular_frequency();
@@ -85,8 +147,8 @@ impl Prepared {
     }
 }
 
-/// Below this many steps per excitation period an implicit run is warned
-/// about: the phase error (2π/N)²/12 passes 1 % a radian.
+/// Below this many steps per excitation period a run is warned about: the
+/// phase error (2π/N)²/12 (implicit; half that explicit) passes 1 % a radian.
 pub const COARSE_STEPS_PER_PERIOD: f64 = 20.0;
 
 /// What a command lets through that would otherwise be refused.
@@ -119,7 +181,8 @@ pub fn prepare_loaded_with(config: LoadedConfig, options: PrepareOptions) -> Res
     let mesh = Mesh::new(&model.sections, model.simulation.elements).bad_input()?;
     let plan = StepPlan::of(model, &mesh, options.force).bad_input()?;
     let statics = StaticState::from_model(model);
-    let prepared = Prepared { config, mesh, plan, statics };
+    let decay_rate = decay_rate(model);
+    let prepared = Prepared { config, mesh, plan, statics, decay_rate };
     if prepared.model().simulation.scheme == Scheme::Implicit {
         // Factorise once now, so a singular system is bad input before any file exists.
         implicit_stepper(&prepared).bad_input_with(format!(
@@ -128,6 +191,14 @@ pub fn prepare_loaded_with(config: LoadedConfig, options: PrepareOptions) -> Res
         ))?;
     }
     Ok(prepared)
+}
+
+/// [`Prepared::decay_rate`] of a model.
+pub fn decay_rate(model: &Model) -> Option<f64> {
+    let omega = model.bit.excitation_angular_frequency();
+    (omega > 0.0 && model.bit.amplitude != 0.0)
+        .then(|| bitbounce_analytic::slowest_decay_rate(model, omega).ok())
+        .flatten()
 }
 
 /// The implicit stepper holds about twice the explicit one's arrays per node

@@ -27,8 +27,27 @@
 //! block, `k (z_dⁿ⁺¹ + z_dⁿ⁻¹)/2 + c_r ż_dⁿ` on node 0 (averaged like the
 //! spring); a fixed or velocity top is a prescribed node, `u₀ⁿ⁺¹ = z_d(tⁿ⁺¹)`.
 
+//!
+//! Sub-cycling (below a shock sub): where the string's step does not
+//! resolve the bit's own oscillation (`dt` above a tenth of
+//! `2√(m_b/(k_r + K))`), the bit body advances with a step of its own,
+//! `h = dt/M`, M sub-steps per string step chosen so that `2√(m_b/(k_r + K))`
+//! spans at least [`SUBSTEPS_PER_CONTACT_STEP`] of them. Each sub-step is the
+//! same averaged central-difference equation as the unsplit step: the shock
+//! sub's K and c_s averaged over the sub-levels `j±1`, the collar bottom
+//! interpolated linearly across the string's step, the rock's motion
+//! between levels the cubic Hermite interpolant of s and ṡ, the contact
+//! solved exactly ([`contact_step`]). The string sees the bit at its own
+//! levels (the shock sub's force on the collar bottom from `uⁿ_bit`, `u̇ⁿ_bit`,
+//! the collar node averaged over n±1 as before), so the string's step is
+//! unchanged. The split is no longer the single exactly energy-balanced
+//! step: its energy account closes to O(dt²) like the continuous one (the
+//! energy-balance tests, 1e-3 of the input work); `M = 1`
+//! ([`ExplicitStepper::with_bit_substeps`]) is exactly the coupled step.
+
 use crate::boundary::{
-    persist_surface, shifted, BitContact, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top,
+    persist_surface, shifted, BitContact, BitSubsteps, BitView, Bottom, DrilledSurface, Drilling, RockMotion,
+    RockSurface, Top,
 };
 use crate::operation::{BlockMotion, Operation};
 use crate::run::Stepper;
@@ -77,6 +96,18 @@ pub struct ExplicitStepper {
     rpm_next: f64,
 }
 
+/// Sub-steps the bit body's own contact step `2√(m/(k_r + κ))` spans at
+/// least when sub-cycled.
+pub const SUBSTEPS_PER_CONTACT_STEP: f64 = 20.0;
+
+/// Most sub-steps per string step. A bit whose contact step would need more
+/// (`2√(m_b/(k_r + K))` below a third of dt: a bit body of grams on the
+/// rock, quasi-static at the string's step) is not sub-cycled — the unsplit
+/// step is stable at any k_r and such a bit's own oscillation carries no
+/// momentum worth resolving — which keeps a sub-step's cost bounded (about
+/// 5 ns each, against ~0.7 ns per string node).
+pub const MAX_SUBSTEPS: u32 = 64;
+
 /// The bit body of the unilateral contact: its contact law and three levels.
 #[derive(Debug, Clone, Copy)]
 struct BitBody {
@@ -90,6 +121,34 @@ struct BitBody {
     in_contact: bool,
     /// `[rop]`: the rock surface advanced by the drilled depth.
     surface: Option<DrilledSurface>,
+    /// Sub-steps per string step (1: the bit moves with the string's step,
+    /// solved with the collar-bottom node).
+    substeps: u32,
+    /// u_bit at the sub-levels next to level n, `tⁿ − h` and `tⁿ + h`, and at
+    /// `tⁿ⁺¹ − h` (the next level's `sub_prev`), m.
+    sub_prev: f64,
+    sub_next: f64,
+    sub_before_next: f64,
+    /// Whether the last sub-level was in contact (for lift-off counts).
+    sub_in_contact: bool,
+    /// The bit's acceleration at level n, m/s² (from its own equation).
+    acceleration: f64,
+    /// What the sub-steps of `[tⁿ, tⁿ⁺¹)` saw.
+    interval: BitSubsteps,
+    /// Sub-cycled with `[rop]`: the drilled surface at n+1, advanced at
+    /// every sub-step by its own contact force (the string's levels would
+    /// sample the bit's fast oscillation and bias the drilled depth).
+    surface_next: Option<DrilledSurface>,
+}
+
+/// The sub-cycled bit body: mass m, damping to ground, and the spring κ
+/// and dashpot η that tie it to the string's end point `x(t)`.
+#[derive(Debug, Clone, Copy)]
+struct SubcycledBody {
+    mass: f64,
+    ground_damping: f64,
+    spring: f64,
+    dashpot: f64,
 }
 
 impl ExplicitStepper {
@@ -140,6 +199,14 @@ impl ExplicitStepper {
                 force: contact.static_wob,
                 in_contact: true,
                 surface: None,
+                substeps: 1,
+                sub_prev: 0.0,
+                sub_next: 0.0,
+                sub_before_next: 0.0,
+                sub_in_contact: true,
+                acceleration: 0.0,
+                interval: BitSubsteps::default(),
+                surface_next: None,
             }),
             operation: Operation::default(),
             top_force_scale: 0.0,
@@ -181,6 +248,10 @@ impl ExplicitStepper {
                 stepper.top_force_scale = 1.0 / denominator;
             }
         }
+        let body = stepper.subcycled_body();
+        if let (Some(b), Some(body)) = (stepper.bit.as_mut(), body) {
+            b.substeps = substeps_for(dt, body.mass, b.contact.rock_stiffness + body.spring);
+        }
         if bottom == Bottom::Rigid && bit.is_none() {
             // Prescribed node: its history is the rock's (u⁻¹ = s(−dt)).
             stepper.u_prev[last] = stepper.rock_prev.displacement;
@@ -220,6 +291,39 @@ impl ExplicitStepper {
             self.u[0] = self.block_now.position;
         }
         self
+    }
+
+    /// Sets the bit's sub-steps per string step (1: no sub-cycling, the
+    /// bit and the collar bottom solved together at the string's step).
+    /// The default is the fewest for [`SUBSTEPS_PER_CONTACT_STEP`].
+    pub fn with_bit_substeps(mut self, substeps: u32) -> Self {
+        if let Some(bit) = self.bit.as_mut() {
+            bit.substeps = substeps.max(1);
+        }
+        self
+    }
+
+    /// The bit's sub-steps per string step (1 without a sub-cycled bit).
+    pub fn bit_substeps(&self) -> u32 {
+        self.bit.map_or(1, |b| b.substeps)
+    }
+
+    /// The body a sub-cycled bit is: the bit below a shock sub (its mass,
+    /// the shock sub K, c_s to the collar bottom). A bit lumped with the
+    /// collar bottom is not sub-cycled: its contact oscillation is the last
+    /// node's on the last element and the rock together, and the last
+    /// element is as stiff as the rock (EA/dx ≈ 1.3e9 N/m in the feet
+    /// collars): sub-cycling the node against its interpolated neighbour, or
+    /// with the element's force as an impulse, made the Courant-1 landings
+    /// chatter (+15 % and +38 % bounces a second on the feet case).
+    fn subcycled_body(&self) -> Option<SubcycledBody> {
+        let bit = self.bit?;
+        match self.bottom {
+            Bottom::ShockSub { stiffness, damping } => {
+                Some(SubcycledBody { mass: bit.contact.mass, ground_damping: 0.0, spring: stiffness, dashpot: damping })
+            }
+            Bottom::Rigid => None,
+        }
     }
 
     pub fn dt(&self) -> f64 {
@@ -270,8 +374,12 @@ impl ExplicitStepper {
             );
         }
         (self.rock_next, self.rpm_next) = self.operation.rock_and_rpm(&self.rock, (self.step + 1) as f64 * self.dt);
-        if self.bit.is_some() {
-            self.compute_bit_next();
+        if let Some(bit) = self.bit {
+            if bit.substeps > 1 {
+                self.compute_subcycled_bit_next();
+            } else {
+                self.compute_bit_next();
+            }
             return;
         }
         match self.bottom {
@@ -343,10 +451,111 @@ impl ExplicitStepper {
         bit.next = y;
         bit.force = force;
         bit.in_contact = force > 0.0;
+        bit.sub_next = y;
+        bit.sub_before_next = bit.now;
+        bit.acceleration = (y - 2.0 * bit.now + bit.prev) * inv_dt2;
         self.u_next[last] = match collar {
             None => y,
             Some((a, b)) => a + b * y,
         };
+    }
+
+    /// Unilateral contact below a shock sub, sub-cycled: the collar bottom
+    /// first (under the shock sub's force from the bit at level n), then the
+    /// bit body over M sub-steps of `h = dt/M` to n+1.
+    ///
+    /// Each sub-step solves `α y = R − (F(y) − WOB0)` for the body's next
+    /// sub-level y: `m (y⁺ − 2y + y⁻)/h² + (c₀ + η)(y⁺ − y⁻)/(2h) +
+    /// κ ((y⁺ + y⁻)/2 − x) − η ẋ = −(F − WOB0)`, F the contact law at the
+    /// averaged penetration, exactly as the unsplit step ([`contact_step`]).
+    fn compute_subcycled_bit_next(&mut self) {
+        let last = self.u.len() - 1;
+        let Some(body) = self.subcycled_body() else { return };
+        let dt = self.dt;
+        let Some(bit) = self.bit.as_mut() else { return };
+        let m_sub = bit.substeps;
+        let h = dt / f64::from(m_sub);
+        // The collar bottom first, under the shock sub's force from the bit at level n.
+        let Bottom::ShockSub { stiffness, damping: dashpot } = self.bottom else { return };
+        let bit_velocity = (bit.now - bit.sub_prev) / h;
+        let left = if last > 0 { self.coef_left[last] * self.u[last - 1] } else { 0.0 };
+        self.u_next[last] = self.coef_self[last] * self.u[last] + left - self.coef_prev[last] * self.u_prev[last]
+            + self.bottom_force_scale * (stiffness * bit.now + dashpot * bit_velocity);
+        let (x0, x1) = (self.u[last], self.u_next[last]);
+        let x_rate = (x1 - x0) / dt;
+        let c = bit.contact;
+        let mut surface = bit.surface;
+        let rock_cubic = RockCubic::new(self.rock_now, self.rock_next, dt);
+        let (inv_h2, half_inv_h) = (1.0 / (h * h), 0.5 / h);
+        let damping = body.ground_damping + body.dashpot;
+        let alpha = body.mass * inv_h2 + damping * half_inv_h + 0.5 * body.spring;
+        let f1 = 0.5 * c.rock_stiffness + c.rock_damping * half_inv_h;
+        let (inv_contact, inv_alpha) = (1.0 / (alpha + f1), 1.0 / alpha);
+        // The equation's weights on y and y⁻ (inertia, dashpots, the averaged
+        // shock sub) and the averaged contact's on y⁻.
+        let y_weight = 2.0 * body.mass * inv_h2;
+        let prev_weight = -body.mass * inv_h2 + damping * half_inv_h - 0.5 * body.spring;
+        let rock_weight = 0.5 * c.rock_stiffness - c.rock_damping * half_inv_h;
+        let (mut y_prev, mut y) = (bit.sub_prev, bit.now);
+        let inv_count = 1.0 / f64::from(m_sub);
+        let mut interval = BitSubsteps {
+            count: m_sub,
+            force_max: f64::NEG_INFINITY,
+            acceleration_min: f64::INFINITY,
+            acceleration_max: f64::NEG_INFINITY,
+            flight_time: 0.0,
+            lift_offs: 0,
+        };
+        let mut in_contact = bit.sub_in_contact;
+        for j in 0..m_sub {
+            let tau = f64::from(j) * inv_count;
+            let x = x0 + tau * (x1 - x0);
+            let (s, s_rate, s_accel) = rock_cubic.at(tau);
+            // (s(t+h) + s(t−h))/2 = s + h² s̈/2 to O(h⁴).
+            let (offset, offset_rate) = surface.map_or((0.0, 0.0), |s| (s.offset(), s.rate));
+            let rock_mean = s + 0.5 * h * h * s_accel + offset;
+            let rock_velocity = s_rate + offset_rate;
+            // `contact_step`, regrouped so that only `free` waits on the
+            // previous sub-step (the drive and the rock's terms do not) and
+            // with its divisions hoisted: the sub-steps are a chain, and its
+            // latency is their cost.
+            let drive = body.spring * x + body.dashpot * x_rate + c.static_wob;
+            let rock_term = c.static_wob - c.rock_stiffness * rock_mean - c.rock_damping * rock_velocity;
+            let free = y_weight * y + prev_weight * y_prev;
+            let contact_y = (free - rock_weight * y_prev + (drive - rock_term)) * inv_contact;
+            let contact_force = rock_term + rock_weight * y_prev + f1 * contact_y;
+            let flight_y = (free + drive) * inv_alpha;
+            let touching = contact_force >= 0.0;
+            let (y_next, force) = if touching { (contact_y, contact_force) } else { (flight_y, 0.0) };
+            let acceleration = (y_next - 2.0 * y + y_prev) * inv_h2;
+            interval.force_max = interval.force_max.max(force);
+            interval.acceleration_min = interval.acceleration_min.min(acceleration);
+            interval.acceleration_max = interval.acceleration_max.max(acceleration);
+            if let Some(drilled) = surface.as_mut() {
+                drilled.advance(force, h);
+            }
+            let touching = touching && force > 0.0;
+            if !touching {
+                interval.flight_time += h;
+                if in_contact {
+                    interval.lift_offs += 1;
+                }
+            }
+            in_contact = touching;
+            if j == 0 {
+                bit.force = force;
+                bit.in_contact = touching;
+                bit.sub_next = y_next;
+                bit.acceleration = acceleration;
+            }
+            y_prev = y;
+            y = y_next;
+        }
+        bit.sub_in_contact = in_contact;
+        bit.sub_before_next = y_prev;
+        bit.next = y;
+        bit.interval = interval;
+        bit.surface_next = surface;
     }
 
     /// The state at the current level n, with its neighbours n−1 and n+1
@@ -364,13 +573,18 @@ impl ExplicitStepper {
             node_mass: &self.node_mass,
             node_damping: &self.node_damping,
             element_stiffness: &self.element_stiffness,
-            bit: self.bit.map(|b| BitView {
-                displacement: b.now,
-                velocity: (b.next - b.prev) / (2.0 * self.dt),
-                acceleration: (b.next - 2.0 * b.now + b.prev) / (self.dt * self.dt),
-                contact_force: b.force,
-                in_contact: b.in_contact,
-                drilled_depth: b.surface.map_or(0.0, |s| s.drilled),
+            bit: self.bit.map(|b| {
+                // Central differences at the bit's own step (the string's when not sub-cycled).
+                let h = self.dt / f64::from(b.substeps);
+                BitView {
+                    displacement: b.now,
+                    velocity: (b.sub_next - b.sub_prev) / (2.0 * h),
+                    acceleration: b.acceleration,
+                    contact_force: b.force,
+                    in_contact: b.in_contact,
+                    drilled_depth: b.surface.map_or(0.0, |s| s.drilled),
+                    substeps: (b.substeps > 1).then_some(b.interval),
+                }
             }),
             operation: self.operation.view(self.time(), self.block_now, self.rpm_now),
         }
@@ -389,8 +603,16 @@ impl ExplicitStepper {
         if let Some(bit) = self.bit.as_mut() {
             bit.prev = bit.now;
             bit.now = bit.next;
-            if let Some(surface) = bit.surface.as_mut() {
-                surface.drilling.rpm = self.operation.scheduled_rpm(t).unwrap_or(surface.drilling.rpm);
+            bit.sub_prev = bit.sub_before_next;
+            // The drilling RPM of the step ahead: the schedule's at tⁿ.
+            let rpm = self.operation.scheduled_rpm(t);
+            if bit.substeps > 1 {
+                bit.surface = bit.surface_next;
+                if let (Some(surface), Some(rpm)) = (bit.surface.as_mut(), rpm) {
+                    surface.drilling.rpm = rpm;
+                }
+            } else if let Some(surface) = bit.surface.as_mut() {
+                surface.drilling.rpm = rpm.unwrap_or(surface.drilling.rpm);
                 surface.advance(bit.force, self.dt);
             }
         }
@@ -500,6 +722,11 @@ impl Persist for ExplicitStepper {
             [bit.prev, bit.now, bit.next, bit.force] = levels;
             state.bool("bit/in_contact", &mut bit.in_contact)?;
             persist_surface(state, &mut bit.surface)?;
+            // Sub-cycling: the sub-level before n and whether it touched
+            // (the next step's first sub-step and lift-off count need them).
+            state.constant("bit/substeps", f64::from(bit.substeps))?;
+            state.f64("bit/sub_prev", &mut bit.sub_prev)?;
+            state.bool("bit/sub_in_contact", &mut bit.sub_in_contact)?;
         }
         crate::operation::persist_operation(
             state,
@@ -519,6 +746,51 @@ impl Persist for ExplicitStepper {
         self.rock_now = self.operation.rock(&self.rock, at(self.step));
         self.rock_next = self.operation.rock(&self.rock, at(self.step + 1));
         Ok(())
+    }
+}
+
+/// The fewest sub-steps of `dt` (s) for which the contact step
+/// `2√(mass/stiffness)` (kg, N/m) spans [`SUBSTEPS_PER_CONTACT_STEP`] of
+/// them; 1 when dt already does, or when more than [`MAX_SUBSTEPS`] would
+/// be needed (a quasi-static bit).
+pub fn substeps_for(dt: f64, mass: f64, stiffness: f64) -> u32 {
+    if !(stiffness > 0.0 && mass > 0.0) {
+        return 1;
+    }
+    let wanted = (dt * SUBSTEPS_PER_CONTACT_STEP / (2.0 * (mass / stiffness).sqrt())).ceil();
+    if wanted.is_finite() && wanted <= f64::from(MAX_SUBSTEPS) {
+        wanted.max(1.0) as u32
+    } else {
+        1
+    }
+}
+
+/// The rock surface between levels n (`a`, at τ = 0) and n+1 (`b`, τ = 1) of
+/// a step dt (s): the cubic Hermite interpolant of s and ṡ as power-series
+/// coefficients in τ (m), and s̈ at both ends (m/s²), evaluated by
+/// [`RockCubic::at`].
+#[derive(Debug, Clone, Copy)]
+struct RockCubic {
+    c: [f64; 4],
+    dt: f64,
+    accel: (f64, f64),
+}
+
+impl RockCubic {
+    fn new(a: RockMotion, b: RockMotion, dt: f64) -> Self {
+        let (s0, s1, v0, v1) = (a.displacement, b.displacement, dt * a.velocity, dt * b.velocity);
+        // s(τ) = s0 h00 + v0 h10 + s1 h01 + v1 h11, regrouped by powers of τ.
+        let c = [s0, v0, 3.0 * (s1 - s0) - 2.0 * v0 - v1, 2.0 * (s0 - s1) + v0 + v1];
+        RockCubic { c, dt, accel: (a.acceleration, b.acceleration) }
+    }
+
+    /// s, ṡ and s̈ (linear between the levels) at τ (m, m/s, m/s²).
+    #[inline]
+    fn at(&self, tau: f64) -> (f64, f64, f64) {
+        let c = &self.c;
+        let s = c[0] + tau * (c[1] + tau * (c[2] + tau * c[3]));
+        let rate = (c[1] + tau * (2.0 * c[2] + tau * 3.0 * c[3])) / self.dt;
+        (s, rate, self.accel.0 + tau * (self.accel.1 - self.accel.0))
     }
 }
 
@@ -557,5 +829,37 @@ fn interior_update(
     for i in 0..m {
         u_next[i] =
             coef_self[i] * centre[i] + coef_left[i] * left[i] + coef_right[i] * right[i] - coef_prev[i] * u_prev[i];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The rock's cubic between two levels meets both levels' s and ṡ, and
+    /// reproduces a cubic exactly (s = t³ over [1, 1.5]).
+    #[test]
+    fn rock_cubic_interpolates_the_levels() {
+        let motion = |t: f64| RockMotion { displacement: t * t * t, velocity: 3.0 * t * t, acceleration: 6.0 * t };
+        let (dt, t0) = (0.5, 1.0);
+        let cubic = RockCubic::new(motion(t0), motion(t0 + dt), dt);
+        for tau in [0.0, 0.3, 0.5, 1.0] {
+            let (s, rate, accel) = cubic.at(tau);
+            let exact = motion(t0 + tau * dt);
+            assert!((s - exact.displacement).abs() < 1e-14, "{tau}: {s}");
+            assert!((rate - exact.velocity).abs() < 1e-13, "{tau}: {rate}");
+            // s̈ is linear for a cubic, so exact too.
+            assert!((accel - exact.acceleration).abs() < 1e-13, "{tau}: {accel}");
+        }
+    }
+
+    /// Sub-steps: the fewest for 20 per contact step, 1 when resolved or
+    /// beyond the cap.
+    #[test]
+    fn substeps_resolve_the_contact_step() {
+        // 2√(136/1e9) = 0.7378 ms; dt = 0.6 ms → ceil(0.6·20/0.7378) = 17.
+        assert_eq!(substeps_for(0.6e-3, 136.0, 1e9), 17);
+        assert_eq!(substeps_for(1e-5, 136.0, 1e9), 1);
+        assert_eq!(substeps_for(0.6e-3, 1e-3, 1e11), 1);
     }
 }

@@ -21,9 +21,9 @@ pub mod state;
 pub mod thomas;
 
 pub use alpha::{AlphaError, GeneralizedAlpha};
-pub use boundary::{BitContact, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top};
+pub use boundary::{BitContact, BitSubsteps, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top};
 pub use cholesky::{FactorizationError, SparseCholesky};
-pub use explicit::ExplicitStepper;
+pub use explicit::{substeps_for, ExplicitStepper, MAX_SUBSTEPS, SUBSTEPS_PER_CONTACT_STEP};
 pub use implicit::{ImplicitError, ImplicitStepper};
 pub use operation::{AutodrillerState, BlockMotion, Operation, OperationView};
 pub use partitioned::PartitionedLdlt;

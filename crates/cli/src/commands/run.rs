@@ -132,7 +132,7 @@ pub fn run(config: &Path, options: RunOptions) -> Result<(), Failure> {
         let model = prepared.model();
         let part = steady_part(crate::simulation::steady_part_start(model), model.simulation.duration);
         if model.schedule.is_some() {
-            println!(
+            outln!(
                 "  (the whole run, every change of the schedule included; the schedule is constant from t = {:.3} s)",
                 crate::simulation::last_constant_stretch(model)
             );
@@ -348,6 +348,8 @@ pub fn execute_from(
     let mut summary = summary_attributes(&statistics, &prepared.statics, &plan);
     summary.push(("simulated_time".into(), AttrValue::F64(simulated)));
     summary.extend(steady_attributes(&steady));
+    // The transient's decay rate behind the verdict (NaN: none was found).
+    summary.push(("steady_decay_rate".into(), AttrValue::F64(prepared.decay_rate.unwrap_or(f64::NAN))));
     // Which part of the run the steady figures cover (the schedule's last
     // constant stretch; without a schedule 0 and the second half).
     let model = prepared.model();

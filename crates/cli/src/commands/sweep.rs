@@ -12,6 +12,7 @@ use crate::sweep::slurm::{self, Layout, SlurmRequest, SweepCommand};
 use crate::sweep::spec::{case_count, case_indices, case_overrides, parse_vary, Varied};
 use crate::sweep::{prepare_case, run_case, CaseResult, SweepBase, SweepSettings, ANALYTIC_QUANTITIES, QUANTITIES};
 use anyhow::anyhow;
+use bitbounce_analytic::ResponsePoint;
 use bitbounce_model::{load_file, Contact};
 use bitbounce_store::{write_table, AttrValue, Column};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -92,7 +93,12 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
     if !(tolerance > 0.0 && tolerance.is_finite()) {
         return Err(anyhow!("--tolerance {tolerance}: must be a positive number")).bad_input();
     }
-    let settings = SweepSettings { max_duration, tolerance, analytic: request.analytic };
+    let settings = SweepSettings {
+        max_duration,
+        extend_to_decay: request.max_duration.is_none(),
+        tolerance,
+        analytic: request.analytic,
+    };
     let identity = SweepIdentity { count, fingerprint: fingerprint(&base.resolved, &varied, &settings), shard: None };
     if let Some(slurm) = &request.slurm {
         return slurm_jobs(&request, slurm, &varied, count);
@@ -192,7 +198,25 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
         Onset { ratios: checked.onset_ratios, grid: grid.flatten() }
     });
 
-    write_sweep(&request.output, &base.resolved, &varied, &identity, &results, onset.as_ref(), request.overwrite)?;
+    // One varied rotary speed with --analytic: the analytic curve on a fine grid of its own.
+    // Like the onset grid it is the whole sweep's: shard 0 alone writes it.
+    let dense = match varied.as_slice() {
+        [v] if request.analytic && v.key == "bit.rpm" && first == 0 => {
+            let (si, _) = v.si_values();
+            let finite = si.iter().copied().filter(|x| x.is_finite());
+            let (min, max) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+            crate::commands::analytic::dense_response(&base.model, min, max)
+        }
+        _ => None,
+    };
+    let table = SweepTable {
+        varied: &varied,
+        identity: &identity,
+        results: &results,
+        onset: onset.as_ref(),
+        dense: dense.as_deref(),
+    };
+    write_sweep(&request.output, &base.resolved, &table, request.overwrite)?;
     journal.remove().runtime()?;
     if !request.quiet {
         print_table(&varied, first, &results, onset.as_ref());
@@ -247,6 +271,7 @@ fn journal_fingerprint(resolved: &str, request: &SweepRequest<'_>, settings: &Sw
     let max_duration = format!("{:016x}", settings.max_duration.to_bits());
     let tolerance = format!("{:016x}", settings.tolerance.to_bits());
     let analytic = settings.analytic.to_string();
+    let extend = settings.extend_to_decay.to_string();
     Fingerprint::of(&[
         ("version", env!("CARGO_PKG_VERSION")),
         ("config", resolved),
@@ -254,6 +279,7 @@ fn journal_fingerprint(resolved: &str, request: &SweepRequest<'_>, settings: &Sw
         ("--max-duration", &max_duration),
         ("--tolerance", &tolerance),
         ("--analytic", &analytic),
+        ("extend_to_decay", &extend),
         ("--shard", &shard),
     ])
 }
@@ -446,18 +472,52 @@ fn onset_columns(onset: &Onset, columns: &mut Vec<Column>, attrs: &mut Attrs) {
     attrs.push((ratio, vec![doc(RATIO_DOC)]));
 }
 
+/// One analytic quantity of a [`ResponsePoint`].
+type Pick = fn(&ResponsePoint) -> f64;
+
+/// Where a rotary-speed sweep with `--analytic` keeps its dense analytic curve.
+pub const DENSE: &str = "/sweep/analytic/dense/";
+
 /// The table: `/sweep/parameters/<key>`, `/sweep/<quantity>`, `/sweep/analytic/<quantity>`.
-fn write_sweep(
-    output: &Path,
-    config: &str,
-    varied: &[Varied],
-    identity: &SweepIdentity,
-    results: &[CaseResult],
-    onset: Option<&Onset>,
-    overwrite: bool,
-) -> Result<(), Failure> {
+/// What a sweep file holds besides its config.
+struct SweepTable<'a> {
+    varied: &'a [Varied],
+    identity: &'a SweepIdentity,
+    results: &'a [CaseResult],
+    onset: Option<&'a Onset>,
+    /// The analytic curve on its own fine grid (one varied RPM, `--analytic`).
+    dense: Option<&'a [ResponsePoint]>,
+}
+
+fn write_sweep(output: &Path, config: &str, table: &SweepTable<'_>, overwrite: bool) -> Result<(), Failure> {
+    let SweepTable { varied, identity, results, onset, dense } = *table;
     let mut columns = Vec::new();
     let first = identity.shard.as_ref().map_or(0, |(_, cases)| cases.start);
+    if let Some(points) = dense {
+        // `/sweep/analytic/dense/bit.rpm` and the analytic quantities under their sweep names.
+        columns.push(Column {
+            path: format!("{DENSE}bit.rpm"),
+            units: "rpm".into(),
+            values: points.iter().map(|p| p.rpm).collect(),
+        });
+        let pick: [(&str, Pick); 7] = [
+            ("amplitude_top", |p| p.amplitude_top),
+            ("amplitude_collar_bottom", |p| p.amplitude_collar_bottom),
+            ("wob_fluctuation", |p| p.wob_amplitude),
+            ("hook_load_fluctuation", |p| p.hook_load_amplitude),
+            ("hook_load_scenario1_fluctuation", |p| p.hook_load_scenario1_amplitude),
+            ("hook_load_scenario2_fluctuation", |p| p.hook_load_scenario2_amplitude),
+            ("acceleration_top", |p| p.acceleration_top),
+        ];
+        for ((name, value), (check, units)) in pick.iter().zip(ANALYTIC_QUANTITIES) {
+            debug_assert_eq!(*name, check);
+            columns.push(Column {
+                path: format!("{DENSE}{name}"),
+                units: units.to_string(),
+                values: points.iter().map(value).collect(),
+            });
+        }
+    }
     for (k, v) in varied.iter().enumerate() {
         let (si, units) = v.si_values();
         let values = (first..first + results.len()).map(|i| si[case_indices(varied, i)[k]]).collect();
@@ -473,7 +533,14 @@ fn write_sweep(
             columns.push(Column { path: format!("/sweep/analytic/{name}"), units: units.to_string(), values });
         }
     }
-    let whole_sweep: &[&str] = if onset.is_some_and(|o| o.grid.is_some()) { &[GRID_GROUP] } else { &[] };
+    // Data of the whole sweep, not a row per case (a shard 0 holds it, merge copies it once).
+    let mut whole_sweep: Vec<&str> = Vec::new();
+    if onset.is_some_and(|o| o.grid.is_some()) {
+        whole_sweep.push(GRID_GROUP);
+    }
+    if dense.is_some() {
+        whole_sweep.push(DENSE.trim_end_matches('/'));
+    }
     let mut sweep_attrs = vec![
         ("varied".to_string(), AttrValue::Str(varied.iter().map(|v| v.key.as_str()).collect::<Vec<_>>().join(","))),
         (
@@ -481,7 +548,7 @@ fn write_sweep(
             AttrValue::Str(varied.iter().map(|v| v.values.len().to_string()).collect::<Vec<_>>().join(",")),
         ),
     ];
-    sweep_attrs.extend(identity.attributes(whole_sweep));
+    sweep_attrs.extend(identity.attributes(&whole_sweep));
     let mut group_attrs = vec![("/sweep".to_string(), sweep_attrs)];
     for v in varied {
         group_attrs.push((

@@ -54,7 +54,7 @@ pub fn check_cases(
                 let checked = (stepper_memory(model), model.bit.contact == Contact::Unilateral, onset_ratio(model));
                 let _alone = (checked.0 * cores as u128 > u128::from(available))
                     .then(|| LARGE_CASE.lock().unwrap_or_else(|p| p.into_inner()));
-                prepare_loaded_case(loaded, &case)?;
+                prepare_loaded_case(loaded, &case, settings)?;
                 Ok(checked)
             })
             .collect()

@@ -16,14 +16,15 @@ use crate::failure::{Classify, Failure};
 use crate::prepare::{check_memory, prepare_loaded, Prepared};
 use crate::simulation::{simulate_observed, Until};
 use bitbounce_analytic::steady_state;
-use bitbounce_integrator::{Observer, ObserverError, RunError, RunOutcome, Scheduled, StateView};
+use bitbounce_coupling::{transient_decay_time, MIN_SAMPLES_PER_PERIOD};
+use bitbounce_integrator::{Observer, ObserverError, RunError, RunOutcome, Scheduled, StateView, StepPlan};
 use bitbounce_mesh::Mesh;
 use bitbounce_model::{load_str_in, Contact, LoadedConfig, Scheme};
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The time-domain figures of a case, with their units, in column order.
-pub const QUANTITIES: [(&str, &str); 16] = [
+pub const QUANTITIES: [(&str, &str); 18] = [
     ("amplitude_top", "m"),
     ("amplitude_collar_bottom", "m"),
     ("amplitude_bit", "m"),
@@ -40,6 +41,8 @@ pub const QUANTITIES: [(&str, &str); 16] = [
     ("rop_mean", "m/s"),
     ("rop_static", "m/s"),
     ("rop_reduction_percent", "%"),
+    ("decay_rate", "1/s"),
+    ("transient_decay_time", "s"),
 ];
 
 /// The analytic figures, with their units, in column order.
@@ -58,6 +61,9 @@ pub const ANALYTIC_QUANTITIES: [(&str, &str); 7] = [
 pub struct SweepSettings {
     /// Longest a case may run, s.
     pub max_duration: f64,
+    /// No `--max-duration` given: a bonded case runs at least until its
+    /// start-up transient has decayed (past `max_duration` if need be).
+    pub extend_to_decay: bool,
     /// Period-to-period change at which a case has settled.
     pub tolerance: f64,
     pub analytic: bool,
@@ -115,24 +121,48 @@ pub fn load_case(base: &SweepBase<'_>, case: &[String], settings: &SweepSettings
         }
         Scheme::Implicit => simulation.time_step.unwrap_or(0.0),
     };
-    loaded.model.simulation.output_interval = simulation.output_interval.max(dt);
+    // The fit is sampled at least MIN_SAMPLES_PER_PERIOD times a period.
+    let omega = loaded.model.bit.excitation_angular_frequency();
+    let fine = if omega > 0.0 { std::f64::consts::TAU / omega / MIN_SAMPLES_PER_PERIOD } else { f64::INFINITY };
+    loaded.model.simulation.output_interval = simulation.output_interval.min(fine).max(dt);
     Ok(loaded)
 }
 
 /// Loads and prepares one case (mesh, plan, factorisation).
 pub fn prepare_case(base: &SweepBase<'_>, case: &[String], settings: &SweepSettings) -> Result<Prepared, Failure> {
-    prepare_loaded_case(load_case(base, case, settings)?, case)
+    prepare_loaded_case(load_case(base, case, settings)?, case, settings)
 }
 
-/// Prepares a case loaded by [`load_case`]; errors name the case.
-pub fn prepare_loaded_case(loaded: LoadedConfig, case: &[String]) -> Result<Prepared, Failure> {
-    prepare_loaded(loaded).map_err(|f| {
+/// Prepares a case loaded by [`load_case`]; errors name the case. With
+/// [`SweepSettings::extend_to_decay`] a bonded case's duration is raised to
+/// its [`transient_decay_time`] plus the fit window and two periods, so it
+/// can settle.
+pub fn prepare_loaded_case(
+    loaded: LoadedConfig,
+    case: &[String],
+    settings: &SweepSettings,
+) -> Result<Prepared, Failure> {
+    let named = |f: Failure| {
         let message = format!("sweep case {}: {}", case.join(" "), f.message());
         match f {
             Failure::BadInput(_) => Failure::BadInput(anyhow::anyhow!(message)),
             Failure::Runtime(_) => Failure::Runtime(anyhow::anyhow!(message)),
         }
-    })
+    };
+    let mut prepared = prepare_loaded(loaded).map_err(named)?;
+    let model = prepared.model();
+    let omega = model.bit.excitation_angular_frequency();
+    if settings.extend_to_decay && model.bit.contact == Contact::Bonded && model.rop.is_none() && omega > 0.0 {
+        if let Some(rate) = prepared.decay_rate {
+            let periods = (model.simulation.steady_periods + 2) as f64 * std::f64::consts::TAU / omega;
+            let needed = transient_decay_time(rate, model.bit.ramp, settings.tolerance) + periods;
+            if needed.is_finite() && needed > model.simulation.duration {
+                prepared.config.model.simulation.duration = needed;
+                prepared.plan = StepPlan::of(prepared.model(), &prepared.mesh, false).bad_input().map_err(named)?;
+            }
+        }
+    }
+    Ok(prepared)
 }
 
 /// Raises a case's own stop flag when the process is asked to stop, so a
@@ -211,6 +241,8 @@ pub fn run_case(prepared: &Prepared, settings: &SweepSettings, interrupt: &Atomi
             Some(rop) if failure.is_none() => rop.reduction_percent(wob_mean),
             _ => f64::NAN,
         },
+        prepared.decay_rate.unwrap_or(f64::NAN),
+        prepared.decay_rate.map_or(f64::NAN, |rate| transient_decay_time(rate, model.bit.ramp, settings.tolerance)),
     ];
     let analytic = settings.analytic.then(|| {
         let omega = model.bit.excitation_angular_frequency();

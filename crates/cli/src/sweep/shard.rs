@@ -133,6 +133,7 @@ pub fn fingerprint(resolved_config: &str, varied: &[Varied], settings: &SweepSet
     field("max_duration", &settings.max_duration.to_bits().to_le_bytes());
     field("tolerance", &settings.tolerance.to_bits().to_le_bytes());
     field("analytic", &[u8::from(settings.analytic)]);
+    field("extend_to_decay", &[u8::from(settings.extend_to_decay)]);
     let digest = hash.finalize();
     let hex: String = digest.iter().map(|b| format!("{b:02x}")).collect();
     format!("sha256:{hex}")
@@ -208,7 +209,7 @@ mod tests {
 
     #[test]
     fn fingerprint_changes_with_each_input() {
-        let settings = SweepSettings { max_duration: 10.0, tolerance: 1e-3, analytic: false };
+        let settings = SweepSettings { max_duration: 10.0, extend_to_decay: false, tolerance: 1e-3, analytic: false };
         let varied = vec![parse_vary("bit.rpm=60,80").unwrap()];
         let base = fingerprint("a = 1", &varied, &settings);
         assert!(base.starts_with("sha256:") && base.len() == 7 + 64);
@@ -221,6 +222,7 @@ mod tests {
             fingerprint("a = 1", &varied, &SweepSettings { max_duration: 11.0, ..settings }),
             fingerprint("a = 1", &varied, &SweepSettings { tolerance: 2e-3, ..settings }),
             fingerprint("a = 1", &varied, &SweepSettings { analytic: true, ..settings }),
+            fingerprint("a = 1", &varied, &SweepSettings { extend_to_decay: true, ..settings }),
         ];
         others.push(base);
         let distinct: std::collections::HashSet<_> = others.iter().collect();

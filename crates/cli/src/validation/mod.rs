@@ -6,8 +6,10 @@
 //! continuum's. Every comparison carries its tolerance and verdict.
 
 pub mod cases;
+pub mod contact;
 pub mod implicit;
 pub mod report;
+pub mod resonance;
 
 use crate::failure::{Classify, Failure};
 use crate::prepare::prepare_loaded;

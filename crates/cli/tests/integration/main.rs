@@ -13,6 +13,7 @@ mod output_files;
 mod plot;
 mod robustness;
 mod run;
+mod settling;
 mod shard;
 mod sweep;
 mod torque_drag;
