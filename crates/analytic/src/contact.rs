@@ -6,7 +6,7 @@
 //! rock-surface amplitude a0, so the onset is `|ΔF/a0|·a0 = WOB0`.
 //!
 //! Bonded contact: `ΔF` is the seed eq. 10 dynamic WOB `−N(L)`
-//! ([`crate::SteadyState::wob`]). Unilateral contact (design.md §1, issue
+//! ([`crate::SteadyState::wob`]). Unilateral contact (docs/model.md, issue
 //! 5): the bit is a body of mass m_b on the rock spring and dashpot
 //! `Z_r = k_r + iωc_r`, below the shock sub `Z_s = K + iωc_s` or lumped with
 //! the collar bottom when there is none, and `ΔF = Z_r (U_bit − S)`. For

@@ -1,5 +1,5 @@
 //! The frequency-domain side of bitbounce: the exact damped steady state of
-//! the drill-string axial model (design.md §1; seed eq. 7a/7b with the rig
+//! the drill-string axial model (docs/model.md; seed eq. 7a/7b with the rig
 //! mass-spring on top and a rigid or shock-sub bottom, Kreisle & Vance's
 //! solution) for any number of sections, its frequency response over RPM,
 //! the natural frequencies, critical RPMs and mode shapes of the undamped,

@@ -1,6 +1,6 @@
 //! Frequency response: the steady state swept over rotary speed, one
 //! [`ResponsePoint`] per RPM, with exactly the columns of the HDF5 table
-//! `/frequency_response/…` (design.md §3; amplitudes are peak values, SI),
+//! `/frequency_response/…` (docs/contract.md; amplitudes are peak values, SI),
 //! plus the two seed hook-load scenarios and the top phase. Also the peak of
 //! the damped top amplitude in an RPM range (the damped resonance).
 

@@ -59,6 +59,13 @@ impl Prepared {
             ));
         }
         warnings.extend(self.sampling_warning());
+        let pressure = bitbounce_model::schedule::ScheduleKey::PressureGradient;
+        if let Some(schedule) = model.schedule.as_ref().filter(|s| s.track(pressure).is_some()) {
+            warnings.push(format!(
+                "`{}`: the schedule's pressure_gradient is read and stored but not yet applied in time; the eq. 2 fluid-flow force stays the static one of fluid.pressure_gradient",
+                schedule.origin(pressure)
+            ));
+        }
         if let Some(advice) = self.unresolved_implicit_contact() {
             let ringing = if model.simulation.rho_infinity == 1.0 {
                 "; with rho_infinity = 1 (the trapezoidal rule) the contact force also rings undamped"
@@ -157,6 +164,10 @@ pub struct PrepareOptions {
     /// `--force`: an implicit `simulation.time_step` above a quarter of the
     /// excitation period.
     pub force: bool,
+    /// Leave [`Prepared::decay_rate`] out (`None`): a sweep's checking pass
+    /// only validates its cases, and the damped-mode search is most of a
+    /// case's preparation (about 2 ms).
+    pub skip_decay_rate: bool,
 }
 
 /// Loads, meshes and plans a config.
@@ -181,7 +192,7 @@ pub fn prepare_loaded_with(config: LoadedConfig, options: PrepareOptions) -> Res
     let mesh = Mesh::new(&model.sections, model.simulation.elements).bad_input()?;
     let plan = StepPlan::of(model, &mesh, options.force).bad_input()?;
     let statics = StaticState::from_model(model);
-    let decay_rate = decay_rate(model);
+    let decay_rate = if options.skip_decay_rate { None } else { decay_rate(model) };
     let prepared = Prepared { config, mesh, plan, statics, decay_rate };
     if prepared.model().simulation.scheme == Scheme::Implicit {
         // Factorise once now, so a singular system is bad input before any file exists.

@@ -1,6 +1,6 @@
 //! The run's main observer: each step it couples the end forces to WOB and
 //! hook loads and updates the run statistics; every output stride it stores
-//! one sample of every series of the HDF5 layout (design.md §3).
+//! one sample of every series of the HDF5 layout (docs/contract.md).
 
 use bitbounce_coupling::bounce::{BounceTracker, ContactSample, SubstepContact};
 use bitbounce_coupling::rop::RopTracker;

@@ -1,4 +1,4 @@
-//! The coupled forces each step (design.md §1), all in N.
+//! The coupled forces each step (docs/model.md), all in N.
 
 use crate::statics::StaticState;
 
@@ -35,7 +35,7 @@ pub struct ForceInputs {
     pub rig: f64,
 }
 
-/// The four coupled forces of design.md §1 at one time.
+/// The four coupled forces of docs/model.md at one time.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CoupledForces {
     pub wob: f64,

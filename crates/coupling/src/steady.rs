@@ -406,6 +406,9 @@ impl Persist for SteadyStateTracker {
             .chunks_exact(per_period.max(1))
             .map(|period| period.chunks_exact(HarmonicSums::FIELDS).map(HarmonicSums::from_array).collect())
             .collect();
+        // The verdict's clock (the sampling and the decay rate behind it
+        // come from the config, which the checkpoint's fingerprint matches).
+        state.f64("last_time", &mut self.last_time)?;
         Ok(())
     }
 }

@@ -218,12 +218,14 @@ impl DrilledSurface {
 }
 
 impl Persist for DrilledSurface {
-    /// The drilled and fed lengths and the last rate; the law and the feed
-    /// come from the config.
+    /// The drilled and fed lengths, the last rate and the drilling RPM
+    /// (a schedule changes it step by step); the law and the feed come from
+    /// the config.
     fn persist(&mut self, state: &mut dyn StateVisitor) -> Result<(), StateError> {
         let mut lengths = [self.drilled, self.fed, self.rate];
         state.f64s("drilled_fed_rate", &mut lengths)?;
         [self.drilled, self.fed, self.rate] = lengths;
+        state.f64s("rpm", std::slice::from_mut(&mut self.drilling.rpm))?;
         Ok(())
     }
 }

@@ -1,5 +1,5 @@
 //! Time integration of the discretised string: the boundary conditions of
-//! design.md §1 (drawworks mass–spring–dashpot on top; rigid or shock-sub
+//! docs/model.md (drawworks mass–spring–dashpot on top; rigid or shock-sub
 //! bottom riding the moving rock surface; the operation in time — scheduled
 //! RPM and amplitude, the moving drawworks block, a fixed or velocity-driven
 //! top, the autodriller — in [`operation`]), the explicit central-difference

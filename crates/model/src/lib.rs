@@ -1,7 +1,7 @@
 //! The physical problem bitbounce solves, in SI units: the string's sections,
 //! the rig (drawworks mass and spring), the shock sub, the bit and its
 //! excitation, the drilling fluid and the simulation settings. It reads the
-//! TOML config of design.md §3 (every dimensional value a string with a unit),
+//! TOML config of docs/contract.md (every dimensional value a string with a unit),
 //! applies `--set` overrides, rejects unknown keys with a suggestion and
 //! checks every value, naming the key in each error.
 

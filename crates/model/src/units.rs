@@ -387,7 +387,7 @@ mod tests {
         q.value
     }
 
-    /// Every unit design.md §3 requires, against hand-computed SI values.
+    /// Every unit docs/contract.md requires, against hand-computed SI values.
     #[test]
     fn every_contract_unit_matches_hand_value() {
         use Dimension as D;

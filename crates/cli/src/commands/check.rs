@@ -43,7 +43,7 @@ const CHECK_MODES: usize = 3;
 pub const RESOLVED_STEPS_FRACTION: f64 = 1.0 / 20.0;
 
 pub fn check(config: &Path, overrides: &[String], json: bool, force: bool) -> Result<(), Failure> {
-    let prepared = prepare_with(config, overrides, PrepareOptions { force })?;
+    let prepared = prepare_with(config, overrides, PrepareOptions { force, ..PrepareOptions::default() })?;
     let resolution = TimeResolution::of(&prepared);
     if json {
         let text = serde_json::to_string_pretty(&report_json(&prepared, &resolution)).runtime()?;

@@ -73,7 +73,8 @@ pub fn run(config: &Path, options: RunOptions) -> Result<(), Failure> {
     if let Some(interval) = &options.checkpoint_interval {
         overrides.push(format!("simulation.checkpoint_interval={interval}"));
     }
-    let prepared = prepare_with(config, &overrides, PrepareOptions { force: options.force })?;
+    let prepared =
+        prepare_with(config, &overrides, PrepareOptions { force: options.force, ..PrepareOptions::default() })?;
     let output = options.output.clone().unwrap_or_else(|| default_output(config));
     let mut inputs = config_inputs(config);
     inputs.extend(options.initial_state.iter().cloned());

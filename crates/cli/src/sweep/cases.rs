@@ -4,7 +4,7 @@
 
 use super::onset::onset_ratio;
 use super::spec::{case_overrides, Varied};
-use super::{load_case, prepare_loaded_case, SweepBase, SweepSettings};
+use super::{check_loaded_case, load_case, SweepBase, SweepSettings};
 use crate::failure::{Classify, Failure};
 use crate::prepare::stepper_memory;
 use anyhow::anyhow;
@@ -54,7 +54,7 @@ pub fn check_cases(
                 let checked = (stepper_memory(model), model.bit.contact == Contact::Unilateral, onset_ratio(model));
                 let _alone = (checked.0 * cores as u128 > u128::from(available))
                     .then(|| LARGE_CASE.lock().unwrap_or_else(|p| p.into_inner()));
-                prepare_loaded_case(loaded, &case, settings)?;
+                check_loaded_case(loaded, &case)?;
                 Ok(checked)
             })
             .collect()

@@ -133,6 +133,23 @@ pub fn prepare_case(base: &SweepBase<'_>, case: &[String], settings: &SweepSetti
     prepare_loaded_case(load_case(base, case, settings)?, case, settings)
 }
 
+/// Checks a case loaded by [`load_case`] as [`prepare_loaded_case`] would
+/// prepare it (mesh, plan, an implicit case's factorisation), without its
+/// decay rate: the checking pass keeps nothing of it.
+pub fn check_loaded_case(loaded: LoadedConfig, case: &[String]) -> Result<(), Failure> {
+    let options = crate::prepare::PrepareOptions { skip_decay_rate: true, ..Default::default() };
+    crate::prepare::prepare_loaded_with(loaded, options).map(drop).map_err(|f| named_case(case, f))
+}
+
+/// A failure of `case`, with the case named.
+fn named_case(case: &[String], f: Failure) -> Failure {
+    let message = format!("sweep case {}: {}", case.join(" "), f.message());
+    match f {
+        Failure::BadInput(_) => Failure::BadInput(anyhow::anyhow!(message)),
+        Failure::Runtime(_) => Failure::Runtime(anyhow::anyhow!(message)),
+    }
+}
+
 /// Prepares a case loaded by [`load_case`]; errors name the case. With
 /// [`SweepSettings::extend_to_decay`] a bonded case's duration is raised to
 /// its [`transient_decay_time`] plus the fit window and two periods, so it
@@ -142,13 +159,7 @@ pub fn prepare_loaded_case(
     case: &[String],
     settings: &SweepSettings,
 ) -> Result<Prepared, Failure> {
-    let named = |f: Failure| {
-        let message = format!("sweep case {}: {}", case.join(" "), f.message());
-        match f {
-            Failure::BadInput(_) => Failure::BadInput(anyhow::anyhow!(message)),
-            Failure::Runtime(_) => Failure::Runtime(anyhow::anyhow!(message)),
-        }
-    };
+    let named = |f: Failure| named_case(case, f);
     let mut prepared = prepare_loaded(loaded).map_err(named)?;
     let model = prepared.model();
     let omega = model.bit.excitation_angular_frequency();

@@ -165,3 +165,19 @@ fn the_shipped_operation_examples_check() {
         bitbounce().arg("check").arg(config(name)).assert().success();
     }
 }
+
+/// A scheduled pressure gradient is read but not yet applied in time: the
+/// run must say so, naming the point, rather than ignore it silently.
+#[test]
+fn a_scheduled_pressure_gradient_is_warned_about() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("pressure.toml");
+    let schedule =
+        "[schedule]\npoints = [{ time = \"0 s\", rpm = 60 }, { time = \"1 s\", pressure_gradient = \"0.05 psi/ft\" }]";
+    std::fs::write(&cfg, spliced(schedule, true)).unwrap();
+    let out = bitbounce().arg("check").arg(&cfg).assert().success();
+    let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+    let stdout = String::from_utf8_lossy(&out.get_output().stdout).into_owned();
+    let said = format!("{stdout}{stderr}");
+    assert!(said.contains("schedule.points.1.pressure_gradient") && said.contains("not yet applied"), "{said}");
+}

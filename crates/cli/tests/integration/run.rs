@@ -1,4 +1,4 @@
-//! `bitbounce run` writes the whole HDF5 layout of design.md §3.
+//! `bitbounce run` writes the whole HDF5 layout of docs/contract.md.
 
 use super::{bitbounce, config};
 use bitbounce_store::RunReader;
