@@ -51,3 +51,14 @@ fn a_pound_in_the_wrong_dimension_still_names_the_key() {
     let message = crate::load_str(&text, "field.toml", &[]).unwrap_err().to_string();
     assert!(message.contains("bit.amplitude") && message.contains("force") && message.contains("length"), "{message}");
 }
+
+#[test]
+fn a_rotary_speed_may_carry_its_unit() {
+    let with = |rpm: &str| CONFIG.replace("rpm = 120", &format!("rpm = {rpm}"));
+    for (text, expected) in [("\"120 rpm\"", 120.0), ("\"2 Hz\"", 120.0), ("120", 120.0), ("\"120\"", 120.0)] {
+        let model = crate::load_str(&with(text), "field.toml", &[]).unwrap_or_else(|e| panic!("{text}: {e}")).model;
+        assert!((model.bit.rpm - expected).abs() < 1e-12, "{text}: {}", model.bit.rpm);
+    }
+    let message = crate::load_str(&with("\"120 m\""), "field.toml", &[]).unwrap_err().to_string();
+    assert!(message.contains("bit.rpm"), "{message}");
+}

@@ -121,9 +121,9 @@ pub(crate) fn bit_set_points(t: &mut TableReader, schedule: Option<&Schedule>) -
     // Without the schedule's value the key is required: `number`/`quantity`
     // report it missing, or the typo that looks like it.
     let rpm = if scheduled(ScheduleKey::Rpm) {
-        t.optional_number("rpm")?
+        t.optional_rpm("rpm")?
     } else {
-        Some(t.number("rpm", "the rotary speed in RPM, e.g. rpm = 126 (or rpm set points in [schedule])")?)
+        Some(t.rpm("rpm", "the rotary speed in RPM, e.g. rpm = 126 or \"126 rpm\" (or rpm set points in [schedule])")?)
     };
     if let Some(rpm) = rpm {
         t.require("rpm", rpm >= 0.0, "must not be negative")?;

@@ -168,6 +168,11 @@ impl<'a> TableReader<'a> {
         self.optional_number(key)
     }
 
+    /// A required rotary speed ([`Self::optional_rpm`]); `hint` says what is expected.
+    pub fn rpm(&mut self, key: &'static str, hint: &str) -> Result<f64, ConfigError> {
+        self.optional_rpm(key)?.ok_or_else(|| self.missing(key, hint))
+    }
+
     /// A required plain number; `hint` says what is expected.
     pub fn number(&mut self, key: &'static str, hint: &str) -> Result<f64, ConfigError> {
         self.optional_number(key)?.ok_or_else(|| self.missing(key, hint))
