@@ -2,7 +2,7 @@
 # The sweep on a real Slurm (issue 16), run by `make test`: a one-node cluster
 # on this machine (cluster.sh), a 16-case lift-off sweep written with
 # `sweep --slurm 4 --submit` (a 4-task array and its afterok merge job), and
-# the merged file compared dataset by dataset, by h5py (compare.py), with the
+# the merged file compared dataset by dataset, by h5py (validation/compare.py), with the
 # same sweep run here without Slurm. The daemons are stopped by their pids
 # whatever happens (trap). Needs no standard input; runs as root in CI.
 #   BIN=target/release/bitbounce bash validation/slurm/sweep_test.sh
@@ -64,7 +64,7 @@ logs=$(ls "$work"/run/sweep.logs/ | sort | tr '\n' ' ')
 echo "logs: $logs"
 [ "$(ls "$work"/run/sweep.logs/shard-*.log | wc -l)" -eq 4 ] && ls "$work"/run/sweep.logs/merge-"$merge".log >/dev/null
 [ -f "$work/run/sweep.h5" ] || { echo "the merge job wrote no $work/run/sweep.h5" >&2; exit 1; }
-python3 "$here/compare.py" "$work/single.h5" "$work/run/sweep.h5"
+python3 "$here/../compare.py" "$work/single.h5" "$work/run/sweep.h5"
 # All shards present: --missing lists none.
 [ -z "$("$bin" merge --missing "${shards[@]}" 2>/dev/null)" ]
 echo "slurm sweep test passed"

@@ -15,9 +15,9 @@ fn have_h5py() -> bool {
     Command::new("python3").args(["-c", "import h5py"]).output().map(|o| o.status.success()).unwrap_or(false)
 }
 
-/// `same_files.py`: every object, dataset byte and attribute equal.
+/// `validation/compare.py`: every object, dataset byte and attribute equal.
 fn assert_same_files(a: &Path, b: &Path, context: &str) {
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/integration/same_files.py");
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../validation/compare.py");
     let out = Command::new("python3").arg(script).arg(a).arg(b).output().expect("python3");
     assert!(
         out.status.success(),

@@ -244,7 +244,7 @@ fn a_full_disk_is_exit_1_and_resume_completes_once_space_is_freed() {
     let have_h5py =
         Command::new("python3").args(["-c", "import h5py"]).output().map(|o| o.status.success()).unwrap_or(false);
     if have_h5py {
-        let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/integration/same_files.py");
+        let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../validation/compare.py");
         let same = Command::new("python3").arg(script).arg(&reference).arg(&out).output().unwrap();
         assert!(same.status.success(), "{}", String::from_utf8_lossy(&same.stdout));
     }

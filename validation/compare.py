@@ -3,7 +3,7 @@ own reader: the same groups and datasets, every dataset with the same dtype, sha
 and bytes (so NaNs must match bit for bit), every object with the same attributes.
 Attributes named in --ignore (e.g. timing) are left out. Exit 1 listing differences.
 
-    python3 compare.py A.h5 B.h5 [--ignore NAME ...]
+    python3 validation/compare.py A.h5 B.h5 [--ignore NAME ...]
 """
 import argparse
 import sys
