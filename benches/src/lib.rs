@@ -22,6 +22,7 @@ pub fn seed_feet_mesh(nodes: usize) -> Mesh {
         youngs_modulus: 2.068e11,
         density: 7801.4,
         damping,
+        ..Section::default()
     };
     let sections = [steel("pipe", 2865.0, 3.787e-3, 61.2), steel("collars", 183.0, 1.9097e-2, 91.8)];
     Mesh::new(&sections, nodes - 1).expect("mesh")

@@ -5,7 +5,7 @@ use bitbounce_model::{load_file, Model, Rig, Section, ShockSub};
 use num_complex::Complex64;
 
 pub(crate) fn section(name: &str, length: f64, area: f64, youngs_modulus: f64, density: f64, damping: f64) -> Section {
-    Section { name: name.into(), length, area, youngs_modulus, density, damping }
+    Section::bar(name, length, area, youngs_modulus, density, damping)
 }
 
 pub(crate) fn steel(name: &str, length: f64, area: f64, damping: f64) -> Section {

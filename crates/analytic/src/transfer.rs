@@ -146,6 +146,7 @@ mod tests {
             youngs_modulus: 2.07e11,
             density: 7850.0,
             damping: 60.0,
+            ..Section::default()
         };
         for omega in [0.0, 1e-3, 5.0, 80.0] {
             let ea = s.axial_stiffness();

@@ -32,8 +32,7 @@ pub fn fluid_flow_force(model: &Model) -> f64 {
         .sections
         .iter()
         .zip(&model.fluid.pressure_gradients)
-        .zip(&model.diameters)
-        .map(|((s, gradient), d)| fluid_flow_term(*gradient, s.length, d.outer.unwrap_or(0.0)))
+        .map(|(s, gradient)| fluid_flow_term(*gradient, s.length, s.outer_diameter.unwrap_or(0.0)))
         .sum()
 }
 

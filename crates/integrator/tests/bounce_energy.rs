@@ -281,6 +281,7 @@ fn seed_feet_sections() -> [Section; 2] {
         youngs_modulus: 2.068e11,
         density: 7801.4,
         damping,
+        ..Section::default()
     };
     [steel("pipe", 2865.0, 3.787e-3, 61.2), steel("collars", 183.0, 1.9097e-2, 91.8)]
 }

@@ -11,7 +11,7 @@ use bitbounce_mesh::Mesh;
 use bitbounce_model::Section;
 
 fn steel(length: f64, area: f64) -> Section {
-    Section { name: "steel".into(), length, area, youngs_modulus: 2.07e11, density: 7850.0, damping: 0.05 }
+    Section::bar("steel", length, area, 2.07e11, 7850.0, 0.05)
 }
 
 /// Pipe and collars (750 m), 120 elements.

@@ -15,7 +15,7 @@ const STEEL_E: f64 = 2.07e11;
 const STEEL_RHO: f64 = 7850.0;
 
 fn steel(length: f64, area: f64, damping: f64) -> Section {
-    Section { name: "steel".into(), length, area, youngs_modulus: STEEL_E, density: STEEL_RHO, damping }
+    Section::bar("steel", length, area, STEEL_E, STEEL_RHO, damping)
 }
 
 fn still_rock() -> RockSurface {

@@ -55,6 +55,7 @@ fn stepping_allocates_nothing() {
         youngs_modulus: 2e11,
         density: 7800.0,
         damping: 50.0,
+        ..Section::default()
     };
     let mesh = Mesh::new(&[section], 200).unwrap();
     let top = Top { mass: 5000.0, stiffness: 1e7, damping: 0.0 };

@@ -17,6 +17,7 @@ fn mesh() -> Mesh {
         youngs_modulus: 2.07e11,
         density: 7850.0,
         damping: 0.05,
+        ..Section::default()
     };
     Mesh::new(&[steel(600.0, 3.8e-3), steel(150.0, 1.9e-2)], 60).unwrap()
 }

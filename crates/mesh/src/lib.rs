@@ -150,7 +150,7 @@ mod tests {
     use approx::assert_relative_eq;
 
     fn section(length: f64, area: f64, modulus: f64, density: f64) -> Section {
-        Section { name: "s".into(), length, area, youngs_modulus: modulus, density, damping: 0.3 }
+        Section::bar("s", length, area, modulus, density, 0.3)
     }
 
     fn seed() -> Vec<Section> {

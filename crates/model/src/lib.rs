@@ -11,6 +11,7 @@ mod field_units;
 mod load;
 mod operations;
 mod overrides;
+mod pipe;
 mod problem;
 mod reader;
 pub mod rop;
@@ -20,6 +21,8 @@ pub mod units;
 pub mod well;
 
 pub use error::ConfigError;
+pub(crate) use error::Problems;
+pub use pipe::{jointed_mass_per_length, tube_area};
 pub use load::{load_file, load_str, load_str_in, LoadedConfig};
 pub use overrides::{apply_override, parse_override};
 pub use problem::{
@@ -28,4 +31,4 @@ pub use problem::{
 };
 pub use text_file::read_config_text;
 pub use units::STANDARD_GRAVITY;
-pub use well::{Friction, FrictionInterval, SectionDiameters, Station, Survey, Well};
+pub use well::{Friction, FrictionInterval, Station, Survey, Well};

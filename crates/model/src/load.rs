@@ -4,8 +4,8 @@ use crate::overrides::{apply_override, parse_override};
 use crate::problem::*;
 use crate::reader::TableReader;
 use crate::units::Dimension as D;
-use crate::well::{SectionDiameters, Well};
-use crate::ConfigError;
+use crate::well::Well;
+use crate::{ConfigError, Problems};
 use toml::Value;
 
 /// A model with the exact config it came from.
@@ -57,166 +57,216 @@ pub fn load_str_in(
 }
 
 fn read_model(root: &toml::Table, base: &std::path::Path) -> Result<Model, ConfigError> {
-    let mut top = TableReader::new("", root);
-    let title = top.optional_string("title")?.unwrap_or("untitled").to_string();
-    let mut string = top.required_table("string", "a [string] table with [[string.sections]]")?;
-    let (sections, diameters) = read_sections(&mut string)?;
-    string.finish()?;
-
-    let mut rig_table = top.required_table("rig", "a [rig] table with mass and stiffness")?;
-    let rig = Rig {
-        mass: rig_table.required_non_negative("mass", D::MASS)?,
-        stiffness: rig_table.required_non_negative("stiffness", D::STIFFNESS)?,
-        damping: rig_table.non_negative_quantity("damping", D::DAMPING, 0.0)?,
-        top: crate::operations::read_top(&mut rig_table)?,
-    };
-    rig_table.finish()?;
-
-    let shock_sub = match top.optional_table("shock_sub")? {
-        None => None,
-        Some(mut t) => {
-            let sub = read_shock_sub(&mut t)?;
-            t.finish()?;
-            sub
-        }
-    };
-
-    let schedule = match top.optional_table("schedule")? {
-        None => None,
-        Some(mut t) => {
-            let schedule = crate::schedule::read_schedule(&mut t, base)?;
-            t.finish()?;
-            Some(schedule)
-        }
-    };
-
-    let mut bit_table = top.required_table("bit", "a [bit] table with rpm, amplitude and wob")?;
-    let bit = read_bit(&mut bit_table, schedule.as_ref())?;
-    bit_table.finish()?;
-
-    let autodriller = match top.optional_table("autodriller")? {
-        None => None,
-        Some(mut t) => {
-            let autodriller = crate::operations::read_autodriller(&mut t, bit.wob)?;
-            t.finish()?;
-            Some(autodriller)
-        }
-    };
-
-    let fluid = match top.optional_table("fluid")? {
-        None => Fluid { density: 0.0, pressure_gradients: vec![0.0; sections.len()] },
-        Some(mut t) => {
-            let density = t.non_negative_quantity("density", D::DENSITY, 0.0)?;
-            let pressure_gradients = crate::well::read_pressure_gradients(&mut t, sections.len())?;
-            let fluid = Fluid { density, pressure_gradients };
-            t.finish()?;
-            fluid
-        }
-    };
-
-    let length: f64 = sections.iter().map(|s| s.length).sum();
-    let well = match top.optional_table("well")? {
-        None => Well::vertical(),
-        Some(mut t) => {
-            let well = crate::well::read_well(&mut t, base, length)?;
-            t.finish()?;
-            well
-        }
-    };
-    crate::well::require_diameters(&diameters, &well, &fluid)?;
-
-    let (rop, rop_feed_rate) = match top.optional_table("rop")? {
-        None => (None, None),
-        Some(mut t) => {
-            let rop = read_rop(&mut t)?;
-            let feed_rate = t.optional_quantity("feed_rate", D::VELOCITY)?;
-            if let Some(feed) = feed_rate {
-                t.require(
-                    "feed_rate",
-                    feed >= 0.0,
-                    "must not be negative (the block is lowered, 0 is a drill-off test)",
-                )?;
-            }
-            t.finish()?;
-            (Some(rop), feed_rate)
-        }
-    };
-
-    let mut sim_table = top.required_table("simulation", "a [simulation] table with at least duration")?;
-    let simulation = read_simulation(&mut sim_table)?;
-    sim_table.finish()?;
-    top.finish()?;
-
-    for (i, section) in sections.iter().enumerate() {
-        if fluid.density >= section.density {
-            return Err(ConfigError::Invalid {
+    let problems = Problems::default();
+    let model = read_parts(root, base, &problems);
+    problems.into_result()?;
+    let model = model.ok_or_else(|| ConfigError::Invalid {
+        key: String::new(),
+        reason: "the config could not be read (no problem was named: please report this)".into(),
+    })?;
+    // Checks across tables, once each value is known to be good.
+    let problems = Problems::default();
+    for (i, section) in model.sections.iter().enumerate() {
+        if model.fluid.density >= section.density {
+            problems.keep(Err::<(), _>(ConfigError::Invalid {
                 key: format!("string.sections.{i}.density"),
                 reason: format!(
                     "the section ({:.1} kg/m³) would float in the fluid ({:.1} kg/m³)",
-                    section.density, fluid.density
+                    section.density, model.fluid.density
                 ),
-            });
+            }));
         }
     }
-    if simulation.elements < sections.len() {
-        return Err(ConfigError::Invalid {
+    if model.simulation.elements < model.sections.len() {
+        problems.keep(Err::<(), _>(ConfigError::Invalid {
             key: "simulation.elements".into(),
-            reason: format!("needs at least one element per section ({} sections)", sections.len()),
-        });
+            reason: format!("needs at least one element per section ({} sections)", model.sections.len()),
+        }));
     }
-    check_unilateral(&bit, &simulation)?;
-    if let Some(law) = &rop {
-        check_rop_bound(law, &bit, rop_feed_rate)?;
+    problems.keep(crate::well::require_diameters(&model.sections, &model.well, &model.fluid));
+    problems.keep(check_unilateral(&model.bit, &model.simulation));
+    if let Some(law) = &model.rop {
+        problems.keep(check_rop_bound(law, &model.bit, model.rop_feed_rate));
     }
-    let model = Model {
-        title,
-        sections,
-        diameters,
-        rig,
-        shock_sub,
-        bit,
-        fluid,
-        well,
-        simulation,
-        rop,
-        rop_feed_rate,
-        schedule,
-        autodriller,
-    };
-    crate::operations::check_operations(&model)?;
+    problems.keep(crate::operations::check_operations(&model));
+    problems.into_result()?;
     Ok(model)
 }
 
-fn read_sections(string: &mut TableReader) -> Result<(Vec<Section>, Vec<SectionDiameters>), ConfigError> {
-    let default_modulus = string.optional_quantity("youngs_modulus", D::PRESSURE)?;
-    let default_density = string.optional_quantity("density", D::DENSITY)?;
-    let default_damping = string.optional_quantity("damping", D::DAMPING_PER_LENGTH)?;
-    for (key, value) in [("youngs_modulus", default_modulus), ("density", default_density)] {
-        string.require(key, value.is_none_or(|v| v > 0.0), "must be positive")?;
+/// Reads a table `key` of `top` with `read`, then its leftover keys (only
+/// when `read` succeeded: after a failure not every key was asked for).
+/// `None` when absent; a required table's absence is a problem.
+fn read_table<'a, T>(
+    top: &mut TableReader<'a>,
+    key: &'static str,
+    required: Option<&str>,
+    problems: &Problems,
+    read: impl FnOnce(&mut TableReader<'a>) -> Option<T>,
+) -> Option<Option<T>> {
+    let table = match required {
+        Some(hint) => problems.keep(top.required_table(key, hint)).map(Some),
+        None => problems.keep(top.optional_table(key)),
+    }?;
+    let Some(mut table) = table else {
+        return Some(None);
+    };
+    let before = problems.count();
+    let value = read(&mut table);
+    if value.is_some() || problems.count() > before {
+        problems.keep(table.finish());
     }
-    string.require("damping", default_damping.is_none_or(|v| v >= 0.0), "must not be negative")?;
-    let tables = string.optional_table_array("sections")?.unwrap_or_default();
+    value.map(Some)
+}
+
+/// Every table of the config, each problem kept in `problems` and reading
+/// going on past it; `None` when anything was wrong.
+fn read_parts(root: &toml::Table, base: &std::path::Path, problems: &Problems) -> Option<Model> {
+    let mut top = TableReader::new("", root);
+    let title = problems.keep(top.optional_string("title")).flatten().unwrap_or("untitled").to_string();
+    let sections = read_table(
+        &mut top,
+        "string",
+        Some("a [string] table with [[string.sections]]"),
+        problems,
+        |t| read_sections(t, problems),
+    )
+    .flatten();
+    let rig = read_table(&mut top, "rig", Some("a [rig] table with mass and stiffness"), problems, |t| {
+        let mass = problems.keep(t.required_non_negative("mass", D::MASS));
+        let stiffness = problems.keep(t.required_non_negative("stiffness", D::STIFFNESS));
+        let damping = problems.keep(t.non_negative_quantity("damping", D::DAMPING, 0.0));
+        let top = problems.keep(crate::operations::read_top(t));
+        Some(Rig { mass: mass?, stiffness: stiffness?, damping: damping?, top: top? })
+    })
+    .flatten();
+    let shock_sub = read_table(&mut top, "shock_sub", None, problems, |t| problems.keep(read_shock_sub(t)));
+    let schedule = read_table(&mut top, "schedule", None, problems, |t| {
+        problems.keep(crate::schedule::read_schedule(t, base))
+    });
+    let bit = match &schedule {
+        Some(schedule) => {
+            read_table(&mut top, "bit", Some("a [bit] table with rpm, amplitude and wob"), problems, |t| {
+                read_bit(t, schedule.as_ref(), problems)
+            })
+            .flatten()
+        }
+        // Which [bit] keys are required depends on the schedule: not read.
+        None => {
+            let _ = top.raw("bit");
+            None
+        }
+    };
+    let autodriller = read_table(&mut top, "autodriller", None, problems, |t| {
+        // Without a good [bit] the default target is not known; 0 stands in
+        // for reading (the bit's problem is reported).
+        let wob = bit.as_ref().map_or(0.0, |b| b.wob);
+        problems.keep(crate::operations::read_autodriller(t, wob))
+    });
+    let section_count = sections.as_ref().map_or(1, Vec::len);
+    let fluid = read_table(&mut top, "fluid", None, problems, |t| {
+        let density = problems.keep(t.non_negative_quantity("density", D::DENSITY, 0.0));
+        let pressure_gradients = problems.keep(crate::well::read_pressure_gradients(t, section_count));
+        Some(Fluid { density: density?, pressure_gradients: pressure_gradients? })
+    })
+    .map(|fluid| fluid.unwrap_or(Fluid { density: 0.0, pressure_gradients: vec![0.0; section_count] }));
+    let length: f64 = sections.as_ref().map_or(f64::INFINITY, |s| s.iter().map(|s| s.length).sum());
+    let well = read_table(&mut top, "well", None, problems, |t| problems.keep(crate::well::read_well(t, base, length)))
+        .map(|well| well.unwrap_or_else(Well::vertical));
+    let rop = read_table(&mut top, "rop", None, problems, |t| {
+        let rop = problems.keep(read_rop(t));
+        let feed_rate = problems.keep(read_feed_rate(t));
+        Some((rop?, feed_rate?))
+    });
+    let simulation = read_table(
+        &mut top,
+        "simulation",
+        Some("a [simulation] table with at least duration"),
+        problems,
+        |t| read_simulation(t, problems),
+    )
+    .flatten();
+    problems.keep(top.finish());
+    let (rop, rop_feed_rate) = match rop? {
+        Some((rop, feed_rate)) => (Some(rop), feed_rate),
+        None => (None, None),
+    };
+    Some(Model {
+        title,
+        sections: sections?,
+        rig: rig?,
+        shock_sub: shock_sub?.flatten(),
+        bit: bit?,
+        fluid: fluid?,
+        well: well?,
+        simulation: simulation?,
+        rop,
+        rop_feed_rate,
+        schedule: schedule?,
+        autodriller: autodriller?,
+    })
+}
+
+/// `rop.feed_rate`: ≥ 0 when given, m/s.
+fn read_feed_rate(t: &mut TableReader) -> Result<Option<f64>, ConfigError> {
+    let feed_rate = t.optional_quantity("feed_rate", D::VELOCITY)?;
+    if let Some(feed) = feed_rate {
+        t.require("feed_rate", feed >= 0.0, "must not be negative (the block is lowered, 0 is a drill-off test)")?;
+    }
+    Ok(feed_rate)
+}
+
+/// The `[[string.sections]]` with the `[string]` defaults; every problem
+/// kept, `None` if any.
+fn read_sections(string: &mut TableReader, problems: &Problems) -> Option<Vec<Section>> {
+    let before = problems.count();
+    let default_modulus = problems.keep(string.optional_quantity("youngs_modulus", D::PRESSURE)).flatten();
+    let default_density = problems.keep(string.optional_quantity("density", D::DENSITY)).flatten();
+    let default_damping = problems.keep(string.optional_quantity("damping", D::DAMPING_PER_LENGTH)).flatten();
+    for (key, value) in [("youngs_modulus", default_modulus), ("density", default_density)] {
+        problems.keep(string.require(key, value.is_none_or(|v| v > 0.0), "must be positive"));
+    }
+    problems.keep(string.require("damping", default_damping.is_none_or(|v| v >= 0.0), "must not be negative"));
+    let tables = problems.keep(string.optional_table_array("sections"))?.unwrap_or_default();
     if tables.is_empty() {
-        return Err(ConfigError::Missing {
+        problems.keep(Err::<(), _>(ConfigError::Missing {
             key: "string.sections".into(),
-            hint: "at least one [[string.sections]] with length and area".into(),
-        });
+            hint: "at least one [[string.sections]] with length and area (or outer_diameter and inner_diameter)"
+                .into(),
+        }));
+        return None;
     }
     let mut sections = Vec::with_capacity(tables.len());
-    let mut diameters = Vec::with_capacity(tables.len());
     for (i, mut t) in tables.into_iter().enumerate() {
-        let name = t.optional_string("name")?.map(str::to_string).unwrap_or_else(|| format!("section {i}"));
-        let length = t.positive_quantity("length", D::LENGTH)?;
-        let area = t.positive_quantity("area", D::AREA)?;
-        let youngs_modulus = inherited(&mut t, "youngs_modulus", D::PRESSURE, default_modulus)?;
-        let density = inherited(&mut t, "density", D::DENSITY, default_density)?;
-        let damping = t.optional_quantity("damping", D::DAMPING_PER_LENGTH)?.or(default_damping).unwrap_or(0.0);
-        t.require("damping", damping >= 0.0, "must not be negative")?;
-        diameters.push(crate::well::read_diameters(&mut t, area)?);
-        t.finish()?;
-        sections.push(Section { name, length, area, youngs_modulus, density, damping });
+        let name = problems.keep(t.optional_string("name")).flatten().map(str::to_string);
+        let name = name.unwrap_or_else(|| format!("section {i}"));
+        let length = problems.keep(t.positive_quantity("length", D::LENGTH));
+        let youngs_modulus = problems.keep(inherited(&mut t, "youngs_modulus", D::PRESSURE, default_modulus));
+        let density = problems.keep(inherited(&mut t, "density", D::DENSITY, default_density));
+        let damping = problems.keep(t.optional_quantity("damping", D::DAMPING_PER_LENGTH));
+        let damping = damping.map(|d| d.or(default_damping).unwrap_or(0.0));
+        if let Some(damping) = damping {
+            problems.keep(t.require("damping", damping >= 0.0, "must not be negative"));
+        }
+        let pipe = crate::pipe::read_pipe(&mut t, density, problems);
+        problems.keep(t.finish());
+        if let (Some(length), Some(youngs_modulus), Some(density), Some(damping), Some(pipe)) =
+            (length, youngs_modulus, density, damping, pipe)
+        {
+            sections.push(Section {
+                name,
+                length,
+                area: pipe.area,
+                youngs_modulus,
+                density,
+                damping,
+                outer_diameter: pipe.outer_diameter,
+                inner_diameter: pipe.inner_diameter,
+                tool_joint_od: pipe.tool_joint_od,
+                linear_mass: pipe.linear_mass,
+            });
+        }
     }
-    Ok((sections, diameters))
+    (problems.count() == before).then_some(sections)
 }
 
 /// A per-section value that falls back to the `[string]` default.
@@ -239,37 +289,52 @@ fn read_shock_sub(t: &mut TableReader) -> Result<Option<ShockSub>, ConfigError> 
     Ok(Some(ShockSub { stiffness, damping }))
 }
 
-fn read_bit(t: &mut TableReader, schedule: Option<&crate::schedule::Schedule>) -> Result<Bit, ConfigError> {
-    let (rpm, amplitude) = crate::operations::bit_set_points(t, schedule)?;
-    let largest = schedule
-        .and_then(|s| s.track(crate::schedule::ScheduleKey::Amplitude))
-        .map_or(amplitude, |track| track.values().iter().copied().fold(amplitude, f64::max));
-    let key = match schedule.filter(|s| s.track(crate::schedule::ScheduleKey::Amplitude).is_some()) {
-        Some(s) => s.origin(crate::schedule::ScheduleKey::Amplitude),
-        None => t.key_path("amplitude"),
-    };
-    if largest > Bit::MAX_AMPLITUDE {
-        return Err(ConfigError::Invalid {
-            key,
-            reason: format!(
-                "{largest:.4e} m is above {} m: a bottom-hole pattern is millimetres to centimetres high",
-                Bit::MAX_AMPLITUDE
-            ),
-        });
+fn read_bit(t: &mut TableReader, schedule: Option<&crate::schedule::Schedule>, problems: &Problems) -> Option<Bit> {
+    let set_points = problems.keep(crate::operations::bit_set_points(t, schedule));
+    if let Some((_, amplitude)) = set_points {
+        let largest = schedule
+            .and_then(|s| s.track(crate::schedule::ScheduleKey::Amplitude))
+            .map_or(amplitude, |track| track.values().iter().copied().fold(amplitude, f64::max));
+        let key = match schedule.filter(|s| s.track(crate::schedule::ScheduleKey::Amplitude).is_some()) {
+            Some(s) => s.origin(crate::schedule::ScheduleKey::Amplitude),
+            None => t.key_path("amplitude"),
+        };
+        if largest > Bit::MAX_AMPLITUDE {
+            problems.keep(Err::<(), _>(ConfigError::Invalid {
+                key,
+                reason: format!(
+                    "{largest:.4e} m is above {} m: a bottom-hole pattern is millimetres to centimetres high",
+                    Bit::MAX_AMPLITUDE
+                ),
+            }));
+        }
     }
-    let lobes = t.optional_count("lobes", 1)?.unwrap_or(3);
-    let lobes = u32::try_from(lobes)
-        .map_err(|_| ConfigError::Invalid { key: "bit.lobes".into(), reason: "too large".into() })?;
-    let wob = t.required_non_negative("wob", D::FORCE)?;
-    let contact = match t.optional_choice("contact", &["bonded", "unilateral"])? {
+    let lobes = problems.keep(t.optional_count("lobes", 1).and_then(|lobes| {
+        u32::try_from(lobes.unwrap_or(3))
+            .map_err(|_| ConfigError::Invalid { key: "bit.lobes".into(), reason: "too large".into() })
+    }));
+    let wob = problems.keep(t.required_non_negative("wob", D::FORCE));
+    let contact = problems.keep(t.optional_choice("contact", &["bonded", "unilateral"])).map(|c| match c {
         None | Some("bonded") => Contact::Bonded,
         Some(_) => Contact::Unilateral,
-    };
-    let ramp = t.non_negative_quantity("ramp", D::TIME, 0.0)?;
-    let mass = t.non_negative_quantity("mass", D::MASS, Bit::DEFAULT_MASS)?;
-    let rock_stiffness = t.non_negative_quantity("rock_stiffness", D::STIFFNESS, Bit::DEFAULT_ROCK_STIFFNESS)?;
-    let rock_damping = t.non_negative_quantity("rock_damping", D::DAMPING, 0.0)?;
-    Ok(Bit { rpm, lobes, amplitude, wob, contact, ramp, mass, rock_stiffness, rock_damping })
+    });
+    let ramp = problems.keep(t.non_negative_quantity("ramp", D::TIME, 0.0));
+    let mass = problems.keep(t.non_negative_quantity("mass", D::MASS, Bit::DEFAULT_MASS));
+    let rock_stiffness =
+        problems.keep(t.non_negative_quantity("rock_stiffness", D::STIFFNESS, Bit::DEFAULT_ROCK_STIFFNESS));
+    let rock_damping = problems.keep(t.non_negative_quantity("rock_damping", D::DAMPING, 0.0));
+    let (rpm, amplitude) = set_points?;
+    Some(Bit {
+        rpm,
+        lobes: lobes?,
+        amplitude,
+        wob: wob?,
+        contact: contact?,
+        ramp: ramp?,
+        mass: mass?,
+        rock_stiffness: rock_stiffness?,
+        rock_damping: rock_damping?,
+    })
 }
 
 /// `[rop]`: `law = "bingham"` (coefficient K in SI, `wob_exponent` a,
@@ -368,46 +433,56 @@ fn check_unilateral(bit: &Bit, simulation: &Simulation) -> Result<(), ConfigErro
     Ok(())
 }
 
-fn read_simulation(t: &mut TableReader) -> Result<Simulation, ConfigError> {
-    let duration = t.positive_quantity("duration", D::TIME)?;
-    let scheme = match t.optional_choice("scheme", &["explicit", "implicit"])? {
+fn read_simulation(t: &mut TableReader, problems: &Problems) -> Option<Simulation> {
+    let duration = problems.keep(t.positive_quantity("duration", D::TIME));
+    let scheme = problems.keep(t.optional_choice("scheme", &["explicit", "implicit"])).map(|s| match s {
         None | Some("explicit") => Scheme::Explicit,
         Some(_) => Scheme::Implicit,
-    };
-    let (time_step, rho_infinity) = read_implicit_settings(t, scheme)?;
-    let linear_solver = match t.optional_choice("linear_solver", &["partitioned", "faer"])? {
+    });
+    let implicit = problems.keep(read_implicit_settings(t, scheme.unwrap_or(Scheme::Explicit)));
+    let linear_solver = problems.keep(t.optional_choice("linear_solver", &["partitioned", "faer"])).map(|s| match s {
         None | Some("partitioned") => LinearSolver::Partitioned,
         Some(_) => LinearSolver::Faer,
-    };
-    let elements = t.optional_count("elements", 1)?.unwrap_or(1000);
-    let elements = usize::try_from(elements)
-        .map_err(|_| ConfigError::Invalid { key: "simulation.elements".into(), reason: "too large".into() })?;
-    let courant = t.optional_number("courant")?.unwrap_or(1.0);
-    t.require(
-        "courant",
-        courant > 0.0 && courant <= 1.0,
-        &format!("must be in (0, 1] for the explicit scheme (found {courant}); above 1 the central-difference scheme is unstable"),
-    )?;
-    let output_interval = t.optional_quantity("output_interval", D::TIME)?.unwrap_or(1e-3);
-    t.require("output_interval", output_interval > 0.0, "must be positive")?;
-    let steady_periods = t.optional_count("steady_periods", 2)?.unwrap_or(5);
-    let steady_periods = usize::try_from(steady_periods)
-        .map_err(|_| ConfigError::Invalid { key: "simulation.steady_periods".into(), reason: "too large".into() })?;
-    let steady_tolerance = t.optional_number("steady_tolerance")?.unwrap_or(1e-3);
-    t.require("steady_tolerance", steady_tolerance > 0.0, "must be positive")?;
-    let checkpoints = read_checkpoints(t)?;
-    Ok(Simulation {
-        duration,
-        scheme,
-        elements,
-        courant,
+    });
+    let elements = problems.keep(t.optional_count("elements", 1).and_then(|elements| {
+        usize::try_from(elements.unwrap_or(1000))
+            .map_err(|_| ConfigError::Invalid { key: "simulation.elements".into(), reason: "too large".into() })
+    }));
+    let courant = problems.keep(t.optional_number("courant").and_then(|courant| {
+        let courant = courant.unwrap_or(1.0);
+        t.require(
+            "courant",
+            courant > 0.0 && courant <= 1.0,
+            &format!("must be in (0, 1] for the explicit scheme (found {courant}); above 1 the central-difference scheme is unstable"),
+        )
+        .map(|()| courant)
+    }));
+    let output_interval = problems.keep(t.optional_quantity("output_interval", D::TIME).and_then(|interval| {
+        let interval = interval.unwrap_or(1e-3);
+        t.require("output_interval", interval > 0.0, "must be positive").map(|()| interval)
+    }));
+    let steady_periods = problems.keep(t.optional_count("steady_periods", 2).and_then(|periods| {
+        usize::try_from(periods.unwrap_or(5))
+            .map_err(|_| ConfigError::Invalid { key: "simulation.steady_periods".into(), reason: "too large".into() })
+    }));
+    let steady_tolerance = problems.keep(t.optional_number("steady_tolerance").and_then(|tolerance| {
+        let tolerance = tolerance.unwrap_or(1e-3);
+        t.require("steady_tolerance", tolerance > 0.0, "must be positive").map(|()| tolerance)
+    }));
+    let checkpoints = problems.keep(read_checkpoints(t));
+    let (time_step, rho_infinity) = implicit?;
+    Some(Simulation {
+        duration: duration?,
+        scheme: scheme?,
+        elements: elements?,
+        courant: courant?,
         time_step,
         rho_infinity,
-        linear_solver,
-        output_interval,
-        steady_periods,
-        steady_tolerance,
-        checkpoints,
+        linear_solver: linear_solver?,
+        output_interval: output_interval?,
+        steady_periods: steady_periods?,
+        steady_tolerance: steady_tolerance?,
+        checkpoints: checkpoints?,
     })
 }
 

@@ -1,40 +1,58 @@
 //! The resolved problem, every value in SI units (m, kg, s, N, Pa).
 
-use crate::well::{SectionDiameters, Well};
+use crate::well::Well;
 
 /// One uniform section of the string (drill pipe, HWDP, collars, …), listed
-/// top to bottom. Seed eq. 7a/7b: `ρA u_tt + c u_t = (E A u_x)_x`.
-#[derive(Debug, Clone, PartialEq)]
+/// top to bottom. Seed eq. 7a/7b: `m′ u_tt + c u_t = (E A u_x)_x`, with the
+/// mass per length m′ = ρA of the pipe body unless a weight per length
+/// (tool joints included) is given: the stiffness follows the body, the mass
+/// the whole pipe.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Section {
     pub name: String,
     /// m
     pub length: f64,
-    /// Steel cross-section, m².
+    /// Steel cross-section of the pipe body, m².
     pub area: f64,
     /// Pa
     pub youngs_modulus: f64,
-    /// kg/m³
+    /// Steel density, kg/m³ (buoyancy, and m′ = ρA when no weight is given).
     pub density: f64,
     /// Viscous damping per unit length, N·s/m².
     pub damping: f64,
+    /// Pipe-body outer diameter, m (torque & drag, the fluid-flow force, J).
+    pub outer_diameter: Option<f64>,
+    /// Pipe-body inner diameter, m.
+    pub inner_diameter: Option<f64>,
+    /// Tool-joint outer diameter, m: where the string touches the wall.
+    pub tool_joint_od: Option<f64>,
+    /// Mass per length with the tool joints (a nominal or adjusted weight,
+    /// or the joints' geometry), kg/m; `None`: the body's ρA.
+    pub linear_mass: Option<f64>,
 }
 
 impl Section {
-    /// Bar wave speed `a = √(E/ρ)`, m/s (seed eq. 7: a₁,₂).
+    /// A plain bar: m′ = ρA, no diameters.
+    pub fn bar(name: &str, length: f64, area: f64, youngs_modulus: f64, density: f64, damping: f64) -> Self {
+        Section { name: name.into(), length, area, youngs_modulus, density, damping, ..Section::default() }
+    }
+    /// Bar wave speed `a = √(EA/m′)`, m/s (seed eq. 7: a₁,₂; `√(E/ρ)` when
+    /// m′ = ρA).
     pub fn wave_speed(&self) -> f64 {
-        (self.youngs_modulus / self.density).sqrt()
+        (self.axial_stiffness() / self.mass_per_length()).sqrt()
     }
-    /// Mass per unit length `ρA`, kg/m.
+    /// Mass per unit length m′, kg/m: the given weight per length (tool
+    /// joints included), else the body's `ρA`.
     pub fn mass_per_length(&self) -> f64 {
-        self.density * self.area
+        self.linear_mass.unwrap_or(self.density * self.area)
     }
-    /// Axial stiffness `EA`, N.
+    /// Axial stiffness `EA` of the pipe body, N.
     pub fn axial_stiffness(&self) -> f64 {
         self.youngs_modulus * self.area
     }
-    /// Mechanical impedance `Z = A√(Eρ)`, N·s/m.
+    /// Mechanical impedance `Z = √(EA·m′)`, N·s/m (`A√(Eρ)` when m′ = ρA).
     pub fn impedance(&self) -> f64 {
-        self.area * (self.youngs_modulus * self.density).sqrt()
+        (self.axial_stiffness() * self.mass_per_length()).sqrt()
     }
     /// Time a wave takes to cross the section, s.
     pub fn travel_time(&self) -> f64 {
@@ -43,6 +61,11 @@ impl Section {
     /// Mass of the section in air, kg.
     pub fn mass(&self) -> f64 {
         self.mass_per_length() * self.length
+    }
+    /// Radius at which wall friction acts for torque, m: half the tool-joint
+    /// OD, else half the body OD, else 0 (no torque can be computed).
+    pub fn contact_radius(&self) -> f64 {
+        self.tool_joint_od.or(self.outer_diameter).map_or(0.0, |d| d / 2.0)
     }
 }
 
@@ -340,8 +363,6 @@ pub struct Model {
     pub title: String,
     /// Top to bottom; never empty.
     pub sections: Vec<Section>,
-    /// Outer and tool-joint diameters, one per section (torque & drag).
-    pub diameters: Vec<SectionDiameters>,
     pub rig: Rig,
     /// `None`: no shock sub, the collar bottom rides the rock.
     pub shock_sub: Option<ShockSub>,

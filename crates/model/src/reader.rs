@@ -266,26 +266,35 @@ impl<'a> TableReader<'a> {
         Ok(value)
     }
 
-    /// Errors on the first key that nobody asked for, suggesting the nearest
-    /// known keys (all those equally near).
+    /// Errors on every key that nobody asked for, suggesting for each the
+    /// nearest known keys (all those equally near).
     pub fn finish(self) -> Result<(), ConfigError> {
-        let Some(key) = self.table.keys().find(|k| !self.known.contains(&k.as_str())) else {
-            return Ok(());
-        };
-        let distances: Vec<(usize, &str)> =
-            self.known.iter().map(|k| (strsim::damerau_levenshtein(k, key), *k)).collect();
-        let best = distances.iter().map(|(d, _)| *d).min().unwrap_or(usize::MAX);
-        let mut near: Vec<String> = distances
-            .iter()
-            .filter(|(d, _)| *d == best && best <= close_enough(key))
-            .map(|(_, k)| format!("`{}`", join(&self.path, k)))
+        let unknown: Vec<ConfigError> = self
+            .table
+            .keys()
+            .filter(|k| !self.known.contains(&k.as_str()))
+            .map(|key| {
+                let distances: Vec<(usize, &str)> =
+                    self.known.iter().map(|k| (strsim::damerau_levenshtein(k, key), *k)).collect();
+                let best = distances.iter().map(|(d, _)| *d).min().unwrap_or(usize::MAX);
+                let mut near: Vec<String> = distances
+                    .iter()
+                    .filter(|(d, _)| *d == best && best <= close_enough(key))
+                    .map(|(_, k)| format!("`{}`", join(&self.path, k)))
+                    .collect();
+                near.dedup();
+                ConfigError::UnknownKey {
+                    key: join(&self.path, key),
+                    suggestion: (!near.is_empty()).then(|| near.join(" or ")),
+                    known: self.known_list(),
+                }
+            })
             .collect();
-        near.dedup();
-        Err(ConfigError::UnknownKey {
-            key: join(&self.path, key),
-            suggestion: (!near.is_empty()).then(|| near.join(" or ")),
-            known: self.known_list(),
-        })
+        if unknown.is_empty() {
+            Ok(())
+        } else {
+            Err(ConfigError::from_all(unknown))
+        }
     }
 }
 

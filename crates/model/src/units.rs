@@ -57,6 +57,8 @@ impl Dimension {
     pub const TORQUE: Self = Self::new(2, 1, -2);
     /// Pressure gradient (pressure loss per length of hole), Pa/m.
     pub const PRESSURE_GRADIENT: Self = Self::new(-2, 1, -2);
+    /// Mass per length (a pipe's weight per foot), kg/m.
+    pub const LINEAR_MASS: Self = Self::new(-1, 1, 0);
 
     fn pow(self, p: i8) -> Self {
         Self::new(self.length * p, self.mass * p, self.time * p)
@@ -67,7 +69,7 @@ impl Dimension {
 
     /// A word for the dimension where there is one, for error messages.
     pub fn name(self) -> Option<&'static str> {
-        const NAMES: [(Dimension, &str); 15] = [
+        const NAMES: [(Dimension, &str); 16] = [
             (Dimension::DIMENSIONLESS, "dimensionless"),
             (Dimension::LENGTH, "length"),
             (Dimension::AREA, "area"),
@@ -83,13 +85,14 @@ impl Dimension {
             (Dimension::VELOCITY, "velocity"),
             (Dimension::TORQUE, "torque"),
             (Dimension::PRESSURE_GRADIENT, "pressure gradient (pressure/length)"),
+            (Dimension::LINEAR_MASS, "mass per length"),
         ];
         NAMES.iter().find(|(d, _)| *d == self).map(|(_, n)| *n)
     }
 
     /// The SI unit of this dimension, as the `units` attribute writes it.
     pub fn si_unit(self) -> String {
-        const UNITS: [(Dimension, &str); 13] = [
+        const UNITS: [(Dimension, &str); 14] = [
             (Dimension::DIMENSIONLESS, "1"),
             (Dimension::LENGTH, "m"),
             (Dimension::AREA, "m^2"),
@@ -103,6 +106,7 @@ impl Dimension {
             (Dimension::DAMPING, "N*s/m"),
             (Dimension::DAMPING_PER_LENGTH, "N*s/m^2"),
             (Dimension::VELOCITY, "m/s"),
+            (Dimension::LINEAR_MASS, "kg/m"),
         ];
         match UNITS.iter().find(|(d, _)| *d == self) {
             Some((_, unit)) => unit.to_string(),
@@ -127,6 +131,7 @@ impl Dimension {
             d if d == Self::VELOCITY => "m/s, ft/h",
             d if d == Self::TORQUE => "N*m, kN*m, lbf*ft, klbf*ft",
             d if d == Self::PRESSURE_GRADIENT => "Pa/m, kPa/m, bar/m, psi/ft",
+            d if d == Self::LINEAR_MASS => "lb/ft, kg/m",
             _ => "SI base units",
         }
     }

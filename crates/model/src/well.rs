@@ -1,8 +1,8 @@
 //! The well the string hangs in, for torque & drag (seed eq. 1) and the
 //! fluid-flow force (seed eq. 2): the directional survey (measured depth,
 //! inclination, azimuth), wall friction by depth interval and the torque on
-//! bit; and the per-section inputs those need (outer and tool-joint
-//! diameters, pressure-loss gradients).
+//! bit; and the per-section inputs those need (the check that every section
+//! has its outer diameter, pressure-loss gradients).
 //!
 //! The survey is a CSV file (`survey = "well.csv"`, relative to the config
 //! file) whose header names each column's unit (`md_ft,inc_deg,azi_deg`), or
@@ -15,7 +15,6 @@ mod survey;
 use crate::reader::TableReader;
 use crate::units::{parse_quantity, Dimension as D};
 use crate::ConfigError;
-use std::f64::consts::PI;
 use std::path::Path;
 pub(crate) use survey::embed_survey;
 #[cfg(test)]
@@ -103,60 +102,16 @@ impl Well {
     }
 }
 
-/// A section's diameters, for torque (contact radius) and the fluid-flow
-/// force (seed eq. 2: d).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct SectionDiameters {
-    /// Pipe body outer diameter, m.
-    pub outer: Option<f64>,
-    /// Tool-joint outer diameter, m: where the string touches the wall.
-    pub tool_joint: Option<f64>,
-}
-
-impl SectionDiameters {
-    /// Radius at which wall friction acts for torque, m: half the tool-joint
-    /// OD, else half the body OD, else 0 (no torque can be computed).
-    pub fn contact_radius(&self) -> f64 {
-        self.tool_joint.or(self.outer).map_or(0.0, |d| d / 2.0)
-    }
-}
-
-/// Reads `outer_diameter` and `tool_joint_od` of one section, whose steel
-/// cross-section is `area` (m²).
-pub(crate) fn read_diameters(t: &mut TableReader, area: f64) -> Result<SectionDiameters, ConfigError> {
-    let outer = t.optional_quantity("outer_diameter", D::LENGTH)?;
-    let tool_joint = t.optional_quantity("tool_joint_od", D::LENGTH)?;
-    if let Some(od) = outer {
-        t.require("outer_diameter", od > 0.0, "must be positive")?;
-        let steel = (4.0 * area / PI).sqrt();
-        t.require(
-            "outer_diameter",
-            od > steel,
-            &format!(
-                "{:.2} mm is too small for the section's steel area: a solid bar of that area is {:.2} mm across",
-                od * 1e3,
-                steel * 1e3
-            ),
-        )?;
-    }
-    if let Some(tj) = tool_joint {
-        t.require("tool_joint_od", tj > 0.0, "must be positive")?;
-        if let Some(od) = outer {
-            t.require("tool_joint_od", tj >= od, "must not be smaller than outer_diameter")?;
-        }
-    }
-    Ok(SectionDiameters { outer, tool_joint })
-}
-
 /// Every section needs its outer diameter when the well has a survey (the
 /// contact radius for torque, unless a tool-joint OD is given, and the
 /// string's size) or a pressure gradient (seed eq. 2: d).
 pub(crate) fn require_diameters(
-    diameters: &[SectionDiameters],
+    sections: &[crate::Section],
     well: &Well,
     fluid: &crate::Fluid,
 ) -> Result<(), ConfigError> {
-    for (i, (d, gradient)) in diameters.iter().zip(&fluid.pressure_gradients).enumerate() {
+    let mut missing = Vec::new();
+    for (i, (section, gradient)) in sections.iter().zip(&fluid.pressure_gradients).enumerate() {
         let why = if *gradient > 0.0 {
             "fluid.pressure_gradient is given: the fluid-flow force (seed eq. 2) needs each section's outer diameter"
         } else if well.survey.is_some() {
@@ -164,14 +119,18 @@ pub(crate) fn require_diameters(
         } else {
             continue;
         };
-        if d.outer.is_none() {
-            return Err(ConfigError::Missing {
+        if section.outer_diameter.is_none() {
+            missing.push(ConfigError::Missing {
                 key: format!("string.sections.{i}.outer_diameter"),
                 hint: format!("a length such as \"5 in\"; {why}"),
             });
         }
     }
-    Ok(())
+    if missing.is_empty() {
+        Ok(())
+    } else {
+        Err(ConfigError::from_all(missing))
+    }
 }
 
 /// Reads `fluid.pressure_gradient`: one value for every section, or a list

@@ -145,7 +145,6 @@ impl StringProfile {
                     let d = bottom.azimuth - top.azimuth;
                     d - std::f64::consts::TAU * (d / std::f64::consts::TAU).round()
                 };
-                let diameters = model.diameters.get(section).copied().unwrap_or_default();
                 Element {
                     top: top.md,
                     bottom: bottom.md,
@@ -155,11 +154,11 @@ impl StringProfile {
                     inclination_change: bottom.inclination - top.inclination,
                     azimuth_change: turn,
                     friction: model.well.friction.at(middle),
-                    contact_radius: diameters.contact_radius(),
+                    contact_radius: s.contact_radius(),
                     fluid_flow: fluid_flow_term(
                         model.fluid.pressure_gradients.get(section).copied().unwrap_or(0.0),
                         ds,
-                        diameters.outer.unwrap_or(0.0),
+                        s.outer_diameter.unwrap_or(0.0),
                     ),
                 }
             })

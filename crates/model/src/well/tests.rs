@@ -4,6 +4,7 @@
 
 use super::*;
 use crate::{load_str, load_str_in, Model};
+use std::f64::consts::PI;
 
 /// A 3000 ft string (2800 ft pipe, 200 ft collars) with `extra` appended.
 fn config(extra: &str) -> String {
@@ -177,8 +178,8 @@ fn pressure_gradient_is_one_value_or_one_per_section() {
 #[test]
 fn diameters_are_checked_and_required_where_needed() {
     let m = load("").unwrap();
-    assert_eq!(m.diameters[0].contact_radius(), 3.5 * 0.0254);
-    assert_eq!(m.diameters[1].contact_radius(), 3.25 * 0.0254);
+    assert_eq!(m.sections[0].contact_radius(), 3.5 * 0.0254);
+    assert_eq!(m.sections[1].contact_radius(), 3.25 * 0.0254);
     let bare = config("[fluid]\npressure_gradient = \"1 Pa/m\"\n").replace("outer_diameter = \"6.5 in\"\n", "");
     let message = load_str(&bare, "t", &[]).unwrap_err().to_string();
     assert!(
