@@ -208,7 +208,7 @@ fn scan(model: &Model, band: f64, wanted: Option<usize>) -> Result<Vec<f64>, Ana
 mod tests {
     use super::*;
     use crate::test_models::{config, model, rig, section, steel};
-    use bitbounce_model::ShockSub;
+    use bitbounce_model::{Section, ShockSub};
 
     /// Bisection for the root of `h` in `[lo, hi]` (a sign change), 200 halvings.
     fn bisect(h: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
@@ -244,6 +244,23 @@ mod tests {
             (shape[0] - 1.0).abs() < 1e-12 && (shape[1] - 0.5f64.sqrt()).abs() < 1e-12 && shape[2].abs() < 1e-12,
             "{shape:?}"
         );
+    }
+
+    /// Pipe whose mass per length with its tool joints is 1.2 ρA (stiffness
+    /// of the body): free top, fixed bottom, f_n = (2n−1)a/4L with
+    /// a = √(EA/m′) = √(2.07e11/(1.2·7850)) by hand, not √(E/ρ) (9.5 % off).
+    /// 1e-10 relative, as above.
+    #[test]
+    fn fixed_free_jointed_pipe_follows_its_weight() {
+        let area = 4e-3;
+        let bar = Section { linear_mass: Some(1.2 * 7850.0 * area), ..steel("pipe", 1234.0, area, 50.0) };
+        let a = (2.07e11f64 / (1.2 * 7850.0)).sqrt();
+        let m = model(vec![bar], rig(0.0, 0.0, 0.0), None);
+        let modes = natural_frequencies(&m, 4).unwrap();
+        for (n, mode) in modes.iter().enumerate() {
+            let expected = (2 * n + 1) as f64 * a / (4.0 * 1234.0);
+            assert!((mode.frequency - expected).abs() < 1e-10 * expected, "mode {n}: {} vs {expected}", mode.frequency);
+        }
     }
 
     /// Uniform bar fixed at the bottom with a mass M on its free top (k = 0):

@@ -3,8 +3,8 @@
 /// Why a config could not be turned into a [`crate::Model`].
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
-    #[error("cannot read config file {path}: {source}")]
-    Read { path: String, source: std::io::Error },
+    #[error("cannot read config file {path}: {reason}")]
+    Read { path: String, reason: String },
     #[error("{path}: malformed TOML: {message}")]
     Toml { path: String, message: String },
     #[error("unknown key `{key}`{}; known keys here: {known}", suggestion.as_ref().map(|s| format!(" (did you mean {s}?)")).unwrap_or_default())]
@@ -50,7 +50,7 @@ pub(crate) struct Problems(std::cell::RefCell<Vec<ConfigError>>);
 impl Problems {
     /// The value of `result`, or `None` with its error kept (an unknown
     /// key reported twice, as a typo of a missing key and as left over, is
-    /// kept once).
+    /// kept once, as last reported).
     pub fn keep<T>(&self, result: Result<T, ConfigError>) -> Option<T> {
         match result {
             Ok(value) => Some(value),
@@ -66,8 +66,10 @@ impl Problems {
                     (ConfigError::UnknownKey { key: a, .. }, ConfigError::UnknownKey { key: b, .. }) => a == b,
                     _ => e.to_string() == error.to_string(),
                 };
-                if !kept.iter().any(seen) {
-                    kept.push(error);
+                match kept.iter().position(seen) {
+                    // The later report of an unknown key lists every known key of its table.
+                    Some(i) => kept[i] = error,
+                    None => kept.push(error),
                 }
                 None
             }

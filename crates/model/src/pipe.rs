@@ -207,3 +207,6 @@ fn jointed(
     }
     Some(Some(jointed_mass_per_length(density, body_area, tube_area(od, id), tj_length, joint_length)))
 }
+
+#[cfg(test)]
+mod tests;

@@ -15,15 +15,26 @@ pub const MAX_SURVEY_BYTES: u64 = 64 << 20;
 
 /// The text of `path`, or why not (the caller names the file).
 pub fn read_text(path: &Path, limit: u64) -> Result<String, String> {
-    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let file = std::fs::File::open(path).map_err(|e| io_reason(&e))?;
     let mut bytes = Vec::new();
-    file.take(limit + 1).read_to_end(&mut bytes).map_err(|e| e.to_string())?;
+    file.take(limit + 1).read_to_end(&mut bytes).map_err(|e| io_reason(&e))?;
     if bytes.len() as u64 > limit {
         return Err(format!("larger than {} MiB; this is not a text file of the kind expected", limit >> 20));
     }
     let text = String::from_utf8(bytes)
         .map_err(|e| format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to()))?;
     Ok(strip_bom(&text).to_string())
+}
+
+/// Why a file could not be read, in a few words (the OS's text without its
+/// "(os error N)").
+fn io_reason(error: &std::io::Error) -> String {
+    match error.kind() {
+        std::io::ErrorKind::NotFound => "no such file".into(),
+        std::io::ErrorKind::PermissionDenied => "permission denied".into(),
+        std::io::ErrorKind::IsADirectory => "is a directory".into(),
+        _ => error.to_string(),
+    }
 }
 
 /// `text` without a leading UTF-8 byte-order mark.
@@ -33,10 +44,8 @@ pub fn strip_bom(text: &str) -> &str {
 
 /// The text of a config file, capped at [`MAX_CONFIG_BYTES`].
 pub fn read_config_text(path: &Path) -> Result<String, crate::ConfigError> {
-    read_text(path, MAX_CONFIG_BYTES).map_err(|reason| crate::ConfigError::Read {
-        path: path.display().to_string(),
-        source: std::io::Error::other(reason),
-    })
+    read_text(path, MAX_CONFIG_BYTES)
+        .map_err(|reason| crate::ConfigError::Read { path: path.display().to_string(), reason })
 }
 
 #[cfg(test)]

@@ -136,3 +136,52 @@ fn a_missing_config_file_is_named() {
     let stderr = String::from_utf8_lossy(&assert.get_output().stderr).to_string();
     assert!(stderr.contains("/no/such/config.toml"), "{stderr}");
 }
+
+/// Five distinct mistakes in five tables — a misspelt key, a missing key, a
+/// bad value, a wrong dimension and an unknown key — are all reported by
+/// one run, each naming its key, with exit 2 and nothing written.
+#[test]
+fn five_mistakes_are_reported_in_one_go() {
+    let text = config_text("seed-table1.toml")
+        .replacen("mass = \"38.9 lbf*s^2/in\"", "masss = \"38.9 lbf*s^2/in\"", 1)
+        .replacen("wob = \"150 kN\"", "", 1)
+        .replacen("\"9400 in\"", "\"-9400 in\"", 1)
+        .replacen("duration = \"20 s\"", "duration = \"20 kg\"", 1)
+        .replacen("courant = 1.0", "courant = 1.0\ncuorant = 0.5", 1);
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("cfg.toml");
+    std::fs::write(&cfg, text).unwrap();
+    let out = dir.path().join("out.h5");
+    for command in ["run", "check"] {
+        let mut bitbounce = bitbounce();
+        bitbounce.arg(command).arg(&cfg);
+        if command == "run" {
+            bitbounce.arg("-o").arg(&out);
+        }
+        let output = bitbounce.output().unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{command}: {stderr}");
+        for needle in [
+            "5 problems in the config",
+            "unknown key `rig.masss` (did you mean `rig.mass`?)",
+            "missing key `bit.wob`",
+            "`string.sections.0.length`: must be positive",
+            "`simulation.duration` = \"20 kg\" is a mass, expected a time",
+            "unknown key `simulation.cuorant` (did you mean `simulation.courant`?)",
+        ] {
+            assert!(stderr.contains(needle), "{command}: no {needle:?} in {stderr}");
+        }
+        assert_eq!(stderr.lines().filter(|l| l.starts_with("error")).count(), 1, "{stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().filter_map(|e| e.ok()).map(|e| e.file_name()).collect();
+    assert_eq!(left.len(), 1, "files left: {left:?}");
+}
+
+/// A config file that is not there is one clean line naming it.
+#[test]
+fn a_missing_config_file_is_one_clean_line() {
+    let assert = bitbounce().args(["run", "/no/such/config.toml"]).assert().code(2);
+    let stderr = String::from_utf8_lossy(&assert.get_output().stderr).to_string();
+    assert_eq!(stderr.trim_end(), "error: cannot read config file /no/such/config.toml: no such file", "{stderr}");
+}
