@@ -5,6 +5,7 @@
 //! applies `--set` overrides, rejects unknown keys with a suggestion and
 //! checks every value, naming the key in each error.
 
+pub mod display;
 mod error;
 #[cfg(test)]
 mod field_units;

@@ -227,7 +227,7 @@ fn torque_drag_against_depth_downward_with_the_zero_line() {
     let options = PlotOptions { units: UnitSystem::Field, size: (800, 1000), ..what("torque") };
     let (svg, report) = render_both(dir.path(), &[path], "td-torque-field", &options);
     assert_eq!(report.what, "torque");
-    for label in ["torque (ft·lbf)", "measured depth (ft)", "rotating on bottom", "trip out, trip in: no torque"] {
+    for label in ["torque (klbf·ft)", "measured depth (ft)", "rotating on bottom", "trip out, trip in: no torque"] {
         assert!(svg.contains(label), "missing {label:?}");
     }
 }
