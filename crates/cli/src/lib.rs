@@ -17,6 +17,7 @@ pub mod recorder;
 pub mod simulation;
 pub mod summary;
 pub mod sweep;
+pub mod units;
 pub mod validation;
 
 /// The root attributes every file bitbounce writes carries: software,

@@ -12,6 +12,10 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Units of text, tables, --json keys and figures: si or field (ft, in, klbf, lbf, psi, ppg, lbm, ft/h,
+    /// klbf·ft); default: $BITBOUNCE_UNITS, else si.
+    #[arg(long, global = true, value_name = "si|field")]
+    units: Option<String>,
 }
 
 #[derive(Subcommand)]
@@ -221,6 +225,13 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(error) => return clap_exit(&error),
     };
+    match bitbounce_model::display::UnitSystem::from_env_or(cli.units.as_deref()) {
+        Ok(system) => bitbounce::units::set(system),
+        Err(reason) => {
+            bitbounce::errln!("error: {reason}");
+            return ExitCode::from(2);
+        }
+    }
     let result = match cli.command {
         Command::Run {
             config,

@@ -7,7 +7,10 @@ use crate::commands::modes::{modes_of, print_modes};
 use crate::failure::{Classify, Failure};
 use crate::prepare::{prepare_with, stepper_memory, PrepareOptions, Prepared};
 use bitbounce_analytic::{natural_frequencies_below, AnalyticError, NaturalMode};
-use bitbounce_model::Scheme;
+use crate::units;
+use bitbounce_coupling::statics::section_buoyed_weight;
+use bitbounce_model::display::{display_unit, json_unit, LengthScale, UnitSystem};
+use bitbounce_model::{Scheme, STANDARD_GRAVITY};
 use serde_json::json;
 use std::path::Path;
 
@@ -115,18 +118,41 @@ fn report_json(p: &Prepared, resolution: &TimeResolution) -> serde_json::Value {
         .zip(&p.statics.buoyancy_factors)
         .zip(&p.mesh.section_elements)
         .map(|((s, beta), elements)| {
-            json!({
-                "name": s.name, "length_m": s.length, "area_m2": s.area, "youngs_modulus_pa": s.youngs_modulus,
-                "density_kg_m3": s.density, "damping_n_s_m2": s.damping, "wave_speed_m_s": s.wave_speed(),
-                "impedance_n_s_m": s.impedance(), "buoyancy_factor": beta, "elements": elements,
-                "element_length_m": s.length / *elements as f64,
-            })
+            let mut entry = serde_json::Map::new();
+            entry.insert("name".into(), s.name.clone().into());
+            entry.extend(units::json_entries(&[
+                ("length", s.length, "m"),
+                ("area", s.area, "m^2"),
+                ("youngs_modulus", s.youngs_modulus, "Pa"),
+                ("density", s.density, "kg/m^3"),
+                ("damping", s.damping, "N*s/m^2"),
+                ("wave_speed", s.wave_speed(), "m/s"),
+                ("impedance", s.impedance(), "N*s/m"),
+                ("mass_per_length", s.mass_per_length(), "kg/m"),
+                ("air_weight", s.mass() * STANDARD_GRAVITY, "N"),
+                ("buoyed_weight", section_buoyed_weight(s, model.fluid.density), "N"),
+            ]));
+            let diameters = [
+                ("outer_diameter", s.outer_diameter),
+                ("inner_diameter", s.inner_diameter),
+                ("tool_joint_od", s.tool_joint_od),
+            ];
+            for (name, value) in diameters {
+                if let Some(value) = value {
+                    // Diameters read in in (field), m (SI).
+                    let unit = json_unit("m", LengthScale::Vibration, units::current());
+                    entry.insert(unit.key(name), unit.show(value).into());
+                }
+            }
+            entry.insert("buoyancy_factor".into(), (*beta).into());
+            entry.insert("elements".into(), (*elements).into());
+            entry.extend(units::json_entries(&[("element_length", s.length / *elements as f64, "m")]));
+            serde_json::Value::Object(entry)
         })
         .collect();
-    json!({
+    let mut report = json!({
         "title": model.title,
         "sections": sections,
-        "string_length_m": model.string_length(),
         "excitation_angular_frequency_rad_s": model.bit.excitation_angular_frequency(),
         "excitation_frequency_hz": model.bit.excitation_angular_frequency() / std::f64::consts::TAU,
         "bit": {
@@ -135,10 +161,13 @@ fn report_json(p: &Prepared, resolution: &TimeResolution) -> serde_json::Value {
             "contact_stable_step_s": model.bit.contact_stable_step(),
             "contact_treatment": (model.bit.contact == bitbounce_model::Contact::Unilateral).then_some(contact_treatment(model.simulation.scheme)),
         },
-        "static": {
-            "air_weight_n": p.statics.air_weight, "buoyed_weight_n": p.statics.buoyed_weight,
-            "wob_n": p.statics.wob, "hook_load_n": p.statics.hook_load,
-        },
+        "units": units::current().as_str(),
+        "static": units::json_entries(&[
+            ("air_weight", p.statics.air_weight, "N"),
+            ("buoyed_weight", p.statics.buoyed_weight, "N"),
+            ("wob", p.statics.wob, "N"),
+            ("hook_load", p.statics.hook_load, "N"),
+        ]),
         "time_step": {
             "scheme": model.simulation.scheme.as_str(), "dt_s": p.plan.dt, "stability_limit_s": p.plan.wave_time_step,
             "unconditionally_stable": implicit,
@@ -157,60 +186,72 @@ fn report_json(p: &Prepared, resolution: &TimeResolution) -> serde_json::Value {
         "memory_bytes": stepper_memory(model) as u64,
         "natural_modes": modes_of(model, CHECK_MODES).ok().map(|(continuum, _)| continuum),
         "warnings": warnings,
-    })
+    });
+    if let serde_json::Value::Object(map) = &mut report {
+        map.extend(units::json_entries(&[("string_length", model.string_length(), "m")]));
+    }
+    report
 }
 
 fn print_report(p: &Prepared, resolution: &TimeResolution) {
     let model = p.model();
     outln!("{}", model.title);
+    let g = |si: f64, stored: &str, digits: usize| units::geometry(si, stored, digits);
+    outln!("string: {} in {} sections, {} elements", g(model.string_length(), "m", 2), model.sections.len(), p.mesh.elements());
+    let length = units::unit("m", LengthScale::Geometry);
+    let area = units::unit("m^2", LengthScale::Geometry);
+    let modulus = units::unit("Pa", LengthScale::Geometry);
+    let density = units::unit("kg/m^3", LengthScale::Geometry);
+    let speed = units::unit("m/s", LengthScale::Geometry);
+    let impedance = units::unit("N*s/m", LengthScale::Geometry);
     outln!(
-        "string: {:.2} m in {} sections, {} elements",
-        model.string_length(),
-        model.sections.len(),
-        p.mesh.elements()
-    );
-    outln!(
-        "  {:<22} {:>9} {:>10} {:>9} {:>9} {:>10} {:>12} {:>8} {:>6} {:>8}",
+        "  {:<22} {:>11} {:>10} {:>11} {:>12} {:>10} {:>16} {:>8} {:>6} {:>9}",
         "section",
-        "length m",
-        "area cm²",
-        "E GPa",
-        "ρ kg/m³",
-        "a m/s",
-        "Z N·s/m",
+        length.axis_label("length"),
+        area.axis_label("area"),
+        modulus.axis_label("E"),
+        density.axis_label("ρ"),
+        speed.axis_label("a"),
+        impedance.axis_label("Z"),
         "β",
         "elems",
-        "dx m"
+        length.axis_label("dx")
     );
     for ((s, beta), elements) in model.sections.iter().zip(&p.statics.buoyancy_factors).zip(&p.mesh.section_elements) {
         outln!(
-            "  {:<22} {:>9.2} {:>10.2} {:>9.1} {:>9.1} {:>10.1} {:>12.4e} {:>8.5} {:>6} {:>8.4}",
+            "  {:<22} {:>11.2} {:>10.3} {:>11.4e} {:>12.2} {:>10.1} {:>16.4e} {:>8.5} {:>6} {:>9.4}",
             s.name,
-            s.length,
-            s.area * 1e4,
-            s.youngs_modulus / 1e9,
-            s.density,
-            s.wave_speed(),
-            s.impedance(),
+            length.show(s.length),
+            area.show(s.area),
+            modulus.show(s.youngs_modulus),
+            density.show(s.density),
+            speed.show(s.wave_speed()),
+            impedance.show(s.impedance()),
             beta,
             elements,
-            s.length / *elements as f64
+            length.show(s.length / *elements as f64)
         );
     }
+    print_weights(model);
     let rig = &model.rig;
-    outln!("rig: M = {:.1} kg, k = {:.4e} N/m, c_r = {:.4e} N·s/m", rig.mass, rig.stiffness, rig.damping);
+    outln!(
+        "rig: M = {}, k = {}, c_r = {}",
+        g(rig.mass, "kg", 1),
+        g(rig.stiffness, "N/m", 2),
+        g(rig.damping, "N*s/m", 3)
+    );
     match &model.shock_sub {
         None => outln!("shock sub: none (rigid: the collar bottom rides the rock)"),
-        Some(sub) => outln!("shock sub: K = {:.4e} N/m, c_s = {:.4e} N·s/m", sub.stiffness, sub.damping),
+        Some(sub) => outln!("shock sub: K = {}, c_s = {}", g(sub.stiffness, "N/m", 2), g(sub.damping, "N*s/m", 3)),
     }
     let omega = model.bit.excitation_angular_frequency();
     outln!(
-        "excitation: {} RPM × {} lobes → ω = {:.4} rad/s ({:.4} Hz), a0 = {:.4} mm, {}",
+        "excitation: {} RPM × {} lobes → ω = {:.4} rad/s ({:.4} Hz), a0 = {}, {}",
         model.bit.rpm,
         model.bit.lobes,
         omega,
         omega / std::f64::consts::TAU,
-        model.bit.amplitude * 1e3,
+        units::text(model.bit.amplitude, "m", LengthScale::Vibration, 4),
         model.bit.contact.as_str()
     );
     if model.bit.contact == bitbounce_model::Contact::Unilateral {
@@ -241,11 +282,11 @@ fn print_report(p: &Prepared, resolution: &TimeResolution) {
         }
     }
     outln!(
-        "static: weight in air {:.2} kN, buoyed {:.2} kN, WOB0 {:.2} kN, hook load HL0 {:.2} kN",
-        p.statics.air_weight / 1e3,
-        p.statics.buoyed_weight / 1e3,
-        p.statics.wob / 1e3,
-        p.statics.hook_load / 1e3
+        "static: weight in air {}, buoyed {}, WOB0 {}, hook load HL0 {}",
+        g(p.statics.air_weight, "N", 2),
+        g(p.statics.buoyed_weight, "N", 2),
+        g(p.statics.wob, "N", 2),
+        g(p.statics.hook_load, "N", 2)
     );
     match model.simulation.scheme {
         Scheme::Explicit => outln!(
@@ -283,5 +324,26 @@ fn print_report(p: &Prepared, resolution: &TimeResolution) {
     }
     for warning in p.warnings().into_iter().chain(resolution.warning()) {
         outln!("warning: {warning}");
+    }
+}
+
+/// Per section: m′ (tool joints included), weight in air and buoyed weight,
+/// in both unit systems whatever `--units` says (a driller checks them
+/// against the pipe tally in lb/ft and klbf, an engineer in kg/m and kN).
+fn print_weights(model: &bitbounce_model::Model) {
+    let both = |si: f64, stored: &str, digits: usize| {
+        let [si_unit, field] = [UnitSystem::Si, UnitSystem::Field]
+            .map(|system| display_unit(stored, LengthScale::Geometry, system).format(si, digits));
+        format!("{si_unit} ({field})")
+    };
+    outln!("  weights (SI and field): section, m′ with tool joints, in air, buoyed");
+    for s in &model.sections {
+        outln!(
+            "  {:<22} m′ = {}, air {}, buoyed {}",
+            s.name,
+            both(s.mass_per_length(), "kg/m", 2),
+            both(s.mass() * STANDARD_GRAVITY, "N", 2),
+            both(section_buoyed_weight(s, model.fluid.density), "N", 2)
+        );
     }
 }

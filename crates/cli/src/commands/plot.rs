@@ -4,7 +4,7 @@
 //! what it has; `--list` says what each file can plot.
 
 use crate::failure::{Classify, Failure};
-use bitbounce_plot::{available, default_output, plot as draw, PlotError, PlotOptions, SweepStyle, UnitSystem};
+use bitbounce_plot::{available, default_output, plot as draw, PlotError, PlotOptions, SweepStyle};
 use std::path::PathBuf;
 
 /// The arguments of `bitbounce plot`.
@@ -28,9 +28,6 @@ pub struct PlotArgs {
     /// End of the time window of a run, s.
     #[arg(long, value_name = "T", allow_negative_numbers = true)]
     pub to: Option<f64>,
-    /// Units of the axes: si (kN, mm, kN/m) or field (klbf, in, lbf/in, ft/s²).
-    #[arg(long, default_value = "si", value_parser = parse_units)]
-    pub units: UnitSystem,
     /// Figure width in pixels.
     #[arg(long, default_value_t = bitbounce_plot::DEFAULT_SIZE.0)]
     pub width: u32,
@@ -52,10 +49,6 @@ pub struct PlotArgs {
     /// Print each file's kind and what it can plot; draw nothing.
     #[arg(long)]
     pub list: bool,
-}
-
-fn parse_units(text: &str) -> Result<UnitSystem, String> {
-    text.parse()
 }
 
 fn parse_style(text: &str) -> Result<SweepStyle, String> {
@@ -88,7 +81,8 @@ pub fn plot(args: PlotArgs) -> Result<(), Failure> {
         what: args.what,
         from: args.from,
         to: args.to,
-        units: args.units,
+        // `--units` (global) or BITBOUNCE_UNITS: si (kN, mm, kN/m) or field (klbf, in, lbf/in, ft/s²).
+        units: crate::units::current(),
         size: (args.width, args.height),
         rpm_max: args.rpm_max,
         x: args.x,
