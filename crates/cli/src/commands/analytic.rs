@@ -6,6 +6,9 @@ use anyhow::anyhow;
 use bitbounce_analytic::{critical_rpm, frequency_response, natural_frequencies_below, ResponsePoint};
 use bitbounce_model::{load_file, Model};
 use bitbounce_store::{write_table, AttrValue, Column};
+use crate::units;
+use bitbounce_model::display::{display_unit, DisplayUnit, LengthScale, UnitSystem};
+use bitbounce_model::STANDARD_GRAVITY;
 use std::path::{Path, PathBuf};
 
 /// Most RPM values one command takes.
@@ -107,38 +110,76 @@ pub fn analytic(
         writing.done();
     }
     if json {
-        outln!("{}", serde_json::to_string_pretty(&points).runtime()?);
+        outln!("{}", serde_json::to_string_pretty(&points_json(&points)).runtime()?);
     } else {
         print_table(&points);
     }
     Ok(())
 }
 
+/// How a response column is shown: amplitudes (m) on the vibration scale
+/// (mm, in), the rest by its stored unit.
+fn column_unit(stored: &str, system: UnitSystem) -> DisplayUnit {
+    display_unit(stored, LengthScale::Vibration, system)
+}
+
+/// The points as JSON: in SI the field names in SI base units as always
+/// (`amplitude_top` in m, `wob_amplitude` in N); in field units every
+/// dimensional key carries its unit (`amplitude_top_in`, `wob_amplitude_klbf`,
+/// `acceleration_top_ft_s2`, with `acceleration_top_g`).
+fn points_json(points: &[ResponsePoint]) -> serde_json::Value {
+    let system = units::current();
+    points
+        .iter()
+        .map(|p| {
+            let mut entry = serde_json::Map::new();
+            for ((name, stored), value) in ResponsePoint::COLUMNS.iter().zip(p.values()) {
+                let unit = column_unit(stored, system);
+                let field = system == UnitSystem::Field && !matches!(*stored, "rpm" | "Hz" | "rad" | "1");
+                if field {
+                    entry.insert(unit.key(name), unit.show(value).into());
+                } else {
+                    entry.insert((*name).to_owned(), value.into());
+                }
+            }
+            if system == UnitSystem::Field {
+                entry.insert("acceleration_top_g".into(), (p.acceleration_top / STANDARD_GRAVITY).into());
+            }
+            serde_json::Value::Object(entry)
+        })
+        .collect()
+}
+
 fn print_table(points: &[ResponsePoint]) {
+    let system = units::current();
+    let [amplitude, force, acceleration] = ["m", "N", "m/s^2"].map(|stored| column_unit(stored, system));
+    let head = |name: &str, unit: &DisplayUnit| format!("{name} {}", unit.label);
     outln!(
-        "{:>9} {:>9} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12}",
+        "{:>9} {:>9} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12} {:>13} {:>8}",
         "RPM",
         "f Hz",
-        "top mm",
-        "collar mm",
-        "WOB kN",
-        "hook kN",
-        "hook s1 kN",
-        "hook s2 kN",
-        "acc top m/s²"
+        head("top", &amplitude),
+        head("collar", &amplitude),
+        head("WOB", &force),
+        head("hook", &force),
+        head("hook s1", &force),
+        head("hook s2", &force),
+        head("acc top", &acceleration),
+        "acc g"
     );
     for p in points {
         outln!(
-            "{:>9.3} {:>9.4} {:>12.5} {:>12.5} {:>12.4} {:>12.4} {:>12.4} {:>12.4} {:>12.4}",
+            "{:>9.3} {:>9.4} {:>12.5} {:>12.5} {:>12.4} {:>12.4} {:>12.4} {:>12.4} {:>13.4} {:>8.3}",
             p.rpm,
             p.frequency,
-            p.amplitude_top * 1e3,
-            p.amplitude_collar_bottom * 1e3,
-            p.wob_amplitude / 1e3,
-            p.hook_load_amplitude / 1e3,
-            p.hook_load_scenario1_amplitude / 1e3,
-            p.hook_load_scenario2_amplitude / 1e3,
-            p.acceleration_top
+            amplitude.show(p.amplitude_top),
+            amplitude.show(p.amplitude_collar_bottom),
+            force.show(p.wob_amplitude),
+            force.show(p.hook_load_amplitude),
+            force.show(p.hook_load_scenario1_amplitude),
+            force.show(p.hook_load_scenario2_amplitude),
+            acceleration.show(p.acceleration_top),
+            p.acceleration_top / STANDARD_GRAVITY
         );
     }
 }

@@ -9,6 +9,8 @@ use bitbounce_coupling::{Mode, TorqueDrag};
 use bitbounce_model::{load_file, LoadedConfig, Model};
 use bitbounce_store::{write_table, AttrValue, Column};
 use serde_json::{json, Map, Value};
+use crate::units;
+use bitbounce_model::display::{json_unit, LengthScale, UnitSystem};
 use std::path::{Path, PathBuf};
 
 /// rad/m → °/30 m, the dogleg severity drillers read.
@@ -76,52 +78,62 @@ fn report_json(model: &Model, td: &TorqueDrag) -> Value {
         Value::Object(Mode::ALL.iter().map(|m| (m.as_str().to_string(), json!(value(*m)))).collect::<Map<_, _>>())
     };
     let bit = td.profile.nodes.last().copied().unwrap_or_else(|| td.trajectory.at(0.0));
-    let neutral =
-        td.neutral_point().map(|p| json!({ "md_m": p.md, "tvd_m": p.tvd, "section": section_at(model, p.md) }));
+    // Keys carry their unit: `md_m`, `hook_load_n` (SI), `md_ft`, `hook_load_klbf` (field).
+    let depth = json_unit("m", LengthScale::Geometry, units::current());
+    let force = json_unit("N", LengthScale::Geometry, units::current());
+    let torque = json_unit("N*m", LengthScale::Geometry, units::current());
+    let neutral = td.neutral_point().map(|p| {
+        json!({ depth.key("md"): depth.show(p.md), depth.key("tvd"): depth.show(p.tvd), "section": section_at(model, p.md) })
+    });
     let friction: Vec<Value> = model
         .well
         .friction
         .intervals
         .iter()
-        .map(|i| json!({ "name": i.name, "to_md_m": i.bottom.is_finite().then_some(i.bottom), "coefficient": i.coefficient }))
+        .map(|i| json!({ "name": i.name, depth.key("to_md"): i.bottom.is_finite().then_some(depth.show(i.bottom)), "coefficient": i.coefficient }))
         .collect();
     json!({
         "title": model.title,
-        "hook_load": per_mode(&|m| td.hook_load(m)),
-        "surface_torque": per_mode(&|m| td.mode(m).surface_torque()),
+        "hook_load": per_mode(&|m| force.show(td.hook_load(m))),
+        "surface_torque": per_mode(&|m| torque.show(td.mode(m).surface_torque())),
         "neutral_point": neutral,
-        "wob_n": td.wob,
-        "bit_torque_n_m": model.well.bit_torque,
-        "fluid_flow_force_n": td.fluid_flow_force,
+        force.key("wob"): force.show(td.wob),
+        torque.key("bit_torque"): torque.show(model.well.bit_torque),
+        force.key("fluid_flow_force"): force.show(td.fluid_flow_force),
         "survey": model.well.survey.as_ref().map(|s| s.source.clone()),
         "friction": friction,
         "trajectory": {
-            "md_m": bit.md, "tvd_m": bit.tvd, "north_m": bit.north, "east_m": bit.east,
-            "horizontal_displacement_m": bit.north.hypot(bit.east),
+            depth.key("md"): depth.show(bit.md), depth.key("tvd"): depth.show(bit.tvd),
+            depth.key("north"): depth.show(bit.north), depth.key("east"): depth.show(bit.east),
+            depth.key("horizontal_displacement"): depth.show(bit.north.hypot(bit.east)),
             "inclination_at_bit_deg": bit.inclination.to_degrees(),
             "max_dogleg_severity_deg_per_30m": td.trajectory.max_dogleg_severity() * DEG_PER_30M,
         },
         "elements": td.profile.elements.len(),
         "element_length_max_m": ELEMENT_LENGTH,
-        "units": "SI: forces N, torques N*m, depths m",
+        "units": match units::current() {
+            UnitSystem::Si => "SI: forces N, torques N*m, depths m",
+            UnitSystem::Field => "field: forces klbf, torques klbf*ft, depths ft",
+        },
     })
 }
 
 fn print_report(model: &Model, td: &TorqueDrag) {
+    let g = |si: f64, stored: &str| units::geometry(si, stored, 2);
     outln!("{}", model.title);
     let bit = td.profile.nodes.last().copied().unwrap_or_else(|| td.trajectory.at(0.0));
     match &model.well.survey {
-        None => outln!("well: vertical (no survey), bit at {:.2} m", bit.md),
+        None => outln!("well: vertical (no survey), bit at {}", g(bit.md, "m")),
         Some(survey) => outln!(
-            "well: {} ({} stations), bit at {:.2} m MD, {:.2} m TVD, {:.2} m from the rig (N {:.2}, E {:.2}), \
+            "well: {} ({} stations), bit at {} MD, {} TVD, {} from the rig (N {}, E {}), \
              inclination {:.2}°, max dogleg {:.2}°/30 m",
             survey.source,
             survey.stations.len(),
-            bit.md,
-            bit.tvd,
-            bit.north.hypot(bit.east),
-            bit.north,
-            bit.east,
+            g(bit.md, "m"),
+            g(bit.tvd, "m"),
+            g(bit.north.hypot(bit.east), "m"),
+            g(bit.north, "m"),
+            g(bit.east, "m"),
             bit.inclination.to_degrees(),
             td.trajectory.max_dogleg_severity() * DEG_PER_30M
         ),
@@ -132,39 +144,41 @@ fn print_report(model: &Model, td: &TorqueDrag) {
         .intervals
         .iter()
         .map(|i| match i.bottom.is_finite() {
-            true => format!("{} {} to {:.1} m", i.name, i.coefficient, i.bottom),
+            true => format!("{} {} to {}", i.name, i.coefficient, units::geometry(i.bottom, "m", 1)),
             false => format!("{} {}", i.name, i.coefficient),
         })
         .collect();
     outln!(
-        "friction: {}; WOB0 {:.2} kN, torque on bit {:.2} kN·m; fluid-flow force (seed eq. 2) {:.2} kN",
+        "friction: {}; WOB0 {}, torque on bit {}; fluid-flow force (seed eq. 2) {}",
         friction.join(", "),
-        td.wob / 1e3,
-        model.well.bit_torque / 1e3,
-        td.fluid_flow_force / 1e3
+        g(td.wob, "N"),
+        g(model.well.bit_torque, "N*m"),
+        g(td.fluid_flow_force, "N")
     );
+    let force = units::unit("N", LengthScale::Geometry);
+    let torque = units::unit("N*m", LengthScale::Geometry);
     outln!(
         "soft-string (seed eq. 1) from the bit up, {} elements of at most {ELEMENT_LENGTH} m:",
         td.profile.elements.len()
     );
-    outln!("  {:<22} {:>14} {:>22}", "mode", "hook load kN", "surface torque kN·m");
+    outln!("  {:<22} {:>14} {:>22}", "mode", force.axis_label("hook load"), torque.axis_label("surface torque"));
     for mode in Mode::ALL {
         let profile = td.mode(mode);
         let torque =
-            if mode.is_rotating() { format!("{:.3}", profile.surface_torque() / 1e3) } else { "—".to_string() };
-        outln!("  {:<22} {:>14.2} {:>22}", mode.as_str().replace('_', " "), profile.hook_load() / 1e3, torque);
+            if mode.is_rotating() { format!("{:.3}", torque.show(profile.surface_torque())) } else { "—".to_string() };
+        outln!("  {:<22} {:>14.2} {:>22}", mode.as_str().replace('_', " "), force.show(profile.hook_load()), torque);
     }
     let off = td.hook_load(Mode::RotatingOffBottom);
     outln!(
-        "drag: pick-up {:.2} kN (trip out − rotating off bottom), slack-off {:.2} kN (rotating off bottom − trip in)",
-        (td.hook_load(Mode::TripOut) - off) / 1e3,
-        (off - td.hook_load(Mode::TripIn)) / 1e3
+        "drag: pick-up {} (trip out − rotating off bottom), slack-off {} (rotating off bottom − trip in)",
+        g(td.hook_load(Mode::TripOut) - off, "N"),
+        g(off - td.hook_load(Mode::TripIn), "N")
     );
     match td.neutral_point() {
         Some(p) => outln!(
-            "neutral point (rotating on bottom): {:.2} m MD, {:.2} m TVD, in the {}",
-            p.md,
-            p.tvd,
+            "neutral point (rotating on bottom): {} MD, {} TVD, in the {}",
+            g(p.md, "m"),
+            g(p.tvd, "m"),
             section_at(model, p.md)
         ),
         None => outln!("neutral point: none, the string is in tension to the bit (WOB0 = 0)"),
