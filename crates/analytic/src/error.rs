@@ -58,15 +58,13 @@ pub fn check_model(model: &Model) -> Result<(), AnalyticError> {
     let positive = |v: f64| v.is_finite() && v > 0.0;
     let non_negative = |v: f64| v.is_finite() && v >= 0.0;
     for (i, s) in model.sections.iter().enumerate() {
-        for (name, value) in
-            [
-                ("length", s.length),
-                ("area", s.area),
-                ("youngs_modulus", s.youngs_modulus),
-                ("density", s.density),
-                ("mass per length", s.mass_per_length()),
-            ]
-        {
+        for (name, value) in [
+            ("length", s.length),
+            ("area", s.area),
+            ("youngs_modulus", s.youngs_modulus),
+            ("density", s.density),
+            ("mass per length", s.mass_per_length()),
+        ] {
             if !positive(value) {
                 return Err(invalid(format!("string.sections.{i}.{name} = {value}: must be positive and finite")));
             }

@@ -120,7 +120,6 @@ pub fn pretty(stored: &str) -> String {
     stored.trim().replace("^2", "²").replace("^3", "³").replace("^4", "⁴").replace('*', "·")
 }
 
-
 /// The environment variable that gives `--units` its default.
 pub const UNITS_ENV: &str = "BITBOUNCE_UNITS";
 

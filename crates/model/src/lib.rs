@@ -23,9 +23,9 @@ pub mod well;
 
 pub use error::ConfigError;
 pub(crate) use error::Problems;
-pub use pipe::{jointed_mass_per_length, tube_area};
 pub use load::{load_file, load_str, load_str_in, LoadedConfig};
 pub use overrides::{apply_override, parse_override};
+pub use pipe::{jointed_mass_per_length, tube_area};
 pub use problem::{
     Autodriller, Bit, Checkpoints, Contact, Fluid, LinearSolver, Model, Rig, RopModel, Scheme, Section, ShockSub,
     Simulation, TopBoundary,

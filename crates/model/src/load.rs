@@ -123,13 +123,9 @@ fn read_table<'a, T>(
 fn read_parts(root: &toml::Table, base: &std::path::Path, problems: &Problems) -> Option<Model> {
     let mut top = TableReader::new("", root);
     let title = problems.keep(top.optional_string("title")).flatten().unwrap_or("untitled").to_string();
-    let sections = read_table(
-        &mut top,
-        "string",
-        Some("a [string] table with [[string.sections]]"),
-        problems,
-        |t| read_sections(t, problems),
-    )
+    let sections = read_table(&mut top, "string", Some("a [string] table with [[string.sections]]"), problems, |t| {
+        read_sections(t, problems)
+    })
     .flatten();
     let rig = read_table(&mut top, "rig", Some("a [rig] table with mass and stiffness"), problems, |t| {
         let mass = problems.keep(t.required_non_negative("mass", D::MASS));
@@ -140,9 +136,8 @@ fn read_parts(root: &toml::Table, base: &std::path::Path, problems: &Problems) -
     })
     .flatten();
     let shock_sub = read_table(&mut top, "shock_sub", None, problems, |t| problems.keep(read_shock_sub(t)));
-    let schedule = read_table(&mut top, "schedule", None, problems, |t| {
-        problems.keep(crate::schedule::read_schedule(t, base))
-    });
+    let schedule =
+        read_table(&mut top, "schedule", None, problems, |t| problems.keep(crate::schedule::read_schedule(t, base)));
     let bit = match &schedule {
         Some(schedule) => {
             read_table(&mut top, "bit", Some("a [bit] table with rpm, amplitude and wob"), problems, |t| {
@@ -177,14 +172,11 @@ fn read_parts(root: &toml::Table, base: &std::path::Path, problems: &Problems) -
         let feed_rate = problems.keep(read_feed_rate(t));
         Some((rop?, feed_rate?))
     });
-    let simulation = read_table(
-        &mut top,
-        "simulation",
-        Some("a [simulation] table with at least duration"),
-        problems,
-        |t| read_simulation(t, problems),
-    )
-    .flatten();
+    let simulation =
+        read_table(&mut top, "simulation", Some("a [simulation] table with at least duration"), problems, |t| {
+            read_simulation(t, problems)
+        })
+        .flatten();
     problems.keep(top.finish());
     let (rop, rop_feed_rate) = match rop? {
         Some((rop, feed_rate)) => (Some(rop), feed_rate),
@@ -230,8 +222,7 @@ fn read_sections(string: &mut TableReader, problems: &Problems) -> Option<Vec<Se
     if tables.is_empty() {
         problems.keep(Err::<(), _>(ConfigError::Missing {
             key: "string.sections".into(),
-            hint: "at least one [[string.sections]] with length and area (or outer_diameter and inner_diameter)"
-                .into(),
+            hint: "at least one [[string.sections]] with length and area (or outer_diameter and inner_diameter)".into(),
         }));
         return None;
     }

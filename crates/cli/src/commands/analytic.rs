@@ -2,13 +2,13 @@
 //! frequency-domain steady state of the same model over a range of RPM.
 
 use crate::failure::{Classify, Failure};
+use crate::units;
 use anyhow::anyhow;
 use bitbounce_analytic::{critical_rpm, frequency_response, natural_frequencies_below, ResponsePoint};
-use bitbounce_model::{load_file, Model};
-use bitbounce_store::{write_table, AttrValue, Column};
-use crate::units;
 use bitbounce_model::display::{display_unit, DisplayUnit, LengthScale, UnitSystem};
 use bitbounce_model::STANDARD_GRAVITY;
+use bitbounce_model::{load_file, Model};
+use bitbounce_store::{write_table, AttrValue, Column};
 use std::path::{Path, PathBuf};
 
 /// Most RPM values one command takes.

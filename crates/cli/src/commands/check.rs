@@ -6,8 +6,8 @@
 use crate::commands::modes::{modes_of, print_modes};
 use crate::failure::{Classify, Failure};
 use crate::prepare::{prepare_with, stepper_memory, PrepareOptions, Prepared};
-use bitbounce_analytic::{natural_frequencies_below, AnalyticError, NaturalMode};
 use crate::units;
+use bitbounce_analytic::{natural_frequencies_below, AnalyticError, NaturalMode};
 use bitbounce_coupling::statics::section_buoyed_weight;
 use bitbounce_model::display::{display_unit, json_unit, LengthScale, UnitSystem};
 use bitbounce_model::{Scheme, STANDARD_GRAVITY};
@@ -197,7 +197,12 @@ fn print_report(p: &Prepared, resolution: &TimeResolution) {
     let model = p.model();
     outln!("{}", model.title);
     let g = |si: f64, stored: &str, digits: usize| units::geometry(si, stored, digits);
-    outln!("string: {} in {} sections, {} elements", g(model.string_length(), "m", 2), model.sections.len(), p.mesh.elements());
+    outln!(
+        "string: {} in {} sections, {} elements",
+        g(model.string_length(), "m", 2),
+        model.sections.len(),
+        p.mesh.elements()
+    );
     let length = units::unit("m", LengthScale::Geometry);
     let area = units::unit("m^2", LengthScale::Geometry);
     let modulus = units::unit("Pa", LengthScale::Geometry);

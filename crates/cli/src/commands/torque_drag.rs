@@ -4,13 +4,13 @@
 //! when rotating, the neutral point, and the profiles along the string.
 
 use crate::failure::{Classify, Failure};
+use crate::units;
 use bitbounce_coupling::torque_drag::ELEMENT_LENGTH;
 use bitbounce_coupling::{Mode, TorqueDrag};
+use bitbounce_model::display::{json_unit, LengthScale, UnitSystem};
 use bitbounce_model::{load_file, LoadedConfig, Model};
 use bitbounce_store::{write_table, AttrValue, Column};
 use serde_json::{json, Map, Value};
-use crate::units;
-use bitbounce_model::display::{json_unit, LengthScale, UnitSystem};
 use std::path::{Path, PathBuf};
 
 /// rad/m → °/30 m, the dogleg severity drillers read.
@@ -164,8 +164,11 @@ fn print_report(model: &Model, td: &TorqueDrag) {
     outln!("  {:<22} {:>14} {:>22}", "mode", force.axis_label("hook load"), torque.axis_label("surface torque"));
     for mode in Mode::ALL {
         let profile = td.mode(mode);
-        let torque =
-            if mode.is_rotating() { format!("{:.3}", torque.show(profile.surface_torque())) } else { "—".to_string() };
+        let torque = if mode.is_rotating() {
+            format!("{:.3}", torque.show(profile.surface_torque()))
+        } else {
+            "—".to_string()
+        };
         outln!("  {:<22} {:>14.2} {:>22}", mode.as_str().replace('_', " "), force.show(profile.hook_load()), torque);
     }
     let off = td.hook_load(Mode::RotatingOffBottom);

@@ -17,6 +17,7 @@ mod settling;
 mod shard;
 mod sweep;
 mod torque_drag;
+mod units;
 
 use std::path::PathBuf;
 

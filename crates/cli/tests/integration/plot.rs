@@ -131,7 +131,7 @@ fn a_torque_drag_file_plots_against_depth() {
     let svg = dir.path().join("torque.svg");
     bitbounce().arg("plot").arg(&td).args(["--what", "torque", "--units", "field", "-o"]).arg(&svg).assert().success();
     let text = std::fs::read_to_string(&svg).unwrap();
-    assert!(text.contains("torque (ft·lbf)") && text.contains("measured depth (ft)"), "axis labels in field units");
+    assert!(text.contains("torque (klbf·ft)") && text.contains("measured depth (ft)"), "axis labels in field units");
 }
 
 /// A lift-off map from `bitbounce sweep` alone: the heat map of the

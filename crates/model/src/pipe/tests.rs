@@ -80,14 +80,23 @@ fn every_bad_pipe_names_its_key() {
     for (pipe, needles) in [
         ("outer_diameter = \"5 in\"", &["missing key `string.sections.0.inner_diameter`"][..]),
         ("", &["missing key `string.sections.0.area`", "outer_diameter"][..]),
-        ("outer_diameter = \"5 in\"\ninner_diameter = \"5 in\"", &["`string.sections.0.inner_diameter`", "smaller"][..]),
+        (
+            "outer_diameter = \"5 in\"\ninner_diameter = \"5 in\"",
+            &["`string.sections.0.inner_diameter`", "smaller"][..],
+        ),
         ("area = \"5 in^2\"\ninner_diameter = \"4 in\"", &["`string.sections.0.inner_diameter`", "not both"][..]),
         (
             "area = \"5.275 in^2\"\nnominal_weight = \"19.5 lb/ft\"\nadjusted_weight = \"20 lb/ft\"",
             &["`string.sections.0.adjusted_weight`", "not both"][..],
         ),
-        ("area = \"5.275 in^2\"\nnominal_weight = \"10 lb/ft\"", &["`string.sections.0.nominal_weight`", "lighter"][..]),
-        ("area = \"5.275 in^2\"\nnominal_weight = \"19.5 lbf\"", &["`string.sections.0.nominal_weight`", "mass per length"][..]),
+        (
+            "area = \"5.275 in^2\"\nnominal_weight = \"10 lb/ft\"",
+            &["`string.sections.0.nominal_weight`", "lighter"][..],
+        ),
+        (
+            "area = \"5.275 in^2\"\nnominal_weight = \"19.5 lbf\"",
+            &["`string.sections.0.nominal_weight`", "mass per length"][..],
+        ),
         (
             "area = \"5.275 in^2\"\nnominal_weight = \"19.5 lb/ft\"\njoint_length = \"31 ft\"",
             &["`string.sections.0.nominal_weight`", "not both"][..],
@@ -100,7 +109,10 @@ fn every_bad_pipe_names_its_key() {
                 "missing key `string.sections.0.tool_joint_length`",
             ][..],
         ),
-        ("outer_diameter = \"-5 in\"\ninner_diameter = \"4 in\"", &["`string.sections.0.outer_diameter`", "positive"][..]),
+        (
+            "outer_diameter = \"-5 in\"\ninner_diameter = \"4 in\"",
+            &["`string.sections.0.outer_diameter`", "positive"][..],
+        ),
     ] {
         let text = message(pipe);
         for needle in needles {
