@@ -54,7 +54,7 @@ enum Command {
     /// Frequency-domain steady state over a range of RPM.
     Analytic {
         config: PathBuf,
-        /// RPM range A:B:STEP (both ends included), or one value.
+        /// RPM range A:B:STEP (both ends included), or one value; a unit may follow ("60:200:1 rpm", "1:3:0.5 Hz").
         #[arg(long)]
         rpm: String,
         /// Write the table to HDF5 (/frequency_response/…).

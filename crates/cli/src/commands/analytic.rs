@@ -14,11 +14,23 @@ use std::path::{Path, PathBuf};
 /// Most RPM values one command takes.
 pub const MAX_POINTS: usize = 10_000_000;
 
-/// Parses `A:B:STEP` (or a single value `A`) into RPM values A, A+STEP, … ≤ B.
+/// Parses `A:B:STEP` (or a single value `A`), optionally followed by a
+/// rotary-speed unit (`60:200:1 rpm`, `1:3:0.5 Hz`; none: rpm), into RPM
+/// values A, A+STEP, … ≤ B.
 pub fn parse_rpm_range(text: &str) -> Result<Vec<f64>, Failure> {
-    let form = "expected --rpm A:B:STEP with 0 ≤ A ≤ B and STEP > 0 (e.g. 60:200:1), or one value";
+    let form = "expected --rpm A:B:STEP with 0 ≤ A ≤ B and STEP > 0 (e.g. 60:200:1 or \"60:200:1 rpm\"), or one value";
     let bad = |why: &str| Err(anyhow!("--rpm {text:?}: {why}; {form}")).bad_input();
-    let parts: Result<Vec<f64>, _> = text.split(':').map(|p| p.trim().parse::<f64>()).collect();
+    let (numbers, rpm_per_unit) = match text.trim().rsplit_once(char::is_whitespace) {
+        Some((numbers, unit)) if unit.chars().any(|c| c.is_ascii_alphabetic()) => {
+            match bitbounce_model::units::parse_quantity(&format!("1 {unit}")) {
+                Ok(q) if q.dimension == bitbounce_model::units::Dimension::FREQUENCY => (numbers, q.value * 60.0),
+                _ => return bad(&format!("{unit:?} is not a rotary speed unit (rpm, Hz)")),
+            }
+        }
+        _ => (text, 1.0),
+    };
+    let parts: Result<Vec<f64>, _> =
+        numbers.split(':').map(|p| p.trim().parse::<f64>().map(|v| v * rpm_per_unit)).collect();
     let Ok(parts) = parts else { return bad("not numbers") };
     if parts.iter().any(|v| !v.is_finite()) {
         return bad("values must be finite");
@@ -193,6 +205,12 @@ mod tests {
         assert_eq!(parse_rpm_range("60:62:1").unwrap(), vec![60.0, 61.0, 62.0]);
         assert_eq!(parse_rpm_range("0:0.3:0.1").unwrap().len(), 4);
         assert_eq!(parse_rpm_range("126").unwrap(), vec![126.0]);
+        // A rotary-speed unit: rpm as is, Hz × 60 exactly.
+        assert_eq!(parse_rpm_range("60:62:1 rpm").unwrap(), vec![60.0, 61.0, 62.0]);
+        assert_eq!(parse_rpm_range("1:2:0.5 Hz").unwrap(), vec![60.0, 90.0, 120.0]);
+        assert_eq!(parse_rpm_range("126 rpm").unwrap(), vec![126.0]);
+        let err = parse_rpm_range("60:62:1 kN").unwrap_err();
+        assert!(err.message().contains("not a rotary speed unit"), "{}", err.message());
     }
 
     #[test]
