@@ -12,7 +12,7 @@ pub fn buoyancy_factor(fluid_density: f64, section_density: f64) -> f64 {
 }
 
 /// Seed eq. 3 (vertical well, the integral term): buoyed weight of one
-/// section `β ρ g A L`, N.
+/// section `β m′ g L` (m′ = ρA unless a weight per length is given), N.
 pub fn section_buoyed_weight(section: &Section, fluid_density: f64) -> f64 {
     buoyancy_factor(fluid_density, section.density) * section.mass() * STANDARD_GRAVITY
 }
@@ -92,7 +92,7 @@ pub struct StaticState {
     pub buoyancy_factors: Vec<f64>,
     /// Weight in air, N.
     pub air_weight: f64,
-    /// Σ β ρ g A L, N.
+    /// Σ β m′ g L, N.
     pub buoyed_weight: f64,
     /// WOB0, N (compression positive).
     pub wob: f64,

@@ -39,7 +39,12 @@ impl Section {
     /// Bar wave speed `a = √(EA/m′)`, m/s (seed eq. 7: a₁,₂; `√(E/ρ)` when
     /// m′ = ρA).
     pub fn wave_speed(&self) -> f64 {
-        (self.axial_stiffness() / self.mass_per_length()).sqrt()
+        match self.linear_mass {
+            Some(m) => (self.axial_stiffness() / m).sqrt(),
+            // √(E/ρ) as such: the same bits as ever, and equal for every
+            // area of one steel (an area change transmits exactly at Courant 1).
+            None => (self.youngs_modulus / self.density).sqrt(),
+        }
     }
     /// Mass per unit length m′, kg/m: the given weight per length (tool
     /// joints included), else the body's `ρA`.
@@ -52,7 +57,10 @@ impl Section {
     }
     /// Mechanical impedance `Z = √(EA·m′)`, N·s/m (`A√(Eρ)` when m′ = ρA).
     pub fn impedance(&self) -> f64 {
-        (self.axial_stiffness() * self.mass_per_length()).sqrt()
+        match self.linear_mass {
+            Some(m) => (self.axial_stiffness() * m).sqrt(),
+            None => self.area * (self.youngs_modulus * self.density).sqrt(),
+        }
     }
     /// Time a wave takes to cross the section, s.
     pub fn travel_time(&self) -> f64 {
@@ -61,6 +69,13 @@ impl Section {
     /// Mass of the section in air, kg.
     pub fn mass(&self) -> f64 {
         self.mass_per_length() * self.length
+    }
+    /// Pipe-body inner diameter, m: as given, else from the outer diameter
+    /// and the steel area, `√(OD² − 4A/π)` (`None` without an OD).
+    pub fn body_inner_diameter(&self) -> Option<f64> {
+        self.inner_diameter.or_else(|| {
+            self.outer_diameter.map(|od| (od * od - 4.0 * self.area / std::f64::consts::PI).max(0.0).sqrt())
+        })
     }
     /// Radius at which wall friction acts for torque, m: half the tool-joint
     /// OD, else half the body OD, else 0 (no torque can be computed).

@@ -137,3 +137,14 @@ fn pounds_and_rpm_with_units_read_through_a_whole_config() {
     assert!(close(model.fluid.density, 10.0 * POUND_MASS / crate::units::US_GALLON));
     assert!(close(model.sections[0].mass_per_length(), 19.5 * POUND_MASS / FOOT));
 }
+
+/// The body ID given, or from OD and area: 5 in OD with the area of a
+/// 4.276 in ID gives 4.276 in back (rounding of a square root: 1e-12).
+#[test]
+fn the_body_inner_diameter_follows_from_od_and_area() {
+    let area = FRAC_PI_4 * (25.0 - 4.276 * 4.276) * INCH * INCH;
+    let s = section(&format!("outer_diameter = \"5 in\"\narea = \"{area} m^2\"")).unwrap();
+    let id = s.body_inner_diameter().unwrap();
+    assert!((id - 4.276 * INCH).abs() <= 1e-12 * INCH, "{}", id / INCH);
+    assert_eq!(section("area = \"5 in^2\"").unwrap().body_inner_diameter(), None);
+}
