@@ -3,7 +3,7 @@ CARGO ?= cargo
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 BIN := target/release/bitbounce
 
-.PHONY: run test deps slurm-deps slurm-test lint bench validate figures clean
+.PHONY: run test deps slurm-deps slurm-test lint bench validate figures install clean
 
 ## make run: build, run the shipped seed Table 1 config, print the summary.
 run: deps
@@ -56,6 +56,20 @@ validate: deps
 figures: deps
 	$(CARGO) build --release -p bitbounce
 	BIN=$(BIN) bash validation/paper/make_figures.sh
+
+## make install PREFIX=… (default /usr/local; DESTDIR honoured): the binary in
+## bin/, its manual pages in share/man/man1, and bash, zsh and fish completions.
+PREFIX ?= /usr/local
+ROOT = $(DESTDIR)$(PREFIX)
+install:
+	$(CARGO) build --release -p bitbounce
+	install -d $(ROOT)/bin $(ROOT)/share/man/man1 $(ROOT)/share/bash-completion/completions \
+		$(ROOT)/share/zsh/site-functions $(ROOT)/share/fish/vendor_completions.d
+	install -m 755 $(BIN) $(ROOT)/bin/bitbounce
+	$(BIN) man --output-dir $(ROOT)/share/man/man1 --overwrite
+	$(BIN) completions bash > $(ROOT)/share/bash-completion/completions/bitbounce
+	$(BIN) completions zsh > $(ROOT)/share/zsh/site-functions/_bitbounce
+	$(BIN) completions fish > $(ROOT)/share/fish/vendor_completions.d/bitbounce.fish
 
 lint:
 	$(CARGO) fmt --all -- --check

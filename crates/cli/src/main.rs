@@ -3,7 +3,7 @@
 //! 2 bad input, 1 failure while running).
 
 use bitbounce::commands;
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -189,6 +189,21 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Shell completion script on standard output, e.g. `source <(bitbounce completions bash)`.
+    Completions {
+        /// The shell: bash, zsh, fish, elvish or powershell.
+        shell: clap_complete::Shell,
+    },
+    /// Manual pages (roff): the main page on standard output, or every page into a directory.
+    #[command(hide = true)]
+    Man {
+        /// Write bitbounce.1 and one bitbounce-COMMAND.1 per command into this directory.
+        #[arg(long, value_name = "DIR")]
+        output_dir: Option<PathBuf>,
+        /// Replace pages already in the directory.
+        #[arg(long)]
+        overwrite: bool,
+    },
 }
 
 /// `--help`, `--version` (exit 0, or 1 when stdout cannot take them) and
@@ -301,6 +316,10 @@ fn main() -> ExitCode {
             commands::modes::modes(&config, &overrides, count, output, json, overwrite)
         }
         Command::Plot(args) => commands::plot::plot(args),
+        Command::Completions { shell } => commands::shell::completions(Cli::command(), shell),
+        Command::Man { output_dir, overwrite } => {
+            commands::shell::man(&Cli::command(), output_dir.as_deref(), overwrite)
+        }
         Command::TorqueDrag { config, output, overwrite, overrides, json } => {
             commands::torque_drag::torque_drag(&config, &overrides, output, json, overwrite)
         }

@@ -6,6 +6,7 @@ pub mod merge;
 pub mod modes;
 pub mod plot;
 pub mod run;
+pub mod shell;
 pub mod sweep;
 pub mod torque_drag;
 pub mod validate;

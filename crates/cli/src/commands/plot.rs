@@ -19,7 +19,7 @@ pub struct PlotArgs {
     /// What to plot. Run: forces (default), wob, hook_load, hook_load_scenario1,
     /// hook_load_scenario2, displacement, velocity, acceleration, contact.
     /// Frequency response or sweep: a quantity, e.g. amplitude_top (default),
-    /// wob_fluctuation_percent. Modes: campbell. `--list` shows a file's.
+    /// wob_fluctuation_percent. Modes: campbell. `--list` shows what each file has.
     #[arg(short, long)]
     pub what: Option<String>,
     /// Start of the time window of a run, s.
