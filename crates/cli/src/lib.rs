@@ -9,6 +9,7 @@ pub mod output;
 pub mod checkpoint;
 pub mod commands;
 pub mod failure;
+pub mod hints;
 pub mod interrupt;
 pub mod output_file;
 pub mod prepare;

@@ -1,7 +1,8 @@
 //! `bitbounce check CONFIG [--json] [--force]`: validates a config and
 //! prints what it implies (wave speeds, buoyancy, static hook load, the
 //! scheme's time step, the stability limit and the modes the step resolves)
-//! and warnings.
+//! and warnings, and hints where a value lies outside the typical ranges of
+//! docs/parameters.md ([`crate::hints`]).
 
 use crate::commands::modes::{modes_of, print_modes};
 use crate::failure::{Classify, Failure};
@@ -157,6 +158,7 @@ fn report_json(p: &Prepared, resolution: &TimeResolution) -> serde_json::Value {
         "memory_bytes": stepper_memory(model) as u64,
         "natural_modes": modes_of(model, CHECK_MODES).ok().map(|(continuum, _)| continuum),
         "warnings": warnings,
+        "hints": crate::hints::hints(model),
     })
 }
 
@@ -283,5 +285,8 @@ fn print_report(p: &Prepared, resolution: &TimeResolution) {
     }
     for warning in p.warnings().into_iter().chain(resolution.warning()) {
         outln!("warning: {warning}");
+    }
+    for hint in crate::hints::hints(model) {
+        outln!("hint: {hint}");
     }
 }

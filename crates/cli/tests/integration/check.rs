@@ -30,3 +30,57 @@ fn check_json_is_machine_readable() {
     assert!((a - 5149.1).abs() < 0.1, "{a}");
     assert_eq!(json["sections"][1]["elements"].as_u64(), Some(60));
 }
+
+/// Every shipped config is typical: `check` gives no hint on any of them.
+#[test]
+fn no_shipped_config_gets_a_hint() {
+    let dir = super::config("");
+    let mut names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 10, "{names:?}");
+    for path in names {
+        let assert = bitbounce().args(["check", "--json"]).arg(&path).assert().success();
+        let json: serde_json::Value = serde_json::from_slice(&assert.get_output().stdout).unwrap();
+        assert_eq!(json["hints"], serde_json::json!([]), "{}", path.display());
+    }
+}
+
+/// A rig stiffness given in lbf/ft where lbf/in was meant (12× too soft is
+/// still typical; 1000× is not) and a damping 100× the seed's hint, naming
+/// their keys, in text and JSON; the run is still valid (exit 0).
+#[test]
+fn far_off_values_hint_with_their_keys() {
+    let sets = ["rig.stiffness=65 lbf/in", "string.sections.0.damping=0.888 lbf*s/in^2"];
+    let mut cmd = bitbounce();
+    cmd.arg("check").arg(config("seed-table1-feet.toml"));
+    for set in sets {
+        cmd.args(["--set", set]);
+    }
+    let assert = cmd.assert().success();
+    let stdout = String::from_utf8_lossy(&assert.get_output().stdout).to_string();
+    let hints: Vec<&str> = stdout.lines().filter(|l| l.starts_with("hint: ")).collect();
+    assert_eq!(hints.len(), 2, "{stdout}");
+    // 65 lbf/in = 65 × 175.1268 N/m = 11383 N/m, below 1e6.
+    assert!(
+        hints
+            .iter()
+            .any(|h| h.starts_with("hint: rig.stiffness")
+                && h.contains("k = 11383 N/m is below the typical 1e6 … 1e8 N/m")),
+        "{hints:?}"
+    );
+    // σ = c/(2ρA): 100 × the seed pipe's 1.036 1/s.
+    assert!(hints
+        .iter()
+        .any(|h| h.starts_with("hint: string.sections.N.damping") && h.contains("of drill pipe = 103.6 1/s is above")));
+
+    let mut cmd = bitbounce();
+    cmd.args(["check", "--json"]).arg(config("seed-table1-feet.toml")).args(["--set", sets[0]]);
+    let json: serde_json::Value = serde_json::from_slice(&cmd.assert().success().get_output().stdout).unwrap();
+    let listed = json["hints"].as_array().unwrap();
+    assert_eq!(listed.len(), 1);
+    assert!(listed[0].as_str().unwrap().starts_with("rig.stiffness"));
+}
