@@ -20,7 +20,7 @@ pub mod units;
 pub mod well;
 
 pub use error::ConfigError;
-pub use load::{load_file, load_str, load_str_in, LoadedConfig};
+pub use load::{load_file, load_str, load_str_in, overridden_keys, LoadedConfig, OVERRIDES_NOTE};
 pub use overrides::{apply_override, parse_override};
 pub use problem::{
     Autodriller, Bit, Checkpoints, Contact, Fluid, LinearSolver, Model, Rig, RopModel, Scheme, Section, ShockSub,

@@ -40,9 +40,11 @@ pub fn load_str_in(
     let mut root: toml::Table = crate::text_file::strip_bom(text).parse().map_err(|e: toml::de::Error| {
         ConfigError::Toml { path: origin.to_string(), message: e.to_string().trim().to_string() }
     })?;
+    let mut overridden = Vec::with_capacity(overrides.len());
     for text in overrides {
         let (key, value) = parse_override(text)?;
         apply_override(&mut root, &key, value)?;
+        overridden.push(key);
     }
     let model = read_model(&root, base)?;
     if let Some(survey) = &model.well.survey {
@@ -53,7 +55,29 @@ pub fn load_str_in(
     }
     let resolved =
         toml::to_string(&root).map_err(|e| ConfigError::Toml { path: origin.to_string(), message: e.to_string() })?;
-    Ok(LoadedConfig { model, resolved })
+    Ok(LoadedConfig { model, resolved: with_overrides_note(resolved, overridden) })
+}
+
+/// The first line of a resolved config made with `--set`: this prefix and
+/// the keys set (sorted, once each), so that a figure's caption knows the
+/// config's `title` may no longer describe the run.
+pub const OVERRIDES_NOTE: &str = "# --set: ";
+
+/// `resolved` with an [`OVERRIDES_NOTE`] line naming `keys` first (a TOML
+/// comment: the config reads the same); unchanged without overrides.
+fn with_overrides_note(resolved: String, mut keys: Vec<String>) -> String {
+    if keys.is_empty() {
+        return resolved;
+    }
+    keys.sort();
+    keys.dedup();
+    format!("{OVERRIDES_NOTE}{}\n{resolved}", keys.join(", "))
+}
+
+/// The keys an [`OVERRIDES_NOTE`] of `resolved` names (none without one).
+pub fn overridden_keys(resolved: &str) -> Vec<String> {
+    let note = resolved.lines().next().and_then(|line| line.strip_prefix(OVERRIDES_NOTE));
+    note.map(|keys| keys.split(", ").map(str::to_owned).collect()).unwrap_or_default()
 }
 
 fn read_model(root: &toml::Table, base: &std::path::Path) -> Result<Model, ConfigError> {
@@ -488,5 +512,26 @@ mod scheme_tests {
             let text = message(&format!("scheme = \"implicit\"\ntime_step = \"1 ms\"\nrho_infinity = {bad}\n"));
             assert!(text.contains("`simulation.rho_infinity`") && text.contains("[0, 1]"), "{text}");
         }
+    }
+}
+
+#[cfg(test)]
+mod override_note_tests {
+    use crate::{load_str, overridden_keys};
+
+    #[test]
+    fn a_resolved_config_names_the_keys_set_and_reads_the_same() {
+        let text = "title = \"at 120 RPM\"\n[string]\nyoungs_modulus = \"200 GPa\"\ndensity = \"7800 kg/m^3\"\n\
+                    [[string.sections]]\nlength = \"1000 m\"\narea = \"40 cm^2\"\n[rig]\nmass = \"5000 kg\"\n\
+                    stiffness = \"1e7 N/m\"\n[bit]\nrpm = 120\namplitude = \"1 in\"\nwob = \"100 kN\"\n[simulation]\nduration = \"1 s\"\n";
+        let plain = load_str(text, "t.toml", &[]).unwrap();
+        assert_eq!(overridden_keys(&plain.resolved), Vec::<String>::new());
+        let sets = ["bit.rpm=140".to_owned(), "rig.mass=6000 kg".to_owned(), "bit.rpm=150".to_owned()];
+        let set = load_str(text, "t.toml", &sets).unwrap();
+        assert_eq!(overridden_keys(&set.resolved), ["bit.rpm", "rig.mass"]);
+        // The note is a comment: the resolved text loads to the same model.
+        let again = load_str(&set.resolved, "resolved", &[]).unwrap();
+        assert_eq!(again.model, set.model);
+        assert_eq!(again.model.bit.rpm, 150.0);
     }
 }
