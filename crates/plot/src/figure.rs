@@ -13,7 +13,7 @@ use plotters::series::{DashedLineSeries, LineSeries};
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::font::FAMILY;
-use crate::ticks::{finite_extent, formatter, padded, tick_count, tick_step};
+use crate::ticks::{finite_extent, formatter, padded, tick_count, tick_values};
 
 /// Series colours (Tableau 10 order; distinct in print and for most colour-blind readers).
 const PALETTE: [RGBColor; 8] = [
@@ -207,10 +207,11 @@ impl Figure {
         let (width, height) = root.dim_in_pixel();
         let sizes = Sizes::of(width, height, px);
         let rows = legend_rows(root, &self.legend, &sizes, width.saturating_sub(2 * sizes.margin));
-        let caption_height = sizes.whole(sizes.caption * 1.7);
+        let lines = caption_lines(root, &self.caption, &sizes);
+        let caption_height = caption_height(lines.len(), &sizes);
         let legend_height = rows.len() as u32 * sizes.whole(sizes.legend * 1.6);
         let (head, body) = root.split_vertically(caption_height + legend_height + sizes.half_margin());
-        draw_caption(&head, &self.caption, &sizes)?;
+        draw_caption(&head, &lines, &sizes)?;
         draw_legend(&head, &rows, &sizes, caption_height)?;
 
         let x_range = self.x_range.unwrap_or_else(|| self.data_x_range());
@@ -242,28 +243,67 @@ impl Figure {
     }
 }
 
-fn draw_caption<DB: DrawingBackend>(head: &DrawingArea<DB, Shift>, caption: &str, sizes: &Sizes) -> Result<(), String> {
+fn draw_caption<DB: DrawingBackend>(
+    head: &DrawingArea<DB, Shift>,
+    lines: &[String],
+    sizes: &Sizes,
+) -> Result<(), String> {
     let (width, _) = head.dim_in_pixel();
-    let style = caption_style(head, caption, sizes).pos(Pos::new(HPos::Center, VPos::Center));
-    drawn(head.draw_text(caption, &style, (width as i32 / 2, (sizes.caption * 0.9) as i32)))
+    let style = text_style(sizes.caption, RGBColor(0, 0, 0)).pos(Pos::new(HPos::Center, VPos::Center));
+    for (i, line) in lines.iter().enumerate() {
+        let y = sizes.caption * (0.9 + CAPTION_LEADING * i as f64);
+        drawn(head.draw_text(line, &style, (width as i32 / 2, y as i32)))?;
+    }
+    Ok(())
 }
 
-/// The caption's style, its font reduced (down to the tick size) until it fits the width.
-pub(crate) fn caption_style<DB: DrawingBackend>(
+/// Distance between caption lines, in caption font sizes.
+pub(crate) const CAPTION_LEADING: f64 = 1.25;
+
+/// The height of a caption of `lines` lines, device pixels.
+pub(crate) fn caption_height(lines: usize, sizes: &Sizes) -> u32 {
+    sizes.whole(sizes.caption * (1.7 + CAPTION_LEADING * lines.saturating_sub(1) as f64))
+}
+
+/// `caption` in lines that fit `area`'s width (less the margins) at the
+/// caption's full size: whole when it fits; else broken after its " — "
+/// (what is plotted, then of what) and, where a part is still too wide, at
+/// spaces. A figure in a report keeps one caption size, so nothing is shrunk.
+pub(crate) fn caption_lines<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     caption: &str,
     sizes: &Sizes,
-) -> TextStyle<'static> {
+) -> Vec<String> {
     let (width, _) = area.dim_in_pixel();
     let room = f64::from(width.saturating_sub(2 * sizes.margin));
-    let mut size = sizes.caption;
-    let style = text_style(size, RGBColor(0, 0, 0));
-    if let Ok((text_width, _)) = area.estimate_text_size(caption, &style) {
-        if f64::from(text_width) > room && text_width > 0 {
-            size = (size * room / f64::from(text_width)).max(sizes.tick);
+    let style = text_style(sizes.caption, RGBColor(0, 0, 0));
+    let fits = |text: &str| area.estimate_text_size(text, &style).map_or(true, |(w, _)| f64::from(w) <= room);
+    wrap(caption, fits)
+}
+
+/// `text` broken into lines for which `fits` holds: whole if it fits; else
+/// at its " — " first, then greedily at spaces (a single word too wide for a
+/// line keeps a line of its own).
+pub(crate) fn wrap(text: &str, fits: impl Fn(&str) -> bool) -> Vec<String> {
+    if text.is_empty() || fits(text) {
+        return vec![text.to_owned()];
+    }
+    let mut lines = Vec::new();
+    for part in text.split(" — ") {
+        let mut line = String::new();
+        for word in part.split(' ').filter(|w| !w.is_empty()) {
+            let longer = if line.is_empty() { word.to_owned() } else { format!("{line} {word}") };
+            if line.is_empty() || fits(&longer) {
+                line = longer;
+            } else {
+                lines.push(std::mem::replace(&mut line, word.to_owned()));
+            }
+        }
+        if !line.is_empty() {
+            lines.push(line);
         }
     }
-    text_style(size, RGBColor(0, 0, 0))
+    lines
 }
 
 /// Entries laid out in rows that fit `width`: (x offset, entry) per row.
@@ -347,11 +387,8 @@ fn draw_swatch<DB: DrawingBackend>(
 
 /// The formatted tick labels of an axis over `range` (to size the label area).
 pub(crate) fn tick_labels(range: (f64, f64), max_points: usize) -> Vec<String> {
-    let step = tick_step(range, max_points);
     let format = formatter(range, max_points);
-    let first = (range.0 / step).ceil() as i64;
-    let last = (range.1 / step).floor() as i64;
-    (first..=last.min(first + 100)).map(|k| format(&(k as f64 * step))).collect()
+    tick_values(range, max_points).iter().map(|t| format(t)).collect()
 }
 
 fn title_height(sizes: &Sizes) -> u32 {

@@ -1,7 +1,10 @@
 //! A heat map of a quantity over a two-parameter sweep: one cell per case,
-//! the parameters' values as tick labels (so `rigid` and unevenly spaced lists
-//! show as given), viridis colours and a colour bar with the quantity's units.
-//! Cells with no value are grey; cells large enough carry their value. An
+//! viridis colours and a colour bar with the quantity's units. An evenly
+//! spaced numeric parameter is a numeric axis with ticks at round values of
+//! the shown unit (not at the cells: 0.1 in steps shown in mm would read
+//! 2.54, 5.08, …); others (`rigid`, uneven lists) label their cells as given.
+//! Cells with no value are grey; with `labels`, cells large enough carry
+//! their value. An
 //! overlay (the linear lift-off onset) draws contour lines over the cells,
 //! white on a dark halo so they read on every colour, with its legend entry
 //! under the caption.
@@ -11,8 +14,8 @@ use plotters::element::{PathElement, Rectangle, Text};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::figure::{caption_style, drawn, text_style, Sizes};
-use crate::ticks::{finite_extent, formatter, padded};
+use crate::figure::{caption_height, caption_lines, drawn, text_style, Sizes, CAPTION_LEADING};
+use crate::ticks::{finite_extent, formatter, padded, tick_count};
 
 /// A heat map ready to draw; `values` are in the shown units.
 #[derive(Debug, Clone)]
@@ -20,10 +23,10 @@ pub(crate) struct HeatMap {
     pub caption: String,
     pub x_label: String,
     pub y_label: String,
-    /// One label per column.
-    pub x_ticks: Vec<String>,
-    /// One label per row.
-    pub y_ticks: Vec<String>,
+    /// The columns.
+    pub x_axis: Axis,
+    /// The rows.
+    pub y_axis: Axis,
     /// Row-major: `values[row * columns + column]`, row along y.
     pub values: Vec<f64>,
     /// The colour bar's label, with units.
@@ -32,7 +35,90 @@ pub(crate) struct HeatMap {
     pub range: Option<(f64, f64)>,
     /// Lines drawn over the cells.
     pub overlay: Option<Overlay>,
+    /// Each cell's value printed in it (where it fits).
+    pub labels: bool,
 }
+
+/// The cells along one side of a heat map.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum Axis {
+    /// One label per cell, in order, ticks at the cells.
+    Categories(Vec<String>),
+    /// `count` cells centred at `first + i·step` (shown units, `step` > 0):
+    /// a numeric axis, ticks at round values.
+    Numeric { first: f64, step: f64, count: usize },
+}
+
+impl Axis {
+    /// A numeric axis when `values` (shown units) are at least two, finite
+    /// and evenly spaced upward (to 1e-6 of their step); else `texts` as categories.
+    pub(crate) fn of(values: &[f64], texts: Vec<String>) -> Axis {
+        if let [first, second, ..] = values {
+            let step = second - first;
+            let even = values.windows(2).all(|w| ((w[1] - w[0]) - step).abs() <= 1e-6 * step.abs());
+            if values.iter().all(|v| v.is_finite()) && step > 0.0 && step.is_finite() && even {
+                return Axis::Numeric { first: *first, step, count: values.len() };
+            }
+        }
+        Axis::Categories(texts)
+    }
+
+    pub(crate) fn count(&self) -> usize {
+        match self {
+            Axis::Categories(labels) => labels.len().max(1),
+            Axis::Numeric { count, .. } => *count,
+        }
+    }
+
+    /// The centre of cell `i` (fractional `i` between cells) in chart coordinates.
+    pub(crate) fn centre(&self, i: f64) -> f64 {
+        match self {
+            Axis::Categories(_) => i,
+            Axis::Numeric { first, step, .. } => first + i * step,
+        }
+    }
+
+    /// Half a cell's width in chart coordinates.
+    fn half_cell(&self) -> f64 {
+        match self {
+            Axis::Categories(_) => 0.5,
+            Axis::Numeric { step, .. } => step / 2.0,
+        }
+    }
+
+    /// The chart range: the cells' outer edges.
+    fn range(&self) -> (f64, f64) {
+        let last = self.count() as f64 - 1.0;
+        (self.centre(0.0) - self.half_cell(), self.centre(last) + self.half_cell())
+    }
+
+    /// The tick count of a numeric axis, or the cells (at most 12) of a categorical one.
+    fn ticks(&self, most: usize) -> usize {
+        match self {
+            Axis::Categories(labels) => labels.len().clamp(1, 12),
+            Axis::Numeric { .. } => tick_count(self.range(), most, 3),
+        }
+    }
+
+    /// The tick labels this axis draws (to size the label area).
+    fn tick_texts(&self, most: usize) -> Vec<String> {
+        match self {
+            Axis::Categories(labels) => labels.clone(),
+            Axis::Numeric { .. } => crate::figure::tick_labels(self.range(), self.ticks(most)),
+        }
+    }
+
+    /// The tick label at chart coordinate `value`.
+    fn label(&self, value: f64, most: usize) -> String {
+        match self {
+            Axis::Categories(labels) => category_label(labels, value),
+            Axis::Numeric { .. } => formatter(self.range(), self.ticks(most))(&value),
+        }
+    }
+}
+
+/// Most ticks on a numeric heat-map axis.
+const MOST_TICKS: usize = 8;
 
 /// Contour lines over a heat map, in cell coordinates (column, row: cell
 /// centres at whole numbers), and their legend entry.
@@ -107,11 +193,15 @@ impl HeatMap {
         drawn(root.fill(&WHITE))?;
         let (width, height) = root.dim_in_pixel();
         let sizes = Sizes::of(width, height, px);
-        let caption_height = sizes.whole(sizes.caption * 1.8);
+        let lines = caption_lines(root, &self.caption, &sizes);
+        let caption_height = caption_height(lines.len(), &sizes);
         let legend_height = if self.overlay.is_some() { sizes.whole(sizes.legend * 1.6) } else { 0 };
         let (head, body) = root.split_vertically(caption_height + legend_height);
-        let style = caption_style(&head, &self.caption, &sizes).pos(Pos::new(HPos::Center, VPos::Center));
-        drawn(head.draw_text(&self.caption, &style, (width as i32 / 2, caption_height as i32 / 2)))?;
+        let style = text_style(sizes.caption, RGBColor(0, 0, 0)).pos(Pos::new(HPos::Center, VPos::Center));
+        for (i, line) in lines.iter().enumerate() {
+            let y = sizes.caption * (0.9 + CAPTION_LEADING * i as f64);
+            drawn(head.draw_text(line, &style, (width as i32 / 2, y as i32)))?;
+        }
         if let Some(overlay) = &self.overlay {
             draw_legend(&head, &overlay.label, caption_height as i32 + legend_height as i32 / 2, &sizes)?;
         }
@@ -130,23 +220,25 @@ impl HeatMap {
         (low, high): (f64, f64),
         sizes: &Sizes,
     ) -> Result<(), String> {
-        let (columns, rows) = (self.x_ticks.len().max(1), self.y_ticks.len().max(1));
+        let (x_axis, y_axis) = (&self.x_axis, &self.y_axis);
+        let columns = x_axis.count();
         let tick_style = text_style(sizes.tick, RGBColor(0, 0, 0));
-        let widest = self
-            .y_ticks
+        let widest = y_axis
+            .tick_texts(MOST_TICKS)
             .iter()
             .map(|t| area.estimate_text_size(t, &tick_style).map(|(w, _)| w).unwrap_or(0))
             .max()
             .unwrap_or(0);
+        let (x_range, y_range) = (x_axis.range(), y_axis.range());
         let mut chart = drawn(
             ChartBuilder::on(area)
                 .margin(sizes.margin)
                 .x_label_area_size(sizes.whole(sizes.tick * 1.8 + sizes.label * 1.6))
                 .y_label_area_size(sizes.whole(f64::from(widest) + sizes.label * 1.8))
-                .build_cartesian_2d(-0.5..columns as f64 - 0.5, -0.5..rows as f64 - 0.5),
+                .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1),
         )?;
-        let x_label = |v: &f64| category_label(&self.x_ticks, *v);
-        let y_label = |v: &f64| category_label(&self.y_ticks, *v);
+        let x_label = |v: &f64| x_axis.label(*v, MOST_TICKS);
+        let y_label = |v: &f64| y_axis.label(*v, MOST_TICKS);
         let tick_mark = sizes.tick_mark(chart.plotting_area().dim_in_pixel());
         drawn(
             chart
@@ -154,8 +246,8 @@ impl HeatMap {
                 .disable_mesh()
                 .set_all_tick_mark_size(tick_mark)
                 .axis_style(RGBColor(0, 0, 0).stroke_width(sizes.px))
-                .x_labels(columns.min(12))
-                .y_labels(rows.min(12))
+                .x_labels(x_axis.ticks(MOST_TICKS))
+                .y_labels(y_axis.ticks(MOST_TICKS))
                 .x_label_formatter(&x_label)
                 .y_label_formatter(&y_label)
                 .x_desc(self.x_label.as_str())
@@ -165,24 +257,31 @@ impl HeatMap {
                 .draw(),
         )?;
         let span = (high - low).max(f64::MIN_POSITIVE);
+        let (hx, hy) = (x_axis.half_cell(), y_axis.half_cell());
         let cells = self.values.iter().enumerate().map(|(k, &v)| {
-            let (row, column) = ((k / columns) as f64, (k % columns) as f64);
+            let (x, y) = (x_axis.centre((k % columns) as f64), y_axis.centre((k / columns) as f64));
             let colour = if v.is_finite() { viridis((v - low) / span) } else { RGBColor(200, 200, 200) };
-            Rectangle::new([(column - 0.5, row - 0.5), (column + 0.5, row + 0.5)], colour.filled())
+            Rectangle::new([(x - hx, y - hy), (x + hx, y + hy)], colour.filled())
         });
         drawn(chart.draw_series(cells))?;
 
         let (plot_w, plot_h) = chart.plotting_area().dim_in_pixel();
-        let (cell_w, cell_h) = (plot_w as f64 / columns as f64, plot_h as f64 / rows as f64);
+        let (cell_w, cell_h) = (plot_w as f64 / columns as f64, plot_h as f64 / y_axis.count() as f64);
         // Cells carry a decimal more than the colour bar's ticks (where it fits).
         let format = formatter((low, high), 80);
-        if cell_h >= sizes.note * 1.6 {
+        if self.labels && cell_h >= sizes.note * 1.6 {
             self.draw_values(&chart, (low, span), format, cell_w, sizes)?;
         }
         if let Some(overlay) = &self.overlay {
+            // The contour is in cell units: to chart coordinates.
+            let lines: Vec<Vec<(f64, f64)>> = overlay
+                .lines
+                .iter()
+                .map(|line| line.iter().map(|&(c, r)| (x_axis.centre(c), y_axis.centre(r))).collect())
+                .collect();
             for (colour, width) in [(HALO, sizes.line + 3 * sizes.px), (LINE, sizes.line + sizes.px)] {
                 let style = colour.stroke_width(width);
-                drawn(chart.draw_series(overlay.lines.iter().map(|line| PathElement::new(line.clone(), style))))?;
+                drawn(chart.draw_series(lines.iter().map(|line| PathElement::new(line.clone(), style))))?;
             }
         }
         Ok(())
@@ -197,7 +296,7 @@ impl HeatMap {
         cell_w: f64,
         sizes: &Sizes,
     ) -> Result<(), String> {
-        let columns = self.x_ticks.len().max(1);
+        let columns = self.x_axis.count();
         for (k, &v) in self.values.iter().enumerate() {
             let text = if v.is_finite() { format(&v) } else { "no value".into() };
             let ink = if v.is_finite() && (v - low) / span > 0.6 { RGBColor(0, 0, 0) } else { RGBColor(255, 255, 255) };
@@ -206,7 +305,7 @@ impl HeatMap {
             if f64::from(text_w) + 6.0 * f64::from(sizes.px) > cell_w {
                 continue;
             }
-            let at = ((k % columns) as f64, (k / columns) as f64);
+            let at = (self.x_axis.centre((k % columns) as f64), self.y_axis.centre((k / columns) as f64));
             drawn(chart.plotting_area().draw(&Text::new(text, at, style)))?;
         }
         Ok(())

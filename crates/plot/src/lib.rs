@@ -91,6 +91,8 @@ pub struct PlotOptions {
     pub style: SweepStyle,
     /// A caption instead of the generated one.
     pub title: Option<String>,
+    /// Heat maps: each cell's value printed in it.
+    pub labels: bool,
 }
 
 impl Default for PlotOptions {
@@ -105,6 +107,7 @@ impl Default for PlotOptions {
             x: None,
             style: SweepStyle::Auto,
             title: None,
+            labels: false,
         }
     }
 }

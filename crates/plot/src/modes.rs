@@ -74,7 +74,7 @@ pub(crate) fn plan(sources: &[Source], options: &PlotOptions) -> Result<Plan, Pl
     let rpm_max = options.rpm_max.unwrap_or(if largest > 0.0 { 1.2 * largest } else { 300.0 });
     let top = all.iter().map(|m| m.lobes * rpm_max / 60.0).fold(0.0, f64::max);
     let y_max = 1.05 * top;
-    let labels = legend_labels(sources);
+    let labels = legend_labels(sources, options.units);
     let single = sources.len() == 1;
     let mut panel = Panel { y_label: "frequency (Hz)".into(), y_range: Some((0.0, y_max)), ..Panel::default() };
     let mut legend = Vec::new();

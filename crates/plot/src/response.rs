@@ -46,7 +46,7 @@ pub(crate) fn plan(sources: &[Source], options: &PlotOptions) -> Result<Plan, Pl
         }
     }
     let (name, scale) = names::quantity(&what);
-    let labels = legend_labels(sources);
+    let labels = legend_labels(sources, options.units);
     let mut panel = Panel::default();
     let mut legend = Vec::new();
     for (k, source) in sources.iter().enumerate() {

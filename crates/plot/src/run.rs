@@ -145,7 +145,7 @@ pub(crate) fn plan(sources: &[Source], options: &PlotOptions) -> Result<Plan, Pl
             return Err(missing(source, format!("--what {what} (dataset {absent})")));
         }
     }
-    let labels = legend_labels(sources);
+    let labels = legend_labels(sources, options.units);
     let buckets = options.size.0 as usize;
     let mut panels: Vec<Panel> = traces
         .iter()

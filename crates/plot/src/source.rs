@@ -1,13 +1,18 @@
 //! Input files: opening them through the store, telling their kind by content
 //! (which datasets they hold, not a kind attribute), and naming them in a
-//! legend — by the config's `title`, or, when titles repeat, by the config keys
-//! in which the runs differ, or by file name.
+//! caption or legend — by the config's `title` when the file was made from the
+//! config as written; by the run's actual values (RPM, WOB0, a0, shock sub, the
+//! keys `--set` changed) when overrides or a sweep's varied keys may have made
+//! that title wrong; or, when names repeat, by the config keys in which the runs
+//! differ, or by file name.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use bitbounce_store::{RunReader, StoreError};
 
+use crate::ticks::short_number;
+use crate::units::{display_unit, LengthScale, UnitSystem};
 use crate::PlotError;
 
 /// The kinds of file bitbounce writes.
@@ -86,6 +91,40 @@ impl Source {
         self.reader.root_attribute("config").ok()?.parse::<toml::Table>().ok()
     }
 
+    /// The model of the stored config (every value SI), if it loads.
+    pub(crate) fn model(&self) -> Option<bitbounce_model::Model> {
+        let text = self.reader.root_attribute("config").ok()?;
+        bitbounce_model::load_str(&text, &self.file_name(), &[]).ok().map(|loaded| loaded.model)
+    }
+
+    /// The keys `--set` changed in the stored config (none if it says nothing).
+    pub(crate) fn overridden(&self) -> Vec<String> {
+        self.reader.root_attribute("config").map(|text| bitbounce_model::overridden_keys(&text)).unwrap_or_default()
+    }
+
+    /// A sweep's varied keys (none for other files).
+    pub(crate) fn varied(&self) -> Vec<String> {
+        if self.kind != FileKind::Sweep {
+            return Vec::new();
+        }
+        let text = self.reader.attribute_string("/sweep", "varied").unwrap_or_default();
+        text.split(',').map(|k| k.trim().to_owned()).filter(|k| !k.is_empty()).collect()
+    }
+
+    /// What the file is of, for a caption or legend: the config's title if
+    /// the file was made from the config as written; otherwise (`--set`, a
+    /// sweep's varied keys) the run's own values, which the title may
+    /// contradict (see [`describe_run`]).
+    pub(crate) fn subject(&self, units: UnitSystem) -> String {
+        let title = self.title();
+        let (overridden, varied) = (self.overridden(), self.varied());
+        let flat = self.config().map(|c| flatten(&c)).unwrap_or_default();
+        match self.model() {
+            Some(model) => describe_run(title.as_deref(), &overridden, &varied, &model, &flat, units),
+            None => title.unwrap_or_else(|| self.file_name()),
+        }
+    }
+
     /// The config's `title`, if any: from the parsed config, or failing that
     /// from a `title = "…"` line.
     pub(crate) fn title(&self) -> Option<String> {
@@ -151,19 +190,20 @@ pub(crate) fn describe(datasets: &[String]) -> String {
 }
 
 /// Legend labels for `sources`, one each and distinct where the files allow:
-/// each config's title (or the file name where there is none); where these
-/// repeat, the config keys whose values differ (`shock_sub.stiffness = rigid`),
-/// up to three; otherwise the file names.
-pub(crate) fn legend_labels(sources: &[Source]) -> Vec<String> {
+/// each file's [`Source::subject`]; where these repeat, or where `--set`
+/// changed a config, the config keys whose values differ
+/// (`shock_sub.stiffness = rigid`), up to three; otherwise the file names.
+pub(crate) fn legend_labels(sources: &[Source], units: UnitSystem) -> Vec<String> {
     let distinct = |labels: &[String]| {
         let mut sorted = labels.to_vec();
         sorted.sort();
         sorted.dedup();
         sorted.len() == labels.len()
     };
-    let titles: Vec<String> = sources.iter().map(|s| s.title().unwrap_or_else(|| s.file_name())).collect();
-    if distinct(&titles) {
-        return titles;
+    let subjects: Vec<String> = sources.iter().map(|s| s.subject(units)).collect();
+    let overridden = sources.iter().any(|s| !s.overridden().is_empty());
+    if sources.len() == 1 || (distinct(&subjects) && !overridden) {
+        return subjects;
     }
     let configs: Option<Vec<BTreeMap<String, String>>> =
         sources.iter().map(|s| s.config().map(|c| flatten(&c))).collect();
@@ -182,7 +222,62 @@ pub(crate) fn legend_labels(sources: &[Source]) -> Vec<String> {
             }
         }
     }
+    if distinct(&subjects) {
+        return subjects;
+    }
     sources.iter().map(Source::file_name).collect()
+}
+
+/// Keys [`describe_run`] states in words of its own.
+const DESCRIBED: [&str; 5] = ["bit.rpm", "bit.wob", "bit.amplitude", "shock_sub.stiffness", "bit.contact"];
+
+/// A caption's subject: `title` when nothing was `overridden` or `varied`;
+/// else the run's actual values — RPM (unless varied or scheduled), WOB0,
+/// a0, the shock sub, the contact — in `units`, then every other overridden
+/// key with its value from `flat` (the config as dotted keys). Varied keys
+/// are left out: they are on an axis or in the legend.
+pub(crate) fn describe_run(
+    title: Option<&str>,
+    overridden: &[String],
+    varied: &[String],
+    model: &bitbounce_model::Model,
+    flat: &BTreeMap<String, String>,
+    units: UnitSystem,
+) -> String {
+    if overridden.is_empty() && varied.is_empty() {
+        if let Some(title) = title {
+            return title.to_owned();
+        }
+    }
+    let free = |key: &str| !varied.iter().any(|v| v == key);
+    let shown = |si: f64, stored: &str, scale: LengthScale| {
+        let unit = display_unit(stored, scale, units);
+        format!("{} {}", short_number(unit.show(si)), unit.label)
+    };
+    let bit = &model.bit;
+    let mut facts = Vec::new();
+    if free("bit.rpm") && model.schedule.is_none() && model.autodriller.is_none() {
+        facts.push(format!("{} RPM", short_number(bit.rpm)));
+    }
+    if free("bit.wob") {
+        facts.push(format!("WOB0 {}", shown(bit.wob, "N", LengthScale::Geometry)));
+    }
+    if free("bit.amplitude") {
+        facts.push(format!("a0 {}", shown(bit.amplitude, "m", LengthScale::Vibration)));
+    }
+    if free("shock_sub.stiffness") {
+        facts.push(match &model.shock_sub {
+            Some(sub) => format!("shock sub K {}", shown(sub.stiffness, "N/m", LengthScale::Geometry)),
+            None => "no shock sub".into(),
+        });
+    }
+    if free("bit.contact") && bit.contact == bitbounce_model::Contact::Unilateral {
+        facts.push("unilateral contact".into());
+    }
+    for key in overridden.iter().filter(|k| free(k) && !DESCRIBED.contains(&k.as_str())) {
+        facts.push(format!("{key} = {}", flat.get(key).map_or("absent", String::as_str)));
+    }
+    facts.join(", ")
 }
 
 /// The keys whose values are not the same in every config, in key order.

@@ -15,7 +15,7 @@ use plotters::style::text_anchor::{HPos, VPos};
 use bitbounce_store::AttrValue;
 
 use crate::figure::{Colour, Figure, LegendEntry, Mark, Note, Panel, Series};
-use crate::heatmap::HeatMap;
+use crate::heatmap::{Axis, HeatMap};
 use crate::names;
 use crate::response::capitalised;
 use crate::source::{legend_labels, read_error, Source};
@@ -315,7 +315,7 @@ fn lines(
     what: &str,
     options: &PlotOptions,
 ) -> Result<Figure, PlotError> {
-    let labels = legend_labels(sources);
+    let labels = legend_labels(sources, options.units);
     let config = sources[0].config();
     let (x_name, x_scale) = names::parameter(key, config.as_ref());
     let (y_name, y_scale) = names::quantity(what);
@@ -461,10 +461,11 @@ fn heat_map(source: &Source, table: &Table, x: usize, what: &str, options: &Plot
     let axis = |i: usize| {
         let (name, scale) = names::parameter(&table.parameters[i].key, config.as_ref());
         let unit = display_unit(&table.parameters[i].units, scale, options.units);
-        let ticks = (0..table.shape[i]).map(|j| table.value_text(i, j, &unit, false)).collect::<Vec<_>>();
-        (unit.axis_label(&name), ticks)
+        let texts = (0..table.shape[i]).map(|j| table.value_text(i, j, &unit, false)).collect::<Vec<_>>();
+        let shown: Vec<f64> = (0..table.shape[i]).map(|j| unit.show(table.axis_value(i, j))).collect();
+        (unit.axis_label(&name), Axis::of(&shown, texts))
     };
-    let ((x_label, x_ticks), (y_label, y_ticks)) = (axis(x), axis(y));
+    let ((x_label, x_axis), (y_label, y_axis)) = (axis(x), axis(y));
     let (name, scale) = names::quantity(what);
     let unit = display_unit(&units, scale, options.units);
     // Per-case values in the map's order: row (y) by row, columns along x.
@@ -484,18 +485,19 @@ fn heat_map(source: &Source, table: &Table, x: usize, what: &str, options: &Plot
     let keys = |i: usize| (table.parameters[i].key.as_str(), table.shape[i]);
     let overlay = crate::onset::overlay(source, keys(x), keys(y), &in_rows)?;
     let source_words = if analytic { " (analytic)" } else { "" };
-    let title = crate::source::legend_labels(std::slice::from_ref(source)).remove(0);
+    let title = crate::source::legend_labels(std::slice::from_ref(source), options.units).remove(0);
     Ok(HeatMap {
         caption: format!("{}{source_words} — {title}", capitalised(&name)),
         x_label,
         y_label,
-        x_ticks,
-        y_ticks,
+        x_axis,
+        y_axis,
         values: cells,
         colour_label: unit.axis_label(&name),
         // A fraction of time: its whole scale, 0 … 1, whatever the map holds.
         range: FRACTIONS.contains(&what).then_some((0.0, 1.0)),
         overlay,
+        labels: options.labels,
     })
 }
 

@@ -50,6 +50,20 @@ pub(crate) fn tick_step((lo, hi): (f64, f64), max_points: usize) -> f64 {
     best
 }
 
+/// The ticks of an axis over `range` with at most `max_points` of them: the
+/// multiples of [`tick_step`] inside the range, as plotters draws them — so
+/// always round values of the shown unit (1, 2 or 5 × 10^k apart).
+pub(crate) fn tick_values(range: (f64, f64), max_points: usize) -> Vec<f64> {
+    let (lo, hi) = (range.0.min(range.1), range.0.max(range.1));
+    let step = tick_step((lo, hi), max_points);
+    if !(step.is_finite() && step > 0.0) {
+        return Vec::new();
+    }
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last.min(first + 1000)).map(|k| k as f64 * step).collect()
+}
+
 /// The largest tick count up to `max_points`, raised until the range shows at
 /// least `min_labels` ticks (plotters may otherwise leave a lone `0`).
 pub(crate) fn tick_count(range: (f64, f64), max_points: usize, min_labels: usize) -> usize {
@@ -145,6 +159,72 @@ mod tests {
         assert_eq!(tick_step(range, 4), 50.0);
         let n = tick_count(range, 4, 3);
         assert_eq!(tick_step(range, n), 20.0);
+    }
+
+    /// Plotters' own key points for `range` and `max_points` (what the
+    /// figures draw): an independent implementation of the same chooser.
+    fn plotters_ticks(range: (f64, f64), max_points: usize) -> Vec<f64> {
+        use plotters::coord::ranged1d::Ranged;
+        use plotters::coord::types::RangedCoordf64;
+        RangedCoordf64::from(range.0..range.1).key_points(max_points)
+    }
+
+    /// Whether `step` is 1, 2 or 5 × 10^k (to rounding).
+    fn one_two_five(step: f64) -> bool {
+        let mantissa = step / 10f64.powf(step.log10().floor());
+        [1.0, 2.0, 5.0, 10.0].iter().any(|m| (mantissa - m).abs() < 1e-9)
+    }
+
+    #[test]
+    fn inch_steps_in_millimetres_get_round_ticks() {
+        // A heat map over a0 = 0.1 … 0.5 in shown in mm: the axis spans the
+        // cells' edges, 1.27 … 13.97 mm; the ticks are 2, 4, … not 2.54, 5.08.
+        let ticks = tick_values((1.27, 13.97), 8);
+        assert_eq!(ticks, vec![2.0, 4.0, 6.0, 8.0, 10.0, 12.0]);
+        let format = formatter((1.27, 13.97), 8);
+        assert_eq!(ticks.iter().map(|t| format(t)).collect::<Vec<_>>(), ["2", "4", "6", "8", "10", "12"]);
+        // RPM 40:140:25 (cells 27.5 … 152.5): 40, 60, … not 40, 65, 90.
+        assert_eq!(tick_values((27.5, 152.5), 8), vec![40.0, 60.0, 80.0, 100.0, 120.0, 140.0]);
+    }
+
+    proptest::proptest! {
+        /// Over any range and tick budget: every tick is a whole multiple of a
+        /// 1-2-5 step, inside the range, no more than asked, what plotters
+        /// draws, and printed as a short label that reads back as the tick
+        /// (distinct from its neighbours).
+        #[test]
+        fn ticks_are_round_and_those_plotters_draws(
+            lo in -1e5f64..1e5,
+            span_exp in -3.0f64..5.0,
+            max_points in 3usize..13,
+        ) {
+            let range = (lo, lo + 10f64.powf(span_exp));
+            let ticks = tick_values(range, max_points);
+            let step = tick_step(range, max_points);
+            proptest::prop_assert!(one_two_five(step), "step {step}");
+            proptest::prop_assert!(!ticks.is_empty() && ticks.len() <= max_points, "{ticks:?}");
+            for t in &ticks {
+                proptest::prop_assert!(*t >= range.0 - 1e-9 * step && *t <= range.1 + 1e-9 * step);
+                let k = t / step;
+                proptest::prop_assert!((k - k.round()).abs() < 1e-6, "{t} is not a multiple of {step}");
+            }
+            // Plotters' (accumulating) loop may drop an end tick far from 0
+            // (69760.6 of 69760.0 … 69760.69); every tick it draws is one of ours.
+            let theirs = plotters_ticks(range, max_points);
+            proptest::prop_assert!(theirs.len() + 1 >= ticks.len() && theirs.len() <= ticks.len(), "{:?} vs {:?}", theirs, ticks);
+            for a in &theirs {
+                proptest::prop_assert!(ticks.iter().any(|b| (a - b).abs() <= 1e-6 * step), "{a} not in {ticks:?}");
+            }
+            let format = formatter(range, max_points);
+            let labels: Vec<String> = ticks.iter().map(|t| format(t)).collect();
+            for (label, t) in labels.iter().zip(&ticks) {
+                let read: f64 = label.parse().unwrap();
+                proptest::prop_assert!((read - t).abs() <= 1e-6 * step.max(t.abs() * 1e-9), "{label} for {t}");
+            }
+            let mut distinct = labels.clone();
+            distinct.dedup();
+            proptest::prop_assert_eq!(distinct.len(), labels.len());
+        }
     }
 
     #[test]

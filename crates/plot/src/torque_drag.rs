@@ -104,7 +104,7 @@ pub(crate) fn plan(sources: &[Source], options: &PlotOptions) -> Result<Plan, Pl
         });
     }
     let figure = Figure {
-        caption: format!("Torque & drag: {name} — {}", legend_labels(sources)[0]),
+        caption: format!("Torque & drag: {name} — {}", legend_labels(sources, options.units)[0]),
         x_label: match quantity {
             "axial_force" => format!("{}; tension positive", unit.axis_label(name)),
             _ => unit.axis_label(name),

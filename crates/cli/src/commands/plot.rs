@@ -49,6 +49,9 @@ pub struct PlotArgs {
     /// Caption instead of the generated one.
     #[arg(long)]
     pub title: Option<String>,
+    /// Heat map: print each cell's value in it (where it fits).
+    #[arg(long)]
+    pub labels: bool,
     /// Print each file's kind and what it can plot; draw nothing.
     #[arg(long)]
     pub list: bool,
@@ -94,6 +97,7 @@ pub fn plot(args: PlotArgs) -> Result<(), Failure> {
         x: args.x,
         style: args.style,
         title: args.title,
+        labels: args.labels,
     };
     // The figure is drawn into its file: a signal removes it.
     let drawing = crate::interrupt::remove_on_signal(&output);
