@@ -115,3 +115,57 @@ pub(crate) fn overlay(
     };
     Ok(Some(Overlay { lines, label }))
 }
+
+/// The legend entry of the shaded lift-off spans of a line figure.
+pub(crate) const SPANS_LABEL: &str = "linear lift-off: |ΔWOB|·a0 ≥ WOB0";
+
+/// The x intervals where the curve `points` (x ascending) is at or above
+/// `level`, crossings placed by linear interpolation between neighbours;
+/// points with a non-finite coordinate break the curve.
+pub(crate) fn spans_above(points: &[(f64, f64)], level: f64) -> Vec<(f64, f64)> {
+    let mut spans = Vec::new();
+    let mut start: Option<f64> = None;
+    let mut previous: Option<(f64, f64)> = None;
+    for &(x, y) in points {
+        if !(x.is_finite() && y.is_finite()) {
+            if let (Some(s), Some((px, _))) = (start.take(), previous) {
+                spans.push((s, px));
+            }
+            previous = None;
+            continue;
+        }
+        let above = y >= level;
+        match (previous, start) {
+            (None, _) if above => start = Some(x),
+            (Some((px, py)), None) if above => start = Some(px + (level - py) / (y - py) * (x - px)),
+            (Some((px, py)), Some(s)) if !above => {
+                spans.push((s, px + (level - py) / (y - py) * (x - px)));
+                start = None;
+            }
+            _ => {}
+        }
+        previous = Some((x, y));
+    }
+    if let (Some(s), Some((px, _))) = (start, previous) {
+        spans.push((s, px));
+    }
+    spans
+}
+
+#[cfg(test)]
+mod tests {
+    use super::spans_above;
+
+    #[test]
+    fn spans_cross_where_the_lines_do() {
+        // y = 2 − |x − 2| on 0 … 4 is ≥ 1.5 on 1.5 … 2.5 (exact for a piecewise-linear curve).
+        let points: Vec<(f64, f64)> = (0..=8).map(|i| f64::from(i) / 2.0).map(|x| (x, 2.0 - (x - 2.0).abs())).collect();
+        assert_eq!(spans_above(&points, 1.5), vec![(1.5, 2.5)]);
+        // Crossing between samples: y = x on 0, 1, 2 crosses 0.25 at 0.25; above to the end.
+        assert_eq!(spans_above(&[(0.0, 0.0), (1.0, 1.0), (2.0, 2.0)], 0.25), vec![(0.25, 2.0)]);
+        // Above from the start, a NaN breaks the span, then two more.
+        let broken = [(0.0, 2.0), (1.0, 2.0), (2.0, f64::NAN), (3.0, 0.0), (4.0, 2.0), (5.0, 0.0)];
+        assert_eq!(spans_above(&broken, 1.0), vec![(0.0, 1.0), (3.5, 4.5)]);
+        assert!(spans_above(&[(0.0, 0.0), (1.0, 0.5)], 1.0).is_empty());
+    }
+}

@@ -1,6 +1,9 @@
 //! Frequency-response files (`bitbounce analytic -o`): a chosen quantity of
 //! `/frequency_response/` against rotary speed, as lines, files overlaid. With
-//! one file the peak is marked and labelled — the critical speed in range.
+//! one file the peak is marked and labelled — the critical speed in range —
+//! and the speeds at which the linear model lifts the bit off (WOB amplitude
+//! at or above the config's WOB0) are shaded; the WOB amplitude has WOB0 as a
+//! dashed line.
 
 use plotters::style::text_anchor::{HPos, VPos};
 
@@ -85,6 +88,9 @@ pub(crate) fn plan(sources: &[Source], options: &PlotOptions) -> Result<Plan, Pl
     }
     if sources.len() == 1 {
         legend.clear();
+        if let Some(wob0) = sources[0].model().map(|m| m.bit.wob).filter(|w| w.is_finite() && *w > 0.0) {
+            lift_off(&sources[0], &what, wob0, options, &mut panel, &mut legend)?;
+        }
     }
     let caption = match sources {
         [_] => format!("{} vs rotary speed (analytic) — {}", capitalised(&name), labels[0]),
@@ -99,6 +105,48 @@ pub(crate) fn plan(sources: &[Source], options: &PlotOptions) -> Result<Plan, Pl
         legend,
     };
     Ok(Plan { picture: Picture::Lines(figure), what })
+}
+
+/// The lift-off marks of a single file with static WOB `wob0` (N): the RPM
+/// spans where the WOB amplitude (its dense grid where it has one) reaches
+/// WOB0, shaded, and on the WOB amplitude itself WOB0 as a dashed level.
+fn lift_off(
+    source: &Source,
+    what: &str,
+    wob0: f64,
+    options: &PlotOptions,
+    panel: &mut Panel,
+    legend: &mut Vec<LegendEntry>,
+) -> Result<(), PlotError> {
+    let (rpm, wob) = if source.has(&format!("{GROUP}dense/wob_amplitude")) && source.has(&format!("{GROUP}dense/rpm")) {
+        (format!("{GROUP}dense/rpm"), format!("{GROUP}dense/wob_amplitude"))
+    } else {
+        (RPM.to_owned(), format!("{GROUP}wob_amplitude"))
+    };
+    if !source.has(&wob) {
+        return Ok(());
+    }
+    let curve: Vec<(f64, f64)> = source.series(&rpm)?.into_iter().zip(source.series(&wob)?).collect();
+    panel.bands = crate::onset::spans_above(&curve, wob0);
+    if !panel.bands.is_empty() {
+        legend.push(LegendEntry {
+            label: crate::onset::SPANS_LABEL.into(),
+            colour: Colour::Series(1),
+            mark: Mark::Band,
+        });
+    }
+    if what == "wob_amplitude" {
+        let unit =
+            display_unit(&source.units(&format!("{GROUP}wob_amplitude"))?, names::quantity(what).1, options.units);
+        let level = unit.show(wob0);
+        panel.series.push(Series { points: vec![(f64::NAN, level)], colour: Colour::Grey, mark: Mark::Level });
+        legend.push(LegendEntry {
+            label: format!("WOB0 = {} {} (lift-off above)", crate::ticks::short_number(level), unit.label),
+            colour: Colour::Grey,
+            mark: Mark::Level,
+        });
+    }
+    Ok(())
 }
 
 /// Most resonance peaks labelled.

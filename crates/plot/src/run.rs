@@ -2,7 +2,8 @@
 //! against time, for the whole run or a window, one file or several overlaid
 //! (with and without shock sub, say). Long runs are reduced to the minimum and
 //! maximum in each pixel column, which keeps the envelope exact. While the
-//! bit is off bottom (`/bit/contact` = 0) the WOB panel is shaded.
+//! bit is off bottom (`/bit/contact` = 0) the WOB panel is shaded: `contact`
+//! is the WOB with its flights so shaded (not the 0/1 state as a line).
 
 use plotters::style::text_anchor::{HPos, VPos};
 
@@ -81,16 +82,9 @@ fn traces(what: &str) -> Option<(&'static str, Vec<Trace>)> {
         }
         "velocity" => ("Velocity, down positive", probes("velocity", LengthScale::Geometry)),
         "acceleration" => ("Acceleration, down positive", probes("acceleration", LengthScale::Geometry)),
-        "contact" => (
-            "Bit contact (1 on bottom, 0 off)",
-            vec![Trace {
-                dataset: "/bit/contact".into(),
-                title: "bit contact".into(),
-                name: "contact",
-                scale: LengthScale::Geometry,
-                static_value: None,
-            }],
-        ),
+        // The contact state as what it is for a driller: the WOB trace with
+        // the flights (bit off bottom, /bit/contact 0) shaded under it.
+        "contact" => ("Bit contact: WOB, flights shaded", vec![force("wob")]),
         "operation" => ("Operation: RPM, block position, hook load and WOB", operation_traces()),
         _ => return None,
     })
@@ -119,9 +113,13 @@ pub(crate) fn available(source: &Source) -> Vec<String> {
     WHATS
         .iter()
         .filter(|what| traces(what).is_some_and(|(_, t)| t.iter().all(|t| source.has(&t.dataset))))
+        .filter(|what| **what != "contact" || source.has(CONTACT))
         .map(|w| w.to_string())
         .collect()
 }
+
+/// The contact state, 1 on bottom and 0 off.
+const CONTACT: &str = "/bit/contact";
 
 fn missing(source: &Source, asked: String) -> PlotError {
     PlotError::Missing {
@@ -138,10 +136,10 @@ pub(crate) fn plan(sources: &[Source], options: &PlotOptions) -> Result<Plan, Pl
     let Some((caption, traces)) = traces(what) else {
         return Err(missing(&sources[0], format!("--what {what}")));
     };
+    let contact_asked = what == "contact";
     for source in sources {
-        if let Some(absent) =
-            std::iter::once("/time").chain(traces.iter().map(|t| t.dataset.as_str())).find(|d| !source.has(d))
-        {
+        let needed = std::iter::once("/time").chain(contact_asked.then_some(CONTACT));
+        if let Some(absent) = needed.chain(traces.iter().map(|t| t.dataset.as_str())).find(|d| !source.has(d)) {
             return Err(missing(source, format!("--what {what} (dataset {absent})")));
         }
     }
@@ -180,8 +178,8 @@ pub(crate) fn plan(sources: &[Source], options: &PlotOptions) -> Result<Plan, Pl
                 mark: Mark::Line,
             });
         }
-        if sources.len() == 1 && source.has("/bit/contact") && matches!(what, "forces" | "wob") {
-            let contact = source.series("/bit/contact")?;
+        if sources.len() == 1 && source.has(CONTACT) && matches!(what, "forces" | "wob" | "contact") {
+            let contact = source.series(CONTACT)?;
             off_bottom = off_bottom_intervals(time, contact.get(first..=last).unwrap_or(&[]), buckets);
         }
     }
@@ -206,10 +204,17 @@ pub(crate) fn plan(sources: &[Source], options: &PlotOptions) -> Result<Plan, Pl
     } else {
         Vec::new()
     };
+    let off_bottom_is_empty = off_bottom.is_empty();
     if !off_bottom.is_empty() {
         panels[0].bands = off_bottom;
-        legend.push(LegendEntry { label: "bit off bottom".into(), colour: Colour::Series(1), mark: Mark::Band });
+        legend.push(LegendEntry {
+            label: "bit off bottom (flight)".into(),
+            colour: Colour::Series(1),
+            mark: Mark::Band,
+        });
     }
+    let no_flight = contact_asked && sources.len() == 1 && off_bottom_is_empty;
+    let caption = if no_flight { "Bit contact: WOB, on bottom throughout (no flight)" } else { caption };
     let caption = match sources {
         [single] => {
             let interrupted = single.status().is_some_and(|s| s != "complete");

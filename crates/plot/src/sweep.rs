@@ -415,7 +415,10 @@ fn lines(
             offset: (-6, -4),
         });
     }
-    let single = legend.is_empty();
+    if sources.len() == 1 && total == 1 {
+        lift_off(&sources[0], &tables[0], key, what, &x_unit, options, &mut panel, &mut legend)?;
+    }
+    let single = legend.iter().all(|e| e.mark == Mark::Band || e.colour == Colour::Grey);
     for (present, label, mark) in [(any_td, "time domain", Mark::Markers), (any_an, "analytic", Mark::Line)] {
         if present {
             let colour = if single { Colour::Series(0) } else { Colour::Black };
@@ -435,6 +438,66 @@ fn lines(
         legend,
     })
 }
+
+/// The lift-off marks of a one-curve sweep: the x spans where the linear
+/// lift-off onset ratio `|ΔWOB|·a0/WOB0` reaches 1, shaded (from the dense
+/// analytic WOB fluctuation over WOB0 for a bonded RPM sweep, else from the
+/// cases' `/sweep/analytic/liftoff_onset_ratio`); and WOB0 (or 100 %) as a
+/// dashed level on the WOB fluctuation, when WOB0 is not itself varied.
+#[allow(clippy::too_many_arguments)]
+fn lift_off(
+    source: &Source,
+    table: &Table,
+    key: &str,
+    what: &str,
+    x_unit: &DisplayUnit,
+    options: &PlotOptions,
+    panel: &mut Panel,
+    legend: &mut Vec<LegendEntry>,
+) -> Result<(), PlotError> {
+    let Some(model) = source.model() else { return Ok(()) };
+    let x = table.index_of(key).unwrap_or(0);
+    let wob0 = model.bit.wob;
+    let fixed_wob = table.index_of("bit.wob").is_none() && wob0.is_finite() && wob0 > 0.0;
+    let bonded = model.bit.contact == bitbounce_model::Contact::Bonded;
+    let ratio: Vec<(f64, f64)> = match dense_curve(source, key, "wob_fluctuation")? {
+        Some(dense) if bonded && fixed_wob => dense.into_iter().map(|(x, y)| (x_unit.show(x), y / wob0)).collect(),
+        _ if source.has(ONSET) => {
+            let values = source.series(ONSET)?;
+            let case = |j: usize| {
+                let mut indices = vec![0; table.shape.len()];
+                indices[x] = j;
+                table.case(&indices)
+            };
+            (0..table.shape[x]).map(|j| (x_unit.show(table.axis_value(x, j)), values[case(j)])).collect()
+        }
+        _ => Vec::new(),
+    };
+    panel.bands = crate::onset::spans_above(&ratio, 1.0);
+    if !panel.bands.is_empty() {
+        legend.push(LegendEntry {
+            label: crate::onset::SPANS_LABEL.into(),
+            colour: Colour::Series(1),
+            mark: Mark::Band,
+        });
+    }
+    let level = match what {
+        "wob_fluctuation" if fixed_wob => {
+            let unit = display_unit("N", names::quantity(what).1, options.units);
+            Some((unit.show(wob0), format!("WOB0 = {} {}", short_number(unit.show(wob0)), unit.label)))
+        }
+        "wob_fluctuation_percent" => Some((100.0, "WOB0 (100 %)".to_owned())),
+        _ => None,
+    };
+    if let Some((y, label)) = level {
+        panel.series.push(Series { points: vec![(f64::NAN, y)], colour: Colour::Grey, mark: Mark::Level });
+        legend.push(LegendEntry { label: format!("{label}: lift-off above"), colour: Colour::Grey, mark: Mark::Level });
+    }
+    Ok(())
+}
+
+/// The cases' linear lift-off onset ratio.
+const ONSET: &str = "/sweep/analytic/liftoff_onset_ratio";
 
 /// `K = 40000 lbf/in` for each parameter of `group` other than `x`.
 fn group_description(table: &Table, x: usize, group: &[usize], options: &PlotOptions) -> Vec<String> {

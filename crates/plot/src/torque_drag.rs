@@ -2,13 +2,16 @@
 //! torque along the string in each mode (trip out, trip in, rotating off and on
 //! bottom), drawn as drillers do: measured depth on the vertical axis,
 //! increasing downward from the surface, the quantity on the horizontal axis
-//! (tension positive, compression negative, as stored), with its zero line.
+//! (tension positive, compression negative, as stored), with its zero line,
+//! the neutral point (rotating on bottom, `/torque_drag` attribute
+//! `neutral_point_md`) and the casing shoe (the bottom of a `well.friction`
+//! interval named cased or casing) as dashed levels.
 
 use plotters::style::text_anchor::{HPos, VPos};
 
 use crate::figure::{Colour, Figure, LegendEntry, Mark, Note, Panel, Series};
 use crate::source::{legend_labels, Source};
-use crate::ticks::{finite_extent, padded};
+use crate::ticks::{finite_extent, padded, short_number};
 use crate::units::{display_unit, LengthScale};
 use crate::{Picture, Plan, PlotError, PlotOptions};
 
@@ -94,6 +97,18 @@ pub(crate) fn plan(sources: &[Source], options: &PlotOptions) -> Result<Plan, Pl
     let x_range = padded(finite_extent(xs.chain([0.0])).unwrap_or((0.0, 1.0)), 0.05);
     // The zero line: tension to its right, compression to its left.
     panel.series.insert(0, Series { points: vec![(0.0, 0.0)], colour: Colour::Grey, mark: Mark::Vertical });
+    for (md, text, colour) in depth_marks(source)? {
+        let y = -depth_unit.show(md);
+        panel.series.push(Series { points: vec![(f64::NAN, y)], colour, mark: Mark::Level });
+        let shown = format!("{text} {} {}", short_number(depth_unit.show(md)), depth_unit.label);
+        panel.notes.push(Note {
+            at: (x_range.1, y),
+            text: shown,
+            colour,
+            anchor: (HPos::Right, VPos::Bottom),
+            offset: (-6, -4),
+        });
+    }
     if !idle.is_empty() {
         panel.notes.push(Note {
             at: (0.0, 0.0),
@@ -115,4 +130,24 @@ pub(crate) fn plan(sources: &[Source], options: &PlotOptions) -> Result<Plan, Pl
         legend,
     };
     Ok(Plan { picture: Picture::Lines(figure), what: quantity.to_owned() })
+}
+
+/// Depths to mark, m MD, with their words: the neutral point, and the
+/// casing shoe of the stored config's friction intervals.
+fn depth_marks(source: &Source) -> Result<Vec<(f64, String, Colour)>, PlotError> {
+    let mut marks = Vec::new();
+    if let Ok(md) = source.reader.attribute_f64("/torque_drag", "neutral_point_md") {
+        if md.is_finite() {
+            marks.push((md, "neutral point (rotating on bottom)".to_owned(), Colour::Black));
+        }
+    }
+    if let Some(model) = source.model() {
+        for interval in &model.well.friction.intervals {
+            let name = interval.name.to_lowercase();
+            if interval.bottom.is_finite() && (name.contains("cased") || name.contains("casing")) {
+                marks.push((interval.bottom, "casing shoe".to_owned(), Colour::Grey));
+            }
+        }
+    }
+    Ok(marks)
 }

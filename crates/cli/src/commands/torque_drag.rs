@@ -1,7 +1,8 @@
 //! `bitbounce torque-drag CONFIG [--json] [-o OUT.h5]`: static torque &
 //! drag of the string in its well (seed eq. 1 soft-string, eq. 2 fluid-flow
 //! force, minimum-curvature trajectory): hook load per mode, surface torque
-//! when rotating, the neutral point, and the profiles along the string.
+//! when rotating, the neutral point (with a warning when it lies in the drill
+//! pipe), and the profiles along the string.
 
 use crate::failure::{Classify, Failure};
 use bitbounce_coupling::torque_drag::ELEMENT_LENGTH;
@@ -71,6 +72,42 @@ fn section_at(model: &Model, md: f64) -> &str {
     model.sections.last().map_or("", |s| s.name.as_str())
 }
 
+/// Whether section `index` (top to bottom) is drill pipe: the top section,
+/// or one named drill pipe / DP (not heavy-weight pipe, which is made to
+/// carry some compression).
+fn is_drill_pipe(model: &Model, index: usize) -> bool {
+    let name = model.sections.get(index).map_or(String::new(), |s| s.name.to_lowercase());
+    let heavy = name.contains("heavy") || name.contains("hwdp");
+    index == 0 || (!heavy && (name.contains("drill pipe") || name.split_whitespace().any(|w| w == "dp")))
+}
+
+/// The warning when the neutral point (rotating on bottom) lies in drill
+/// pipe: the pipe below it is in compression, where it buckles and its tool
+/// joints fatigue; the collars' buoyed weight should carry WOB0.
+pub fn neutral_point_warning(model: &Model, td: &TorqueDrag) -> Option<String> {
+    let point = td.neutral_point()?;
+    let mut top = 0.0;
+    for (index, section) in model.sections.iter().enumerate() {
+        let bottom = top + section.length;
+        if point.md < bottom || index + 1 == model.sections.len() {
+            if !is_drill_pipe(model, index) {
+                return None;
+            }
+            return Some(format!(
+                "the neutral point (rotating on bottom) is at {:.2} m MD, in the {}: {:.2} m of drill pipe below it \
+                 is in compression (buckling, tool-joint fatigue); lengthen the collars (their buoyed weight \
+                 should carry WOB0 = {:.2} kN, with a margin) or lower bit.wob",
+                point.md,
+                section.name,
+                bottom - point.md,
+                td.wob / 1e3
+            ));
+        }
+        top = bottom;
+    }
+    None
+}
+
 fn report_json(model: &Model, td: &TorqueDrag) -> Value {
     let per_mode = |value: &dyn Fn(Mode) -> f64| -> Value {
         Value::Object(Mode::ALL.iter().map(|m| (m.as_str().to_string(), json!(value(*m)))).collect::<Map<_, _>>())
@@ -104,6 +141,7 @@ fn report_json(model: &Model, td: &TorqueDrag) -> Value {
         "elements": td.profile.elements.len(),
         "element_length_max_m": ELEMENT_LENGTH,
         "units": "SI: forces N, torques N*m, depths m",
+        "warnings": neutral_point_warning(model, td).into_iter().collect::<Vec<_>>(),
     })
 }
 
@@ -168,6 +206,9 @@ fn print_report(model: &Model, td: &TorqueDrag) {
             section_at(model, p.md)
         ),
         None => outln!("neutral point: none, the string is in tension to the bit (WOB0 = 0)"),
+    }
+    if let Some(warning) = neutral_point_warning(model, td) {
+        outln!("warning: {warning}");
     }
 }
 

@@ -229,3 +229,44 @@ fn bad_surveys_exit_2_naming_the_row_and_column() {
     }
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
 }
+
+/// A neutral point in the drill pipe warns (text and JSON) with the length of
+/// pipe in compression, from hand arithmetic: seed Table 1 in feet with the
+/// collars cut to 200 ft, vertical, no friction on the axial force when
+/// rotating, so `NP = L_dp − (WOB0 − w_c L_c) / w_dp` with `w = ρ A g β`.
+#[test]
+fn a_neutral_point_in_the_drill_pipe_warns_with_the_pipe_in_compression() {
+    let short = ["torque-drag", "--set", "string.sections.1.length=200 ft"];
+    let assert = bitbounce().args(short).arg(config("seed-table1-feet.toml")).assert().success();
+    let stdout = String::from_utf8_lossy(&assert.get_output().stdout).to_string();
+    let warning = stdout.lines().find(|l| l.starts_with("warning: the neutral point")).expect(&stdout);
+
+    let (inch, g): (f64, f64) = (0.0254, 9.80665);
+    let lbf = 0.453_592_37 * g;
+    let rho = 0.730e-3 * lbf / inch.powi(4); // lbf·s²/in⁴ → kg/m³
+    let beta = 1.0 - 1500.0 / rho; // 1.5 sg = 1500 kg/m³
+    let weight = |area_in2: f64| rho * area_in2 * inch * inch * g * beta; // N/m, buoyed
+    let (l_dp, l_c) = (9400.0 * 0.3048, 200.0 * 0.3048);
+    let in_compression = (150e3 - weight(29.6) * l_c) / weight(5.87);
+    let expected = format!("{:.2} m of drill pipe below it is in compression", in_compression);
+    assert!(warning.contains(&expected), "{warning}\nexpected {expected}");
+    assert!(warning.contains(&format!("at {:.2} m MD, in the drill pipe", l_dp - in_compression)), "{warning}");
+
+    let mut json = short.to_vec();
+    json.push("--json");
+    let doc: serde_json::Value = serde_json::from_slice(
+        &bitbounce().args(&json).arg(config("seed-table1-feet.toml")).assert().success().get_output().stdout,
+    )
+    .unwrap();
+    let warnings = doc["warnings"].as_array().unwrap();
+    assert_eq!(warnings.len(), 1);
+    assert!(warnings[0].as_str().unwrap().contains(&expected));
+}
+
+/// The shipped feet reading has its neutral point in the collars: no warning.
+#[test]
+fn a_neutral_point_in_the_collars_does_not_warn() {
+    let doc = json_of(&["torque-drag", "--json"], "seed-table1-feet.toml");
+    assert_eq!(doc["neutral_point"]["section"], "drill collars");
+    assert_eq!(doc["warnings"], serde_json::json!([]));
+}
