@@ -275,7 +275,8 @@ pub(crate) fn caption_lines<DB: DrawingBackend>(
     sizes: &Sizes,
 ) -> Vec<String> {
     let (width, _) = area.dim_in_pixel();
-    let room = f64::from(width.saturating_sub(2 * sizes.margin));
+    // A little slack: the estimate is of the unhinted outline.
+    let room = 0.96 * f64::from(width.saturating_sub(2 * sizes.margin));
     let style = text_style(sizes.caption, RGBColor(0, 0, 0));
     let fits = |text: &str| area.estimate_text_size(text, &style).map_or(true, |(w, _)| f64::from(w) <= room);
     wrap(caption, fits)
@@ -607,4 +608,24 @@ fn finite_segments(points: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
         segments.push(current);
     }
     segments
+}
+
+#[cfg(test)]
+mod tests {
+    use super::wrap;
+
+    #[test]
+    fn captions_wrap_after_the_dash_then_at_spaces() {
+        let fits = |n: usize| move |text: &str| text.chars().count() <= n;
+        assert_eq!(wrap("WOB — 140 RPM", fits(40)), ["WOB — 140 RPM"]);
+        assert_eq!(wrap("Weight on bit — 140 RPM, WOB0 150 kN", fits(20)), ["Weight on bit", "140 RPM, WOB0 150 kN"]);
+        assert_eq!(
+            wrap("Weight on bit — 140 RPM, WOB0 150 kN", fits(12)),
+            ["Weight on", "bit", "140 RPM,", "WOB0 150 kN"]
+        );
+        // No-break spaces hold a number to its unit.
+        assert_eq!(wrap("a — b 150\u{a0}kN", fits(7)), ["a", "b", "150\u{a0}kN"]);
+        // A word wider than a line keeps a line of its own; nothing is lost.
+        assert_eq!(wrap("x — averyveryverylongword y", fits(5)), ["x", "averyveryverylongword", "y"]);
+    }
 }

@@ -231,8 +231,9 @@ pub(crate) fn legend_labels(sources: &[Source], units: UnitSystem) -> Vec<String
 /// Keys [`describe_run`] states in words of its own.
 const DESCRIBED: [&str; 5] = ["bit.rpm", "bit.wob", "bit.amplitude", "shock_sub.stiffness", "bit.contact"];
 
-/// A caption's subject: `title` when nothing was `overridden` or `varied`;
-/// else the run's actual values — RPM (unless varied or scheduled), WOB0,
+/// A caption's subject: `title` when nothing was `overridden` or `varied`
+/// (followed by the `simulation.*` keys set, when only those were); else
+/// the run's actual values — RPM (unless varied or scheduled), WOB0,
 /// a0, the shock sub, the contact — in `units`, then every other overridden
 /// key with its value from `flat` (the config as dotted keys). Varied keys
 /// are left out: they are on an axis or in the legend.
@@ -244,26 +245,31 @@ pub(crate) fn describe_run(
     flat: &BTreeMap<String, String>,
     units: UnitSystem,
 ) -> String {
-    if overridden.is_empty() && varied.is_empty() {
-        if let Some(title) = title {
-            return title.to_owned();
+    let value_of = |key: &str| flat.get(key).map_or("absent", String::as_str).replace(' ', "\u{a0}");
+    if let (Some(title), true) = (title, varied.is_empty()) {
+        // Numerics (`simulation.*`: duration, mesh, step) leave the case the title describes.
+        if overridden.iter().all(|k| k.starts_with("simulation.")) {
+            let set: Vec<String> = overridden.iter().map(|k| format!("{k}\u{a0}=\u{a0}{}", value_of(k))).collect();
+            return if set.is_empty() { title.to_owned() } else { format!("{title}; set {}", set.join(", ")) };
         }
     }
     let free = |key: &str| !varied.iter().any(|v| v == key);
+    // No-break spaces (U+00A0) keep a number with its unit, and a key with
+    // its value, on one line of a wrapped caption.
     let shown = |si: f64, stored: &str, scale: LengthScale| {
         let unit = display_unit(stored, scale, units);
-        format!("{} {}", short_number(unit.show(si)), unit.label)
+        format!("{}\u{a0}{}", short_number(unit.show(si)), unit.label)
     };
     let bit = &model.bit;
     let mut facts = Vec::new();
     if free("bit.rpm") && model.schedule.is_none() && model.autodriller.is_none() {
-        facts.push(format!("{} RPM", short_number(bit.rpm)));
+        facts.push(format!("{}\u{a0}RPM", short_number(bit.rpm)));
     }
     if free("bit.wob") {
-        facts.push(format!("WOB0 {}", shown(bit.wob, "N", LengthScale::Geometry)));
+        facts.push(format!("WOB0\u{a0}{}", shown(bit.wob, "N", LengthScale::Geometry)));
     }
     if free("bit.amplitude") {
-        facts.push(format!("a0 {}", shown(bit.amplitude, "m", LengthScale::Vibration)));
+        facts.push(format!("a0\u{a0}{}", shown(bit.amplitude, "m", LengthScale::Vibration)));
     }
     if free("shock_sub.stiffness") {
         facts.push(match &model.shock_sub {
@@ -275,7 +281,7 @@ pub(crate) fn describe_run(
         facts.push("unilateral contact".into());
     }
     for key in overridden.iter().filter(|k| free(k) && !DESCRIBED.contains(&k.as_str())) {
-        facts.push(format!("{key} = {}", flat.get(key).map_or("absent", String::as_str)));
+        facts.push(format!("{key}\u{a0}=\u{a0}{}", value_of(key)));
     }
     facts.join(", ")
 }
@@ -317,4 +323,67 @@ pub(crate) fn flatten(table: &toml::Table) -> BTreeMap<String, String> {
 /// The default output of `input`: its name with `.png`.
 pub fn default_output(input: &Path) -> PathBuf {
     input.with_extension("png")
+}
+
+#[cfg(test)]
+mod caption_tests {
+    use super::{describe_run, flatten};
+    use crate::units::UnitSystem;
+
+    const CONFIG: &str = r#"title = "Drill-off at 120 RPM"
+[string]
+youngs_modulus = "200 GPa"
+density = "7800 kg/m^3"
+[[string.sections]]
+length = "1000 m"
+area = "40 cm^2"
+[rig]
+mass = "5000 kg"
+stiffness = "1e7 N/m"
+[shock_sub]
+stiffness = "40000 lbf/in"
+[bit]
+rpm = 120
+amplitude = "1 in"
+wob = "150 kN"
+[simulation]
+duration = "1 s"
+"#;
+
+    /// The caption subject of CONFIG with `sets` applied and `varied` keys.
+    fn subject(sets: &[&str], varied: &[&str], units: UnitSystem) -> String {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        let loaded = bitbounce_model::load_str(CONFIG, "t.toml", &sets).unwrap();
+        let table: toml::Table = loaded.resolved.parse().unwrap();
+        let overridden = bitbounce_model::overridden_keys(&loaded.resolved);
+        let varied: Vec<String> = varied.iter().map(|s| s.to_string()).collect();
+        let title = table.get("title").and_then(|t| t.as_str());
+        describe_run(title, &overridden, &varied, &loaded.model, &flatten(&table), units).replace('\u{a0}', " ")
+    }
+
+    #[test]
+    fn the_title_stands_when_nothing_was_changed() {
+        assert_eq!(subject(&[], &[], UnitSystem::Si), "Drill-off at 120 RPM");
+        let numerics = subject(&["simulation.duration=3 s"], &[], UnitSystem::Si);
+        assert_eq!(numerics, "Drill-off at 120 RPM; set simulation.duration = 3 s");
+    }
+
+    #[test]
+    fn a_set_rpm_run_is_captioned_with_its_own_rpm() {
+        let text = subject(&["bit.rpm=140"], &[], UnitSystem::Si);
+        assert!(!text.contains("120"), "{text}");
+        // 40000 lbf/in = 40000 × 4.4482216 / 0.0254 N/m = 7005.07 kN/m.
+        assert_eq!(text, "140 RPM, WOB0 150 kN, a0 25.4 mm, shock sub K 7005 kN/m");
+        let field = subject(&["bit.rpm=140", "rig.mass=6000 kg"], &[], UnitSystem::Field);
+        // 150 kN / 4448.2216 N per klbf = 33.72 klbf.
+        assert_eq!(field, "140 RPM, WOB0 33.72 klbf, a0 1 in, shock sub K 40000 lbf/in, rig.mass = 6000 kg");
+        let rigid = subject(&["shock_sub.stiffness=rigid", "bit.contact=unilateral"], &[], UnitSystem::Si);
+        assert_eq!(rigid, "120 RPM, WOB0 150 kN, a0 25.4 mm, no shock sub, unilateral contact");
+    }
+
+    #[test]
+    fn varied_keys_are_left_to_the_axes() {
+        let text = subject(&[], &["bit.rpm", "bit.amplitude"], UnitSystem::Si);
+        assert_eq!(text, "WOB0 150 kN, shock sub K 7005 kN/m");
+    }
 }

@@ -6,6 +6,7 @@ mod bounce;
 mod check;
 mod checkpoint;
 mod drilling;
+mod figures;
 mod help;
 mod implicit;
 mod interrupt;
