@@ -191,7 +191,8 @@ mod tests {
 
     #[test]
     fn each_far_off_value_hints_and_names_its_key() {
-        let cases: [(&str, fn(&mut Model)); 7] = [
+        type Spoil = fn(&mut Model);
+        let cases: [(&str, Spoil); 7] = [
             ("string.sections.N.damping", |m| m.sections[0].damping *= 100.0),
             ("string.sections.N.damping", |m| m.sections[1].damping /= 100.0),
             ("bit.amplitude", |m| m.bit.amplitude = 0.254),
@@ -214,7 +215,7 @@ mod tests {
 
     #[test]
     fn hint_numbers_have_four_digits() {
-        assert_eq!(number(11_383.2443), "11383");
+        assert_eq!(number(11_383.244_3), "11383");
         assert_eq!(number(103.6149), "103.6");
         assert_eq!(number(1e6), "1e6");
         assert_eq!(number(1.1383e6), "1.138e6");

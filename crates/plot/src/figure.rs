@@ -389,7 +389,7 @@ fn draw_swatch<DB: DrawingBackend>(
 /// The formatted tick labels of an axis over `range` (to size the label area).
 pub(crate) fn tick_labels(range: (f64, f64), max_points: usize) -> Vec<String> {
     let format = formatter(range, max_points);
-    tick_values(range, max_points).iter().map(|t| format(t)).collect()
+    tick_values(range, max_points).iter().map(&format).collect()
 }
 
 fn title_height(sizes: &Sizes) -> u32 {

@@ -182,7 +182,7 @@ mod tests {
         let ticks = tick_values((1.27, 13.97), 8);
         assert_eq!(ticks, vec![2.0, 4.0, 6.0, 8.0, 10.0, 12.0]);
         let format = formatter((1.27, 13.97), 8);
-        assert_eq!(ticks.iter().map(|t| format(t)).collect::<Vec<_>>(), ["2", "4", "6", "8", "10", "12"]);
+        assert_eq!(ticks.iter().map(&format).collect::<Vec<_>>(), ["2", "4", "6", "8", "10", "12"]);
         // RPM 40:140:25 (cells 27.5 … 152.5): 40, 60, … not 40, 65, 90.
         assert_eq!(tick_values((27.5, 152.5), 8), vec![40.0, 60.0, 80.0, 100.0, 120.0, 140.0]);
     }
@@ -216,7 +216,7 @@ mod tests {
                 proptest::prop_assert!(ticks.iter().any(|b| (a - b).abs() <= 1e-6 * step), "{a} not in {ticks:?}");
             }
             let format = formatter(range, max_points);
-            let labels: Vec<String> = ticks.iter().map(|t| format(t)).collect();
+            let labels: Vec<String> = ticks.iter().map(&format).collect();
             for (label, t) in labels.iter().zip(&ticks) {
                 let read: f64 = label.parse().unwrap();
                 proptest::prop_assert!((read - t).abs() <= 1e-6 * step.max(t.abs() * 1e-9), "{label} for {t}");
