@@ -77,7 +77,8 @@ pub(crate) fn plan(sources: &[Source], options: &PlotOptions) -> Result<Plan, Pl
             }
         }
         let mark = if points.len() == 1 { Mark::Markers } else { Mark::Line };
-        if sources.len() == 1 {
+        // A phase has no resonance peak of its own (its maximum is the ±π wrap).
+        if sources.len() == 1 && !what.starts_with("phase") {
             for note in peak_notes(&points, &unit.label) {
                 panel.series.push(Series { points: vec![note.at], colour: Colour::Black, mark: Mark::Markers });
                 panel.notes.push(note);

@@ -415,8 +415,10 @@ fn lines(
             offset: (-6, -4),
         });
     }
-    if sources.len() == 1 && total == 1 {
-        lift_off(&sources[0], &tables[0], key, what, &x_unit, options, &mut panel, &mut legend)?;
+    if sources.len() == 1 {
+        // Spans of one curve only; WOB0 is the same for every curve.
+        let spans = total == 1;
+        lift_off(&sources[0], &tables[0], (key, spans), what, &x_unit, options, &mut panel, &mut legend)?;
     }
     let single = legend.iter().all(|e| e.mark == Mark::Band || e.colour == Colour::Grey);
     for (present, label, mark) in [(any_td, "time domain", Mark::Markers), (any_an, "analytic", Mark::Line)] {
@@ -439,7 +441,7 @@ fn lines(
     })
 }
 
-/// The lift-off marks of a one-curve sweep: the x spans where the linear
+/// The lift-off marks of a sweep: for one curve (`spans`), the x spans where the linear
 /// lift-off onset ratio `|ΔWOB|·a0/WOB0` reaches 1, shaded (from the dense
 /// analytic WOB fluctuation over WOB0 for a bonded RPM sweep, else from the
 /// cases' `/sweep/analytic/liftoff_onset_ratio`); and WOB0 (or 100 %) as a
@@ -448,7 +450,7 @@ fn lines(
 fn lift_off(
     source: &Source,
     table: &Table,
-    key: &str,
+    (key, spans): (&str, bool),
     what: &str,
     x_unit: &DisplayUnit,
     options: &PlotOptions,
@@ -461,6 +463,7 @@ fn lift_off(
     let fixed_wob = table.index_of("bit.wob").is_none() && wob0.is_finite() && wob0 > 0.0;
     let bonded = model.bit.contact == bitbounce_model::Contact::Bonded;
     let ratio: Vec<(f64, f64)> = match dense_curve(source, key, "wob_fluctuation")? {
+        _ if !spans => Vec::new(),
         Some(dense) if bonded && fixed_wob => dense.into_iter().map(|(x, y)| (x_unit.show(x), y / wob0)).collect(),
         _ if source.has(ONSET) => {
             let values = source.series(ONSET)?;

@@ -101,13 +101,10 @@ pub(crate) fn plan(sources: &[Source], options: &PlotOptions) -> Result<Plan, Pl
         let y = -depth_unit.show(md);
         panel.series.push(Series { points: vec![(f64::NAN, y)], colour, mark: Mark::Level });
         let shown = format!("{text} {} {}", short_number(depth_unit.show(md)), depth_unit.label);
-        panel.notes.push(Note {
-            at: (x_range.1, y),
-            text: shown,
-            colour,
-            anchor: (HPos::Right, VPos::Bottom),
-            offset: (-6, -4),
-        });
+        // Above its line, or below it near the surface (the frame's top edge).
+        let near_top = md < 0.05 * deepest;
+        let (anchor, offset) = if near_top { (VPos::Top, (-6, 4)) } else { (VPos::Bottom, (-6, -4)) };
+        panel.notes.push(Note { at: (x_range.1, y), text: shown, colour, anchor: (HPos::Right, anchor), offset });
     }
     if !idle.is_empty() {
         panel.notes.push(Note {
