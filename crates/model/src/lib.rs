@@ -23,7 +23,7 @@ pub mod well;
 
 pub use error::ConfigError;
 pub(crate) use error::Problems;
-pub use load::{load_file, load_str, load_str_in, LoadedConfig};
+pub use load::{load_file, load_str, load_str_in, overridden_keys, LoadedConfig, OVERRIDES_NOTE};
 pub use overrides::{apply_override, parse_override};
 pub use pipe::{jointed_mass_per_length, tube_area};
 pub use problem::{

@@ -1,13 +1,18 @@
 //! Input files: opening them through the store, telling their kind by content
 //! (which datasets they hold, not a kind attribute), and naming them in a
-//! legend — by the config's `title`, or, when titles repeat, by the config keys
-//! in which the runs differ, or by file name.
+//! caption or legend — by the config's `title` when the file was made from the
+//! config as written; by the run's actual values (RPM, WOB0, a0, shock sub, the
+//! keys `--set` changed) when overrides or a sweep's varied keys may have made
+//! that title wrong; or, when names repeat, by the config keys in which the runs
+//! differ, or by file name.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use bitbounce_store::{RunReader, StoreError};
 
+use crate::ticks::short_number;
+use crate::units::{display_unit, LengthScale, UnitSystem};
 use crate::PlotError;
 
 /// The kinds of file bitbounce writes.
@@ -86,6 +91,40 @@ impl Source {
         self.reader.root_attribute("config").ok()?.parse::<toml::Table>().ok()
     }
 
+    /// The model of the stored config (every value SI), if it loads.
+    pub(crate) fn model(&self) -> Option<bitbounce_model::Model> {
+        let text = self.reader.root_attribute("config").ok()?;
+        bitbounce_model::load_str(&text, &self.file_name(), &[]).ok().map(|loaded| loaded.model)
+    }
+
+    /// The keys `--set` changed in the stored config (none if it says nothing).
+    pub(crate) fn overridden(&self) -> Vec<String> {
+        self.reader.root_attribute("config").map(|text| bitbounce_model::overridden_keys(&text)).unwrap_or_default()
+    }
+
+    /// A sweep's varied keys (none for other files).
+    pub(crate) fn varied(&self) -> Vec<String> {
+        if self.kind != FileKind::Sweep {
+            return Vec::new();
+        }
+        let text = self.reader.attribute_string("/sweep", "varied").unwrap_or_default();
+        text.split(',').map(|k| k.trim().to_owned()).filter(|k| !k.is_empty()).collect()
+    }
+
+    /// What the file is of, for a caption or legend: the config's title if
+    /// the file was made from the config as written; otherwise (`--set`, a
+    /// sweep's varied keys) the run's own values, which the title may
+    /// contradict (see [`describe_run`]).
+    pub(crate) fn subject(&self, units: UnitSystem) -> String {
+        let title = self.title();
+        let (overridden, varied) = (self.overridden(), self.varied());
+        let flat = self.config().map(|c| flatten(&c)).unwrap_or_default();
+        match self.model() {
+            Some(model) => describe_run(title.as_deref(), &overridden, &varied, &model, &flat, units),
+            None => title.unwrap_or_else(|| self.file_name()),
+        }
+    }
+
     /// The config's `title`, if any: from the parsed config, or failing that
     /// from a `title = "…"` line.
     pub(crate) fn title(&self) -> Option<String> {
@@ -151,19 +190,20 @@ pub(crate) fn describe(datasets: &[String]) -> String {
 }
 
 /// Legend labels for `sources`, one each and distinct where the files allow:
-/// each config's title (or the file name where there is none); where these
-/// repeat, the config keys whose values differ (`shock_sub.stiffness = rigid`),
-/// up to three; otherwise the file names.
-pub(crate) fn legend_labels(sources: &[Source]) -> Vec<String> {
+/// each file's [`Source::subject`]; where these repeat, or where `--set`
+/// changed a config, the config keys whose values differ
+/// (`shock_sub.stiffness = rigid`), up to three; otherwise the file names.
+pub(crate) fn legend_labels(sources: &[Source], units: UnitSystem) -> Vec<String> {
     let distinct = |labels: &[String]| {
         let mut sorted = labels.to_vec();
         sorted.sort();
         sorted.dedup();
         sorted.len() == labels.len()
     };
-    let titles: Vec<String> = sources.iter().map(|s| s.title().unwrap_or_else(|| s.file_name())).collect();
-    if distinct(&titles) {
-        return titles;
+    let subjects: Vec<String> = sources.iter().map(|s| s.subject(units)).collect();
+    let overridden = sources.iter().any(|s| !s.overridden().is_empty());
+    if sources.len() == 1 || (distinct(&subjects) && !overridden) {
+        return subjects;
     }
     let configs: Option<Vec<BTreeMap<String, String>>> =
         sources.iter().map(|s| s.config().map(|c| flatten(&c))).collect();
@@ -182,7 +222,68 @@ pub(crate) fn legend_labels(sources: &[Source]) -> Vec<String> {
             }
         }
     }
+    if distinct(&subjects) {
+        return subjects;
+    }
     sources.iter().map(Source::file_name).collect()
+}
+
+/// Keys [`describe_run`] states in words of its own.
+const DESCRIBED: [&str; 5] = ["bit.rpm", "bit.wob", "bit.amplitude", "shock_sub.stiffness", "bit.contact"];
+
+/// A caption's subject: `title` when nothing was `overridden` or `varied`
+/// (followed by the `simulation.*` keys set, when only those were); else
+/// the run's actual values — RPM (unless varied or scheduled), WOB0,
+/// a0, the shock sub, the contact — in `units`, then every other overridden
+/// key with its value from `flat` (the config as dotted keys). Varied keys
+/// are left out: they are on an axis or in the legend.
+pub(crate) fn describe_run(
+    title: Option<&str>,
+    overridden: &[String],
+    varied: &[String],
+    model: &bitbounce_model::Model,
+    flat: &BTreeMap<String, String>,
+    units: UnitSystem,
+) -> String {
+    let value_of = |key: &str| flat.get(key).map_or("absent", String::as_str).replace(' ', "\u{a0}");
+    if let (Some(title), true) = (title, varied.is_empty()) {
+        // Numerics (`simulation.*`: duration, mesh, step) leave the case the title describes.
+        if overridden.iter().all(|k| k.starts_with("simulation.")) {
+            let set: Vec<String> = overridden.iter().map(|k| format!("{k}\u{a0}=\u{a0}{}", value_of(k))).collect();
+            return if set.is_empty() { title.to_owned() } else { format!("{title}; set {}", set.join(", ")) };
+        }
+    }
+    let free = |key: &str| !varied.iter().any(|v| v == key);
+    // No-break spaces (U+00A0) keep a number with its unit, and a key with
+    // its value, on one line of a wrapped caption.
+    let shown = |si: f64, stored: &str, scale: LengthScale| {
+        let unit = display_unit(stored, scale, units);
+        format!("{}\u{a0}{}", short_number(unit.show(si)), unit.label)
+    };
+    let bit = &model.bit;
+    let mut facts = Vec::new();
+    if free("bit.rpm") && model.schedule.is_none() && model.autodriller.is_none() {
+        facts.push(format!("{}\u{a0}RPM", short_number(bit.rpm)));
+    }
+    if free("bit.wob") {
+        facts.push(format!("WOB0\u{a0}{}", shown(bit.wob, "N", LengthScale::Geometry)));
+    }
+    if free("bit.amplitude") {
+        facts.push(format!("a0\u{a0}{}", shown(bit.amplitude, "m", LengthScale::Vibration)));
+    }
+    if free("shock_sub.stiffness") {
+        facts.push(match &model.shock_sub {
+            Some(sub) => format!("shock sub K {}", shown(sub.stiffness, "N/m", LengthScale::Geometry)),
+            None => "no shock sub".into(),
+        });
+    }
+    if free("bit.contact") && bit.contact == bitbounce_model::Contact::Unilateral {
+        facts.push("unilateral contact".into());
+    }
+    for key in overridden.iter().filter(|k| free(k) && !DESCRIBED.contains(&k.as_str())) {
+        facts.push(format!("{key}\u{a0}=\u{a0}{}", value_of(key)));
+    }
+    facts.join(", ")
 }
 
 /// The keys whose values are not the same in every config, in key order.
@@ -222,4 +323,67 @@ pub(crate) fn flatten(table: &toml::Table) -> BTreeMap<String, String> {
 /// The default output of `input`: its name with `.png`.
 pub fn default_output(input: &Path) -> PathBuf {
     input.with_extension("png")
+}
+
+#[cfg(test)]
+mod caption_tests {
+    use super::{describe_run, flatten};
+    use crate::units::UnitSystem;
+
+    const CONFIG: &str = r#"title = "Drill-off at 120 RPM"
+[string]
+youngs_modulus = "200 GPa"
+density = "7800 kg/m^3"
+[[string.sections]]
+length = "1000 m"
+area = "40 cm^2"
+[rig]
+mass = "5000 kg"
+stiffness = "1e7 N/m"
+[shock_sub]
+stiffness = "40000 lbf/in"
+[bit]
+rpm = 120
+amplitude = "1 in"
+wob = "150 kN"
+[simulation]
+duration = "1 s"
+"#;
+
+    /// The caption subject of CONFIG with `sets` applied and `varied` keys.
+    fn subject(sets: &[&str], varied: &[&str], units: UnitSystem) -> String {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        let loaded = bitbounce_model::load_str(CONFIG, "t.toml", &sets).unwrap();
+        let table: toml::Table = loaded.resolved.parse().unwrap();
+        let overridden = bitbounce_model::overridden_keys(&loaded.resolved);
+        let varied: Vec<String> = varied.iter().map(|s| s.to_string()).collect();
+        let title = table.get("title").and_then(|t| t.as_str());
+        describe_run(title, &overridden, &varied, &loaded.model, &flatten(&table), units).replace('\u{a0}', " ")
+    }
+
+    #[test]
+    fn the_title_stands_when_nothing_was_changed() {
+        assert_eq!(subject(&[], &[], UnitSystem::Si), "Drill-off at 120 RPM");
+        let numerics = subject(&["simulation.duration=3 s"], &[], UnitSystem::Si);
+        assert_eq!(numerics, "Drill-off at 120 RPM; set simulation.duration = 3 s");
+    }
+
+    #[test]
+    fn a_set_rpm_run_is_captioned_with_its_own_rpm() {
+        let text = subject(&["bit.rpm=140"], &[], UnitSystem::Si);
+        assert!(!text.contains("120"), "{text}");
+        // 40000 lbf/in = 40000 × 4.4482216 / 0.0254 N/m = 7005.07 kN/m.
+        assert_eq!(text, "140 RPM, WOB0 150 kN, a0 25.4 mm, shock sub K 7005 kN/m");
+        let field = subject(&["bit.rpm=140", "rig.mass=6000 kg"], &[], UnitSystem::Field);
+        // 150 kN / 4448.2216 N per klbf = 33.72 klbf.
+        assert_eq!(field, "140 RPM, WOB0 33.72 klbf, a0 1 in, shock sub K 40000 lbf/in, rig.mass = 6000 kg");
+        let rigid = subject(&["shock_sub.stiffness=rigid", "bit.contact=unilateral"], &[], UnitSystem::Si);
+        assert_eq!(rigid, "120 RPM, WOB0 150 kN, a0 25.4 mm, no shock sub, unilateral contact");
+    }
+
+    #[test]
+    fn varied_keys_are_left_to_the_axes() {
+        let text = subject(&[], &["bit.rpm", "bit.amplitude"], UnitSystem::Si);
+        assert_eq!(text, "WOB0 150 kN, shock sub K 7005 kN/m");
+    }
 }

@@ -19,7 +19,7 @@ pub struct PlotArgs {
     /// What to plot. Run: forces (default), wob, hook_load, hook_load_scenario1,
     /// hook_load_scenario2, displacement, velocity, acceleration, contact.
     /// Frequency response or sweep: a quantity, e.g. amplitude_top (default),
-    /// wob_fluctuation_percent. Modes: campbell. `--list` shows a file's.
+    /// wob_fluctuation_percent. Modes: campbell. `--list` shows what each file has.
     #[arg(short, long)]
     pub what: Option<String>,
     /// Start of the time window of a run, s.
@@ -46,6 +46,9 @@ pub struct PlotArgs {
     /// Caption instead of the generated one.
     #[arg(long)]
     pub title: Option<String>,
+    /// Heat map: print each cell's value in it (where it fits).
+    #[arg(long)]
+    pub labels: bool,
     /// Print each file's kind and what it can plot; draw nothing.
     #[arg(long)]
     pub list: bool,
@@ -88,6 +91,7 @@ pub fn plot(args: PlotArgs) -> Result<(), Failure> {
         x: args.x,
         style: args.style,
         title: args.title,
+        labels: args.labels,
     };
     // The figure is drawn into its file: a signal removes it.
     let drawing = crate::interrupt::remove_on_signal(&output);
