@@ -44,14 +44,18 @@ pub const RESOLVED_STEPS_FRACTION: f64 = 1.0 / 20.0;
 
 pub fn check(config: &Path, overrides: &[String], json: bool, force: bool) -> Result<(), Failure> {
     let prepared = prepare_with(config, overrides, PrepareOptions { force, ..PrepareOptions::default() })?;
-    let resolution = TimeResolution::of(&prepared);
     if json {
-        let text = serde_json::to_string_pretty(&report_json(&prepared, &resolution)).runtime()?;
-        outln!("{text}");
+        outln!("{}", report_text(&prepared)?);
     } else {
-        print_report(&prepared, &resolution);
+        print_report(&prepared, &TimeResolution::of(&prepared));
     }
     Ok(())
+}
+
+/// What `check --json` prints for a prepared config (the Python package's
+/// `Config.check()` too).
+pub fn report_text(prepared: &Prepared) -> Result<String, Failure> {
+    serde_json::to_string_pretty(&report_json(prepared, &TimeResolution::of(prepared))).runtime()
 }
 
 /// Which natural modes (continuum, bit held, undamped) the time step

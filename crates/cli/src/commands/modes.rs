@@ -37,24 +37,29 @@ pub fn modes(
         write_modes(&output, &loaded.resolved, model.bit.lobes, &continuum, &discrete, overwrite)?;
     }
     if json {
-        let list: Vec<_> = continuum
-            .iter()
-            .zip(&discrete)
-            .enumerate()
-            .map(|(i, (c, d))| {
-                json!({
-                    "mode": i + 1, "frequency_hz": c.frequency, "angular_frequency_rad_s": c.angular_frequency,
-                    "critical_rpm": c.critical_rpm, "mesh_frequency_hz": d.frequency,
-                })
-            })
-            .collect();
-        let doc = json!({ "lobes": model.bit.lobes, "elements": model.simulation.elements, "modes": list });
+        let doc = modes_json(model, &continuum, &discrete);
         outln!("{}", serde_json::to_string_pretty(&doc).runtime()?);
     } else {
         outln!("{}: natural modes, bit held, undamped ({} lobes)", model.title, model.bit.lobes);
         print_modes(&continuum, &discrete, model.simulation.elements);
     }
     Ok(())
+}
+
+/// What `modes --json` prints (the Python package's `modes()` too).
+pub fn modes_json(model: &Model, continuum: &[NaturalMode], discrete: &[NaturalMode]) -> serde_json::Value {
+    let list: Vec<_> = continuum
+        .iter()
+        .zip(discrete)
+        .enumerate()
+        .map(|(i, (c, d))| {
+            json!({
+                "mode": i + 1, "frequency_hz": c.frequency, "angular_frequency_rad_s": c.angular_frequency,
+                "critical_rpm": c.critical_rpm, "mesh_frequency_hz": d.frequency,
+            })
+        })
+        .collect();
+    json!({ "lobes": model.bit.lobes, "elements": model.simulation.elements, "modes": list })
 }
 
 /// `/modes/{frequency, critical_rpm, mesh_frequency}`, group attribute `lobes`.

@@ -41,7 +41,7 @@ pub fn torque_drag(
 /// A force or torque that overflowed (friction far above physical, a
 /// capstan growth e^(μθ) past f64) is a failure naming the mode, never a
 /// NaN printed and written.
-fn check_finite(td: &TorqueDrag) -> Result<(), Failure> {
+pub fn check_finite(td: &TorqueDrag) -> Result<(), Failure> {
     for mode in Mode::ALL {
         let profile = td.mode(mode);
         let bad = |values: &[f64]| values.iter().position(|v| !v.is_finite());
@@ -71,7 +71,7 @@ fn section_at(model: &Model, md: f64) -> &str {
     model.sections.last().map_or("", |s| s.name.as_str())
 }
 
-fn report_json(model: &Model, td: &TorqueDrag) -> Value {
+pub fn report_json(model: &Model, td: &TorqueDrag) -> Value {
     let per_mode = |value: &dyn Fn(Mode) -> f64| -> Value {
         Value::Object(Mode::ALL.iter().map(|m| (m.as_str().to_string(), json!(value(*m)))).collect::<Map<_, _>>())
     };

@@ -1,0 +1,106 @@
+//! Any bitbounce HDF5 file into Python, through the store crate's reader:
+//! the file is walked, so groups a newer writer adds (probes of any name,
+//! /energy, /profiles, …) appear without a change here. Every numeric
+//! dataset becomes a float64 numpy array that owns the values read (no
+//! second copy), and every attribute of the root, groups and datasets a
+//! Python value.
+
+use bitbounce_store::{AttrValue, RunReader, StoreError};
+use numpy::{IntoPyArray, PyArrayMethods};
+use pyo3::exceptions::PyOSError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::path::{Path, PathBuf};
+
+/// Groups left out: `/restart` is the run's saved state (exact u64 bits
+/// that a float64 array would round), for `--resume`, not for analysis.
+const SKIPPED: &[&str] = &["/restart"];
+
+fn skipped(path: &str) -> bool {
+    SKIPPED.iter().any(|group| path == *group || path.starts_with(&format!("{group}/")))
+}
+
+fn store_error(error: StoreError) -> PyErr {
+    PyOSError::new_err(error.to_string())
+}
+
+fn attr_value<'py>(py: Python<'py>, value: AttrValue) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match value {
+        AttrValue::F64(v) => v.into_pyobject(py)?.into_any(),
+        AttrValue::U64(v) => v.into_pyobject(py)?.into_any(),
+        AttrValue::I64(v) => v.into_pyobject(py)?.into_any(),
+        AttrValue::Str(v) => v.into_pyobject(py)?.into_any(),
+        AttrValue::Bool(v) => v.into_pyobject(py)?.to_owned().into_any(),
+    })
+}
+
+/// The attributes of one object as a dict.
+fn attributes<'py>(py: Python<'py>, reader: &RunReader, object: &str) -> PyResult<Bound<'py, PyDict>> {
+    let dict = PyDict::new(py);
+    for name in reader.attribute_names(object).map_err(store_error)? {
+        // An attribute of a type the reader does not know (none we write) is left out.
+        if let Ok(value) = reader.attribute(object, &name) {
+            dict.set_item(&name, attr_value(py, value)?)?;
+        }
+    }
+    Ok(dict)
+}
+
+/// What a file holds, read while detached from the interpreter.
+struct Contents {
+    /// Numeric datasets: path, values (storage order) and shape.
+    datasets: Vec<(String, Vec<f64>, Vec<usize>)>,
+    /// The root and every group, `/` first.
+    groups: Vec<String>,
+}
+
+fn contents(reader: &RunReader) -> Result<Contents, StoreError> {
+    let mut datasets = Vec::new();
+    for path in reader.dataset_paths()? {
+        if skipped(&path) {
+            continue;
+        }
+        let (_, shape) = reader.dataset_type(&path)?;
+        // Text or compound datasets (none written today) are not arrays of numbers.
+        if let Ok(values) = reader.series_f64(&path) {
+            datasets.push((path, values, shape));
+        }
+    }
+    let mut groups = vec!["/".to_string()];
+    groups.extend(reader.group_paths()?.into_iter().filter(|g| !skipped(g)));
+    Ok(Contents { datasets, groups })
+}
+
+/// Reads the file at `path`: `{"datasets": {path: ndarray}, "attributes":
+/// {object path: {name: value}}}`, paths absolute (`/forces/wob`).
+pub fn read_dict<'py>(py: Python<'py>, path: &Path) -> PyResult<Bound<'py, PyDict>> {
+    let (reader, found) = py
+        .detach(|| {
+            let reader = RunReader::open(path)?;
+            let found = contents(&reader)?;
+            Ok((reader, found))
+        })
+        .map_err(store_error)?;
+    let datasets = PyDict::new(py);
+    let all_attributes = PyDict::new(py);
+    for group in &found.groups {
+        all_attributes.set_item(group, attributes(py, &reader, group)?)?;
+    }
+    for (name, values, shape) in found.datasets {
+        all_attributes.set_item(&name, attributes(py, &reader, &name)?)?;
+        let array = values.into_pyarray(py);
+        let array = if shape.len() > 1 { array.reshape(shape)?.into_any() } else { array.into_any() };
+        datasets.set_item(&name, array)?;
+    }
+    let out = PyDict::new(py);
+    out.set_item("datasets", datasets)?;
+    out.set_item("attributes", all_attributes)?;
+    out.set_item("path", path.to_path_buf())?;
+    Ok(out)
+}
+
+/// `bitbounce.open`'s reading: any bitbounce HDF5 file as a dict (see [`read_dict`]).
+#[pyfunction]
+pub fn read_file(py: Python<'_>, path: PathBuf) -> PyResult<Bound<'_, PyDict>> {
+    read_dict(py, &path)
+}
