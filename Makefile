@@ -3,7 +3,7 @@ CARGO ?= cargo
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 BIN := target/release/bitbounce
 
-.PHONY: run test deps slurm-deps slurm-test lint bench validate figures clean
+.PHONY: run test deps slurm-deps slurm-test lint bench validate figures clean python python-venv python-test python-bench
 
 ## make run: build, run the shipped seed Table 1 config, print the summary.
 run: deps
@@ -19,6 +19,7 @@ test: deps slurm-deps
 	$(CARGO) test --workspace --release
 	$(BIN) validate --quick
 	BIN=$(BIN) bash validation/slurm/sweep_test.sh </dev/null
+	$(MAKE) python-test
 
 ## make slurm-test: a 16-case sweep as a 4-task Slurm array and its merge job on
 ## a one-node cluster started (and stopped) here, compared with the sweep run here.
@@ -46,6 +47,31 @@ deps:
 		echo "installing h5py and numpy"; \
 		python3 -m pip install --quiet h5py numpy || (echo "pip install h5py numpy failed" && exit 1); \
 	fi
+
+## make python: the Python package (python/, PyO3 + maturin) built and
+## installed into .venv with what its tests use (pytest, pandas, h5py).
+## python3-venv comes from Debian when the interpreter lacks venv/ensurepip.
+VENV := .venv
+VENV_PY := $(VENV)/bin/python
+python-venv:
+	@if ! python3 -c 'import venv, ensurepip' 2>/dev/null; then \
+		echo "installing python3-venv"; \
+		$(SUDO) apt-get update -qq && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends python3-venv python3-pip; \
+	fi
+	@test -x $(VENV_PY) || python3 -m venv $(VENV)
+
+python: deps python-venv
+	$(VENV_PY) -m pip install --quiet --disable-pip-version-check "./python[test]"
+
+## make python-test: the package's pytest suite (and validation/notebooks/*.py through it).
+python-test: python
+	$(CARGO) build --release -p bitbounce
+	BITBOUNCE_BIN=$(BIN) $(VENV_PY) -m pytest -q python/tests </dev/null
+
+## make python-bench: a 60 s run through Python against the CLI (medians; benches/python_overhead.py).
+python-bench: python
+	$(CARGO) build --release -p bitbounce
+	BITBOUNCE_BIN=$(BIN) $(VENV_PY) benches/python_overhead.py
 
 ## make validate: the full validation set (4000-element runs too); writes validation/REPORT.md.
 validate: deps
