@@ -18,12 +18,48 @@ use pyo3::types::{PyDict, PyList};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// A private directory for a result kept in memory, removed when dropped.
-fn scratch(what: &str) -> PyResult<tempfile::TempDir> {
-    tempfile::Builder::new()
-        .prefix(&format!("bitbounce-{what}-"))
-        .tempdir()
-        .map_err(|e| PyOSError::new_err(format!("cannot create a temporary directory for the {what}: {e}")))
+/// Shared memory, where a temporary file costs no disk I/O (the writer's
+/// `fsync`s are free there: some 20 ms of a run's close on this machine's disk).
+const SHARED_MEMORY: &str = "/dev/shm";
+
+/// Free bytes of the file system at `path` (`statvfs`), if it can be asked.
+fn free_bytes(path: &Path) -> Option<u64> {
+    use std::os::unix::ffi::OsStrExt;
+    let name = std::ffi::CString::new(path.as_os_str().as_bytes()).ok()?;
+    let mut stats = std::mem::MaybeUninit::<libc::statvfs>::uninit();
+    // SAFETY: a NUL-terminated path and a buffer statvfs fills on success.
+    let done = unsafe { libc::statvfs(name.as_ptr(), stats.as_mut_ptr()) };
+    // SAFETY: statvfs returned 0, so it filled the buffer.
+    (done == 0).then(|| unsafe { stats.assume_init() }).map(|s| s.f_bavail as u64 * s.f_frsize as u64)
+}
+
+/// A private directory for a result kept in memory, removed when dropped:
+/// in shared memory when `bound` bytes (the file's largest possible size)
+/// take at most a quarter of its free space (a container's 64 MiB
+/// /dev/shm takes only small runs), else in `$TMPDIR` (or /tmp).
+fn scratch(what: &str, bound: u64) -> PyResult<tempfile::TempDir> {
+    let prefix = format!("bitbounce-{what}-");
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix);
+    let shared = Path::new(SHARED_MEMORY);
+    let fits = free_bytes(shared).is_some_and(|free| bound <= free / 4);
+    let made = match fits {
+        true => builder.tempdir_in(shared).or_else(|_| builder.tempdir()),
+        false => builder.tempdir(),
+    };
+    made.map_err(|e| PyOSError::new_err(format!("cannot create a temporary directory for the {what}: {e}")))
+}
+
+/// Most series a run stores, counted generously (the probes, forces,
+/// schedule and contact series are some 20 today).
+const SERIES_BOUND: u64 = 64;
+
+/// The largest a run's file can be, bytes: every series uncompressed, the
+/// time samples of the plan, and room for the mesh, summary and end state.
+fn run_file_bound(prepared: &bitbounce::prepare::Prepared) -> u64 {
+    let per_sample = SERIES_BOUND * 8;
+    let nodes = prepared.mesh.nodes() as u64;
+    prepared.plan.samples().saturating_mul(per_sample).saturating_add(nodes * 8 * 16).saturating_add(16 << 20)
 }
 
 /// The output checks `bitbounce run` makes before anything is written: not
@@ -60,14 +96,19 @@ pub fn run<'py>(
     overwrite: bool,
     force: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let prepared = py.detach(|| config.prepare(force)).map_err(to_py)?;
+    let mut prepared = py.detach(|| config.prepare(force)).map_err(to_py)?;
+    if output.is_none() {
+        // A temporary file is never resumed: no checkpoints (they change no
+        // sample; the stored config still says what was asked).
+        prepared.config.model.simulation.checkpoints = bitbounce_model::Checkpoints::Off;
+    }
     let (scratch_dir, target) = match &output {
         Some(path) => {
             check_run_target(config, path, overwrite).map_err(to_py)?;
             (None, path.clone())
         }
         None => {
-            let dir = scratch("run")?;
+            let dir = scratch("run", run_file_bound(&prepared))?;
             let path = dir.path().join("run.h5");
             (Some(dir), path)
         }
@@ -177,7 +218,8 @@ pub fn sweep<'py>(
     tolerance: Option<f64>,
     progress: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let dir = scratch("sweep")?;
+    // A table of a row per case: small beside any shared memory.
+    let dir = scratch("sweep", 64 << 20)?;
     // The resolved config (a survey and a schedule embedded) stands for the
     // original: the same model, so the same cases.
     let config_path = dir.path().join("config.toml");

@@ -1,0 +1,117 @@
+"""Bad input raises ConfigError (a ValueError) with the CLI's message and
+writes nothing; a numerical failure raises SimulationError with the step and
+time of the CLI's, and the samples before it."""
+
+from __future__ import annotations
+
+import re
+import warnings
+
+import numpy as np
+import pytest
+
+import bitbounce
+from compare import differences
+from conftest import CONFIGS, cli, set_args
+
+SEED = CONFIGS / "seed-table1.toml"
+SMALL = {"simulation.duration": "1 s", "simulation.elements": 100}
+
+
+def cli_message(*args) -> str:
+    done = cli(*args, check=False)
+    assert done.returncode == 2, done.stderr
+    line = [l for l in done.stderr.splitlines() if l.startswith("error: ")]
+    assert len(line) == 1, done.stderr
+    return line[0][len("error: "):]
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        {"bit.rpm": "fast"},  # not a speed
+        {"simulation.duration": 2},  # a time without its unit
+        {"string.sections.0.area": "-1 in^2"},  # negative
+        {"bit.colour": "red"},  # unknown key
+        {"simulation.courant": 1.5},  # unstable explicit step
+        {"simulation.scheme": "implicit"},  # implicit without a time step
+    ],
+)
+def test_bad_config_raises_config_error_with_the_cli_message(overrides):
+    expected = cli_message("check", SEED, *set_args(overrides))
+    with pytest.raises(bitbounce.ConfigError) as caught:
+        bitbounce.load(SEED, set=overrides).check()
+    assert isinstance(caught.value, ValueError)
+    assert str(caught.value) == expected
+
+
+def test_missing_file_and_bad_toml_text():
+    expected = cli_message("check", CONFIGS / "no-such.toml")
+    with pytest.raises(bitbounce.ConfigError) as caught:
+        bitbounce.load(CONFIGS / "no-such.toml")
+    assert str(caught.value) == expected
+    with pytest.raises(bitbounce.ConfigError, match="TOML|toml|expected"):
+        bitbounce.load("[string\nlength = 1\n")
+
+
+def test_toml_text_loads_as_the_file_does():
+    text = SEED.read_text()
+    assert bitbounce.load(text).to_toml() == bitbounce.load(SEED).to_toml()
+
+
+def test_existing_output_is_refused_and_left_alone(tmp_path):
+    target = tmp_path / "keep.h5"
+    target.write_bytes(b"user data")
+    expected = cli_message("run", SEED, "-o", target, "--quiet", *set_args(SMALL))
+    config = bitbounce.load(SEED, set=SMALL)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        with pytest.raises(bitbounce.ConfigError) as caught:
+            bitbounce.run(config, output=target, progress=False)
+        # The CLI's message but for the command it suggests.
+        assert str(caught.value).split(";")[0] == expected.split(";")[0]
+        assert target.read_bytes() == b"user data"
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["keep.h5"]
+        # The config file itself is never an output.
+        with pytest.raises(bitbounce.ConfigError, match="input"):
+            bitbounce.run(config, output=SEED, overwrite=True, progress=False)
+
+
+UNSTABLE = {
+    # The README's unresolved implicit contact: the bouncing bit gains energy each impact.
+    "bit.contact": "unilateral",
+    "simulation.scheme": "implicit",
+    "simulation.time_step": "1 ms",
+    "simulation.duration": "15 s",
+    "bit.amplitude": "1.15 in",
+    "bit.rpm": 100,
+}
+
+
+def test_blow_up_raises_simulation_error_with_step_and_time(tmp_path):
+    feet = CONFIGS / "seed-table1-feet.toml"
+    reference = tmp_path / "cli.h5"
+    done = cli("run", feet, "-o", reference, "--quiet", *set_args(UNSTABLE), check=False)
+    assert done.returncode == 1
+    step, time = re.search(r"unstable at step (\d+) \(t = ([0-9.]+) s\)", done.stderr).groups()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        with pytest.raises(bitbounce.SimulationError) as caught:
+            bitbounce.run(bitbounce.load(feet, set=UNSTABLE), progress=False)
+    error = caught.value
+    assert (error.step, error.time) == (int(step), float(time))
+    # dt = 1 ms exactly: the step and the time are the same instant.
+    assert error.time == pytest.approx(error.step * 1e-3, abs=1e-9)
+    assert "unstable" in str(error) and "in the Run" in str(error)
+    # The samples before it, as the CLI's interrupted file holds them.
+    run = error.run
+    assert run.status == "interrupted" and run.time[-1] < error.time
+    assert np.all(np.isfinite(run["forces/wob"]))
+    assert differences(reference, run) == []
+
+
+def test_analytic_rejects_bad_rpm():
+    config = bitbounce.load(SEED)
+    for bad in ([], [float("nan")], [-1.0]):
+        with pytest.raises(bitbounce.ConfigError, match="rpm"):
+            bitbounce.analytic(config, rpm=bad)
