@@ -483,34 +483,42 @@ def sweep(
 
 
 def _sweep_frame(file: File) -> Any:
-    cases = None
+    """A sweep file as its table: a column per varied key (``/sweep/parameters/<key>``),
+    per quantity (``/sweep/<quantity>``) and per analytic quantity
+    (``analytic/<quantity>``); everything else under /sweep (the dense
+    analytic curve, the onset grid, …) in ``attrs["extra"]`` by relative path."""
+    keys = [k for k in file.keys() if k.startswith("/sweep/")]
+    parameters = [k for k in keys if k.startswith("/sweep/parameters/")]
+    cases = len(file[parameters[0]]) if parameters else None
     columns: Dict[str, np.ndarray] = {}
     units: Dict[str, str] = {}
-    dense: Dict[str, np.ndarray] = {}
-    parameters = [k for k in file.keys() if k.startswith("/sweep/parameters/")]
-    others = [k for k in file.keys() if k.startswith("/sweep/") and k not in parameters]
-    for key in parameters:
-        name = key[len("/sweep/parameters/"):]
-        columns[name], units[name] = file[key], file.units(key)
-        cases = len(file[key])
-    for key in others:
-        name = key[len("/sweep/"):]
-        if name.startswith("analytic/dense/"):
-            dense[name[len("analytic/dense/"):]] = file[key]
-        elif file[key].ndim == 1 and (cases is None or len(file[key]) == cases):
+    extra: Dict[str, np.ndarray] = {}
+    for key in parameters + [k for k in keys if k not in parameters]:
+        relative = key[len("/sweep/"):]
+        parts = relative.split("/")
+        table = (
+            (len(parts) == 1 or (len(parts) == 2 and parts[0] in ("parameters", "analytic")))
+            and file[key].ndim == 1
+            and (cases is None or len(file[key]) == cases)
+        )
+        if table:
+            name = relative.removeprefix("parameters/")
             columns[name], units[name] = file[key], file.units(key)
-    attrs = {"file": file.attrs, "sweep": file.attributes("sweep"), "dense_analytic": dense}
+        else:
+            extra[relative] = file[key]
+    attrs = {"file": file.attrs, "sweep": file.attributes("sweep"), "extra": extra}
     return _frame(columns, units, attrs)
 
 
 def _analytic_frame(file: File) -> Any:
+    """An ``analytic -o`` file as :func:`analytic`'s table; its dense curve in ``attrs["extra"]``."""
     prefix = "/frequency_response/"
-    keys = [k for k in file.keys() if k.startswith(prefix) and "/dense/" not in k]
-    dense = {k[len(prefix) + len("dense/"):]: file[k] for k in file.keys() if k.startswith(prefix + "dense/")}
+    keys = [k for k in file.keys() if k.startswith(prefix)]
+    table = [k for k in keys if "/" not in k[len(prefix):]]
     return _frame(
-        {k[len(prefix):]: file[k] for k in keys},
-        {k[len(prefix):]: file.units(k) for k in keys},
-        {"dense": dense},
+        {k[len(prefix):]: file[k] for k in table},
+        {k[len(prefix):]: file.units(k) for k in table},
+        {"file": file.attrs, "extra": {k[len(prefix):]: file[k] for k in keys if k not in table}},
     )
 
 

@@ -8,6 +8,7 @@
 
 use pyo3::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Condvar, Mutex};
 use std::time::Duration;
 
 /// How often the caller looks for a signal: well inside the 0.1 s a
@@ -21,19 +22,15 @@ const POLL: Duration = Duration::from_millis(10);
 /// collected).
 pub fn detached<T: Send>(py: Python<'_>, stop: &AtomicBool, work: impl FnOnce() -> T + Send) -> (T, Option<PyErr>) {
     let mut pending = None;
+    let finished = Finished::default();
     let result = std::thread::scope(|scope| {
-        let handle = scope.spawn(work);
-        loop {
-            let finished = py.detach(|| {
-                let deadline = std::time::Instant::now() + POLL;
-                while !handle.is_finished() && std::time::Instant::now() < deadline {
-                    std::thread::sleep(Duration::from_millis(1));
-                }
-                handle.is_finished()
-            });
-            if finished {
-                break;
-            }
+        let handle = scope.spawn(|| {
+            // Says so when dropped: at the end of the work, or in its panic.
+            let _done = Done(&finished);
+            work()
+        });
+        // Woken by the work's end at once, else every POLL to look for a signal.
+        while !py.detach(|| finished.wait(POLL)) {
             if pending.is_none() {
                 if let Err(error) = py.check_signals() {
                     stop.store(true, Ordering::SeqCst);
@@ -47,5 +44,30 @@ pub fn detached<T: Send>(py: Python<'_>, stop: &AtomicBool, work: impl FnOnce() 
         Ok(value) => (value, pending),
         // A panic in the work is a bug: Python sees it as a panic, not a hang.
         Err(panic) => std::panic::resume_unwind(panic),
+    }
+}
+
+/// Whether the work has ended, and a condition to wait on for it.
+#[derive(Default)]
+struct Finished {
+    done: Mutex<bool>,
+    changed: Condvar,
+}
+
+impl Finished {
+    /// Waits up to `timeout` for the end; whether it came.
+    fn wait(&self, timeout: Duration) -> bool {
+        let done = self.done.lock().unwrap_or_else(|p| p.into_inner());
+        let (done, _) = self.changed.wait_timeout_while(done, timeout, |d| !*d).unwrap_or_else(|p| p.into_inner());
+        *done
+    }
+}
+
+struct Done<'a>(&'a Finished);
+
+impl Drop for Done<'_> {
+    fn drop(&mut self) {
+        *self.0.done.lock().unwrap_or_else(|p| p.into_inner()) = true;
+        self.0.changed.notify_all();
     }
 }
