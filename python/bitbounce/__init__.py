@@ -27,7 +27,7 @@ import numbers
 import os
 import warnings
 from pathlib import Path
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Union
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
@@ -158,12 +158,35 @@ class File:
     bitbounce writes appear without a change here.
     """
 
-    def __init__(self, contents: Mapping[str, Any]) -> None:
-        self._datasets: Dict[str, np.ndarray] = dict(contents["datasets"])
-        for array in self._datasets.values():
+    def __init__(self, contents: Optional[Mapping[str, Any]] = None, path: Optional[PathLike] = None) -> None:
+        """From what ``_bitbounce.read_file`` returned, or lazily from ``path``
+        (read whole on first use: a run into a file costs no read unless looked at)."""
+        self.path: Optional[Path] = Path(path) if path is not None else None
+        self._contents: Optional[Tuple[Dict[str, np.ndarray], Dict[str, Dict[str, Any]]]] = None
+        if contents is not None:
+            self._take(contents)
+            if path is None and contents.get("path"):
+                self.path = Path(contents["path"])
+
+    def _take(self, contents: Mapping[str, Any]) -> None:
+        datasets: Dict[str, np.ndarray] = dict(contents["datasets"])
+        for array in datasets.values():
             array.flags.writeable = False
-        self._attributes: Dict[str, Dict[str, Any]] = dict(contents["attributes"])
-        self.path: Optional[Path] = Path(contents["path"]) if contents.get("path") else None
+        self._contents = (datasets, dict(contents["attributes"]))
+
+    @property
+    def _datasets(self) -> Dict[str, np.ndarray]:
+        if self._contents is None:
+            assert self.path is not None
+            self._take(_bitbounce.read_file(os.fspath(self.path)))
+        assert self._contents is not None
+        return self._contents[0]
+
+    @property
+    def _attributes(self) -> Dict[str, Dict[str, Any]]:
+        self._datasets  # noqa: B018 - loads
+        assert self._contents is not None
+        return self._contents[1]
 
     @staticmethod
     def _key(key: str) -> str:
@@ -230,8 +253,10 @@ class Run(File):
 
     warnings: List[str]
 
-    def __init__(self, contents: Mapping[str, Any], warnings: Iterable[str] = ()) -> None:
-        super().__init__(contents)
+    def __init__(
+        self, contents: Optional[Mapping[str, Any]] = None, warnings: Iterable[str] = (), path: Optional[PathLike] = None
+    ) -> None:
+        super().__init__(contents, path)
         self.warnings = list(warnings)
 
     @property
@@ -368,9 +393,13 @@ def run(
     for warning in result["warnings"]:
         warnings.warn(warning, ConfigWarning, stacklevel=2)
     file = result["file"]
-    partial = Run(file, result["warnings"]) if file is not None else None
-    if partial is not None and output is None:
+    if file is not None:
+        partial: Optional[Run] = Run(file, result["warnings"])
         partial.path = None
+    elif output is not None and Path(output).is_file():
+        partial = Run(None, result["warnings"], path=output)
+    else:
+        partial = None
     if result["outcome"] == "complete":
         assert partial is not None
         return partial

@@ -83,8 +83,8 @@ fn check_run_target(config: &Config, output: &Path, overwrite: bool) -> Result<(
 
 /// A time-domain run (`bitbounce run`). Returns `{"outcome": "complete" |
 /// "interrupted" | "failed", "message", "step", "time", "warnings",
-/// "file": the file's contents (see `read_file`) or None, "path": the
-/// output file or None, "signal": the exception a signal raised or None}`;
+/// "file": an in-memory run's contents (see `read_file`; None with an
+/// output file, read by the caller when wanted), "path": the output file or None, "signal": the exception a signal raised or None}`;
 /// bad input raises `ConfigError` before anything is written.
 #[pyfunction]
 #[pyo3(signature = (config, output = None, progress = true, overwrite = false, force = false))]
@@ -140,7 +140,11 @@ pub fn run<'py>(
     out.set_item("step", step)?;
     out.set_item("time", time)?;
     out.set_item("message", message)?;
-    let file = if target.is_file() { Some(read_dict(py, &target)?) } else { None };
+    // In memory: read whole before the directory goes; a file is read when looked at.
+    let file = match &scratch_dir {
+        Some(_) if target.is_file() => Some(read_dict(py, &target)?),
+        _ => None,
+    };
     out.set_item("file", file)?;
     drop(scratch_dir);
     Ok(out)
