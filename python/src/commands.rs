@@ -30,6 +30,8 @@ fn free_bytes(path: &Path) -> Option<u64> {
     // SAFETY: a NUL-terminated path and a buffer statvfs fills on success.
     let done = unsafe { libc::statvfs(name.as_ptr(), stats.as_mut_ptr()) };
     // SAFETY: statvfs returned 0, so it filled the buffer.
+    // fsblkcnt_t and c_ulong are u64 on 64-bit Linux only.
+    #[allow(clippy::unnecessary_cast)]
     (done == 0).then(|| unsafe { stats.assume_init() }).map(|s| s.f_bavail as u64 * s.f_frsize as u64)
 }
 
@@ -114,9 +116,8 @@ pub fn run<'py>(
         }
     };
     let stop = AtomicBool::new(false);
-    let (result, signal) = detached(py, &stop, || {
-        execute_from(&prepared, &target, !progress, &stop, &StartFrom::Rest, overwrite)
-    });
+    let (result, signal) =
+        detached(py, &stop, || execute_from(&prepared, &target, !progress, &stop, &StartFrom::Rest, overwrite));
     let out = PyDict::new(py);
     out.set_item("warnings", prepared.warnings())?;
     out.set_item("path", output.clone())?;
@@ -164,14 +165,15 @@ fn columns<'py>(py: Python<'py>, columns: Vec<(String, String, Vec<f64>)>) -> Py
 #[pyfunction]
 pub fn analytic<'py>(py: Python<'py>, config: &Config, rpm: Vec<f64>) -> PyResult<Bound<'py, PyList>> {
     if rpm.is_empty() {
-        return Err(ConfigError::new_err("rpm: no values; give the RPM values to evaluate (e.g. numpy.arange(60, 200, 1))"));
+        return Err(ConfigError::new_err(
+            "rpm: no values; give the RPM values to evaluate (e.g. numpy.arange(60, 200, 1))",
+        ));
     }
     if let Some(bad) = rpm.iter().find(|r| !(r.is_finite() && **r >= 0.0)) {
         return Err(ConfigError::new_err(format!("rpm: {bad} is not a finite, non-negative RPM")));
     }
-    let points = py
-        .detach(|| bitbounce_analytic::frequency_response(&config.loaded.model, &rpm).bad_input())
-        .map_err(to_py)?;
+    let points =
+        py.detach(|| bitbounce_analytic::frequency_response(&config.loaded.model, &rpm).bad_input()).map_err(to_py)?;
     let found = bitbounce_analytic::ResponsePoint::COLUMNS
         .iter()
         .enumerate()
