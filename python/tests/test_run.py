@@ -152,3 +152,30 @@ def test_help_says_what_the_cli_help_says():
     ]:
         assert sentence in text, sentence
         assert " ".join(sentence.lower().split()) in " ".join(doc.lower().split()), sentence
+
+
+def test_the_gil_is_released_while_stepping():
+    import threading
+    import time
+
+    # A Python thread ticks while a run steps: with the GIL held by the run it
+    # could not tick at all between the run's start and end.
+    ticks, stop = [], threading.Event()
+
+    def tick():
+        while not stop.is_set():
+            ticks.append(time.monotonic())
+            time.sleep(0.001)
+
+    ticker = threading.Thread(target=tick)
+    ticker.start()
+    try:
+        start = time.monotonic()
+        python_run("seed-table1-feet.toml", {"simulation.duration": "60 s"})
+        end = time.monotonic()
+    finally:
+        stop.set()
+        ticker.join()
+    middle = [t for t in ticks if start + 0.25 * (end - start) < t < start + 0.75 * (end - start)]
+    # 1 ms ticks over half the run (≥ 0.1 s): dozens at least, even on a loaded machine.
+    assert end - start > 0.2 and len(middle) > 20, (end - start, len(middle))
