@@ -143,7 +143,8 @@ def load(path_or_toml_text: Union[PathLike, str], set: Optional[Mapping[str, Any
     if isinstance(path_or_toml_text, os.PathLike):
         return Config(_bitbounce.load_path(os.fspath(path_or_toml_text), overrides))
     text = str(path_or_toml_text)
-    if "\n" not in text and "=" not in text:
+    # An existing file, or a single line that cannot be TOML (no `=`): a path.
+    if os.path.isfile(text) or ("\n" not in text and "=" not in text):
         return Config(_bitbounce.load_path(text, overrides))
     return Config(_bitbounce.load_text(text, os.getcwd(), overrides))
 
