@@ -21,9 +21,13 @@ SMALL = {"simulation.duration": "1 s", "simulation.elements": 100}
 def cli_message(*args) -> str:
     done = cli(*args, check=False)
     assert done.returncode == 2, done.stderr
-    line = [l for l in done.stderr.splitlines() if l.startswith("error: ")]
-    assert len(line) == 1, done.stderr
-    return line[0][len("error: "):]
+    lines = done.stderr.splitlines()
+    first = [i for i, l in enumerate(lines) if l.startswith("error: ")]
+    assert len(first) == 1, done.stderr
+    # A config with several problems lists them on indented lines below.
+    message = [lines[first[0]][len("error: "):]]
+    message += [l for l in lines[first[0] + 1 :] if l.startswith("  ")]
+    return "\n".join(message)
 
 
 @pytest.mark.parametrize(

@@ -40,7 +40,9 @@ pub fn load_str_in(
     let mut root: toml::Table = crate::text_file::strip_bom(text).parse().map_err(|e: toml::de::Error| {
         ConfigError::Toml { path: origin.to_string(), message: e.to_string().trim().to_string() }
     })?;
-    let mut overridden = Vec::with_capacity(overrides.len());
+    // A resolved config read again keeps the keys its note names: its title
+    // still may not describe it.
+    let mut overridden = overridden_keys(crate::text_file::strip_bom(text));
     for text in overrides {
         let (key, value) = parse_override(text)?;
         apply_override(&mut root, &key, value)?;
@@ -305,8 +307,9 @@ fn read_shock_sub(t: &mut TableReader) -> Result<Option<ShockSub>, ConfigError> 
 }
 
 fn read_bit(t: &mut TableReader, schedule: Option<&crate::schedule::Schedule>, problems: &Problems) -> Option<Bit> {
-    let set_points = problems.keep(crate::operations::bit_set_points(t, schedule));
-    if let Some((_, amplitude)) = set_points {
+    let rpm = problems.keep(crate::operations::bit_rpm(t, schedule));
+    let amplitude = problems.keep(crate::operations::bit_amplitude(t, schedule));
+    if let Some(amplitude) = amplitude {
         let largest = schedule
             .and_then(|s| s.track(crate::schedule::ScheduleKey::Amplitude))
             .map_or(amplitude, |track| track.values().iter().copied().fold(amplitude, f64::max));
@@ -338,11 +341,10 @@ fn read_bit(t: &mut TableReader, schedule: Option<&crate::schedule::Schedule>, p
     let rock_stiffness =
         problems.keep(t.non_negative_quantity("rock_stiffness", D::STIFFNESS, Bit::DEFAULT_ROCK_STIFFNESS));
     let rock_damping = problems.keep(t.non_negative_quantity("rock_damping", D::DAMPING, 0.0));
-    let (rpm, amplitude) = set_points?;
     Some(Bit {
-        rpm,
+        rpm: rpm?,
         lobes: lobes?,
-        amplitude,
+        amplitude: amplitude?,
         wob: wob?,
         contact: contact?,
         ramp: ramp?,
@@ -595,6 +597,9 @@ mod override_note_tests {
         let sets = ["bit.rpm=140".to_owned(), "rig.mass=6000 kg".to_owned(), "bit.rpm=150".to_owned()];
         let set = load_str(text, "t.toml", &sets).unwrap();
         assert_eq!(overridden_keys(&set.resolved), ["bit.rpm", "rig.mass"]);
+        // Read again (a file's stored config, a sweep's case), the note stays.
+        let again = load_str(&set.resolved, "resolved", &[]).unwrap();
+        assert_eq!(again.resolved, set.resolved);
         // The note is a comment: the resolved text loads to the same model.
         let again = load_str(&set.resolved, "resolved", &[]).unwrap();
         assert_eq!(again.model, set.model);

@@ -115,8 +115,8 @@ pub(crate) fn check_operations(model: &Model) -> Result<(), ConfigError> {
     Ok(())
 }
 
-/// Reads the bit's rpm and amplitude, which the schedule may give instead.
-pub(crate) fn bit_set_points(t: &mut TableReader, schedule: Option<&Schedule>) -> Result<(f64, f64), ConfigError> {
+/// `bit.rpm`, RPM: required unless the schedule gives it.
+pub(crate) fn bit_rpm(t: &mut TableReader, schedule: Option<&Schedule>) -> Result<f64, ConfigError> {
     let scheduled = |key| schedule.is_some_and(|s| s.track(key).is_some());
     // Without the schedule's value the key is required: `number`/`quantity`
     // report it missing, or the typo that looks like it.
@@ -128,13 +128,19 @@ pub(crate) fn bit_set_points(t: &mut TableReader, schedule: Option<&Schedule>) -
     if let Some(rpm) = rpm {
         t.require("rpm", rpm >= 0.0, "must not be negative")?;
     }
-    let rpm = scheduled_or_constant(
+    scheduled_or_constant(
         rpm,
         &t.key_path("rpm"),
         schedule,
         ScheduleKey::Rpm,
         "the rotary speed in RPM, e.g. rpm = 126 (or rpm set points in [schedule])",
-    )?;
+    )
+}
+
+/// `bit.amplitude` (a0), m: required unless the schedule gives it; read on
+/// its own so a bad `bit.rpm` does not hide it (every problem at once).
+pub(crate) fn bit_amplitude(t: &mut TableReader, schedule: Option<&Schedule>) -> Result<f64, ConfigError> {
+    let scheduled = |key| schedule.is_some_and(|s| s.track(key).is_some());
     let amplitude = if scheduled(ScheduleKey::Amplitude) {
         t.optional_quantity("amplitude", D::LENGTH)?
     } else {
@@ -143,14 +149,13 @@ pub(crate) fn bit_set_points(t: &mut TableReader, schedule: Option<&Schedule>) -
     if let Some(a) = amplitude {
         t.require("amplitude", a >= 0.0, "must not be negative")?;
     }
-    let amplitude = scheduled_or_constant(
+    scheduled_or_constant(
         amplitude,
         &t.key_path("amplitude"),
         schedule,
         ScheduleKey::Amplitude,
         "the rock-surface amplitude a0, e.g. amplitude = \"1 in\" (or amplitude set points in [schedule])",
-    )?;
-    Ok((rpm, amplitude))
+    )
 }
 
 /// The schedule's points in place of `file = …` in the resolved config, so
