@@ -99,17 +99,30 @@ impl Prepared {
     }
 
     /// Sub-steps per string step of the explicit scheme's bit body (1: not
-    /// sub-cycled — bonded, implicit, lumped with the collar bottom, resolved
-    /// by dt already, or quasi-static beyond the sub-step cap).
+    /// sub-cycled — bonded, implicit, resolved by dt already, or
+    /// quasi-static beyond the sub-step cap). A bit lumped with the collar
+    /// bottom is the last node's mass on the last element and the rock.
     pub fn bit_substeps(&self) -> u32 {
         let model = self.model();
-        match (&model.shock_sub, model.bit.contact, model.simulation.scheme) {
-            (Some(sub), bitbounce_model::Contact::Unilateral, Scheme::Explicit) => bitbounce_integrator::substeps_for(
-                self.plan.dt,
-                model.bit.mass,
-                model.bit.rock_stiffness + sub.stiffness,
-            ),
-            _ => 1,
+        if model.bit.contact != bitbounce_model::Contact::Unilateral || model.simulation.scheme != Scheme::Explicit {
+            return 1;
+        }
+        let (mass, stiffness) = self.bit_contact_body();
+        bitbounce_integrator::substeps_for(self.plan.dt, mass, stiffness)
+    }
+
+    /// The body whose contact oscillation the sub-steps resolve: (mass kg,
+    /// stiffness N/m) — the bit on the rock and the shock sub, or, lumped,
+    /// the collar-bottom node with the bit on the rock and the last element.
+    pub fn bit_contact_body(&self) -> (f64, f64) {
+        let model = self.model();
+        match &model.shock_sub {
+            Some(sub) => (model.bit.mass, model.bit.rock_stiffness + sub.stiffness),
+            None => {
+                let last = self.mesh.node_mass.len() - 1;
+                let k_last = self.mesh.element_stiffness.last().copied().unwrap_or(0.0);
+                (self.mesh.node_mass[last] + model.bit.mass, model.bit.rock_stiffness + k_last)
+            }
         }
     }
 

@@ -11,8 +11,8 @@ use bitbounce_coupling::bounce::BounceTracker;
 use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{RunStatistics, SteadyState, SteadyStateTracker};
 use bitbounce_integrator::{
-    run_span, BitContact, Bottom, Drilling, ExplicitStepper, ImplicitError, ImplicitStepper, Operation, RockSurface,
-    RunError, RunOutcome, Scheduled, Stepper, Top,
+    run_span, BitContact, Bottom, Drilling, ExplicitStepper, FluidFlowLoad, ImplicitError, ImplicitStepper, Operation,
+    RockSurface, RunError, RunOutcome, Scheduled, Stepper, Top,
 };
 use bitbounce_model::{Contact, Scheme};
 use bitbounce_state::{restore, scoped, Save, StateRecord};
@@ -112,6 +112,7 @@ pub fn implicit_stepper(prepared: &Prepared) -> Result<ImplicitStepper, Implicit
     )
     .and_then(|stepper| stepper.with_linear_solver(model.simulation.linear_solver))
     .map(|stepper| stepper.with_drilling(Drilling::from_model(model)))
+    .map(|stepper| stepper.with_fluid_flow(FluidFlowLoad::from_model(model, &prepared.mesh)))
     .and_then(|stepper| stepper.with_operation(Operation::from_model(model)))
 }
 
@@ -148,6 +149,7 @@ pub fn simulate_persisted(
                 BitContact::from_model(model),
             )
             .with_drilling(Drilling::from_model(model))
+            .with_fluid_flow(FluidFlowLoad::from_model(model, mesh))
             .with_operation(Operation::from_model(model));
             simulate_with(&mut stepper, prepared, writer, quiet, until, extra, persistence)
         }

@@ -44,12 +44,26 @@
 //! step: its energy account closes to O(dt²) like the continuous one (the
 //! energy-balance tests, 1e-3 of the input work); `M = 1`
 //! ([`ExplicitStepper::with_bit_substeps`]) is exactly the coupled step.
+//!
+//! Sub-cycling a bit lumped with the collar bottom: its contact
+//! oscillation is the collar-bottom node's on the last element and the
+//! rock together (EA/dx ≈ 1.3e9 N/m in the feet collars, as stiff as the
+//! rock), so the string's last [`END_REGION_ELEMENTS`] elements advance at
+//! the sub-step `h = dt/M`, M the fewest for which
+//! `2√((m_node + m_b)/(k_r + EA/dx))` spans [`SUBSTEPS_PER_CONTACT_STEP`]:
+//! the same central differences at Courant 1/M, the region's first node
+//! (the string's, from the region's level n) interpolated linearly across
+//! the string's step, the contact solved exactly at each sub-step. The
+//! interface is kept a few elements away from the contact: on the last
+//! element itself (one node sub-cycled) the Courant-1 landings chatter
+//! (+15 % bounces a second on the feet case); from two elements up they
+//! do not (the measured table is in the closing note of issue 11).
 
 use crate::boundary::{
     persist_surface, shifted, BitContact, BitSubsteps, BitView, Bottom, DrilledSurface, Drilling, RockMotion,
     RockSurface, Top,
 };
-use crate::operation::{BlockMotion, Operation};
+use crate::operation::{BlockMotion, FluidFlowLoad, Operation};
 use crate::run::Stepper;
 use crate::state::{Rates, StateView};
 use bitbounce_mesh::Mesh;
@@ -83,6 +97,9 @@ pub struct ExplicitStepper {
     element_stiffness: Vec<f64>,
     /// Unilateral contact: the bit body.
     bit: Option<BitBody>,
+    /// A bit lumped with the collar bottom, sub-cycled: the string's last
+    /// nodes at the bit's sub-step.
+    end: Option<EndRegion>,
     /// The schedule, the top boundary and the autodriller.
     operation: Operation,
     /// Scale of node 0's forcing by the moving block (`1/denominator`).
@@ -94,6 +111,9 @@ pub struct ExplicitStepper {
     /// The RPM applied at levels n and n+1 (for observers).
     rpm_now: f64,
     rpm_next: f64,
+    /// A scheduled pressure gradient's nodal load and each node's
+    /// `1/(m/dt² + c/(2dt) + K_b/2)`, the scale of a force in its update.
+    fluid_flow: Option<(FluidFlowLoad, Vec<f64>)>,
 }
 
 /// Sub-steps the bit body's own contact step `2√(m/(k_r + κ))` spans at
@@ -107,6 +127,33 @@ pub const SUBSTEPS_PER_CONTACT_STEP: f64 = 20.0;
 /// momentum worth resolving — which keeps a sub-step's cost bounded (about
 /// 5 ns each, against ~0.7 ns per string node).
 pub const MAX_SUBSTEPS: u32 = 64;
+
+/// Elements at the string's bottom end advanced at a lumped bit's sub-step.
+pub const END_REGION_ELEMENTS: usize = 4;
+
+/// The string's end next to a sub-cycled lumped bit: nodes `first..=last`
+/// (local 0 the interface, interpolated; local K the collar bottom with the
+/// bit), their update coefficients at the sub-step and their sub-levels.
+#[derive(Debug, Clone)]
+struct EndRegion {
+    first: usize,
+    coef_self: Vec<f64>,
+    coef_left: Vec<f64>,
+    coef_right: Vec<f64>,
+    coef_prev: Vec<f64>,
+    /// The bit node's `m/h² + c/(2h)`.
+    bit_denominator: f64,
+    /// Every node's `m/h² + c/(2h)`, and its scaled eq. 2 load of the step.
+    denominator: Vec<f64>,
+    load: Vec<f64>,
+    /// The region at `tⁿ − h`, and at `tⁿ⁺¹ − h` (the next step's).
+    sub_prev: Vec<f64>,
+    sub_before_next: Vec<f64>,
+    /// Work levels of the sub-steps.
+    y_prev: Vec<f64>,
+    y: Vec<f64>,
+    y_next: Vec<f64>,
+}
 
 /// The bit body of the unilateral contact: its contact law and three levels.
 #[derive(Debug, Clone, Copy)]
@@ -191,6 +238,7 @@ impl ExplicitStepper {
             node_mass: mesh.node_mass.clone(),
             node_damping: mesh.node_damping.clone(),
             element_stiffness: mesh.element_stiffness.clone(),
+            end: None,
             bit: bit.map(|contact| BitBody {
                 contact,
                 prev: 0.0,
@@ -215,6 +263,7 @@ impl ExplicitStepper {
             block_next: BlockMotion::default(),
             rpm_now: 0.0,
             rpm_next: 0.0,
+            fluid_flow: None,
         };
         let lumped_bit_mass = match (bottom, bit) {
             (Bottom::Rigid, Some(b)) => b.mass,
@@ -251,6 +300,12 @@ impl ExplicitStepper {
         let body = stepper.subcycled_body();
         if let (Some(b), Some(body)) = (stepper.bit.as_mut(), body) {
             b.substeps = substeps_for(dt, body.mass, b.contact.rock_stiffness + body.spring);
+        }
+        if let (Bottom::Rigid, Some(b)) = (bottom, bit) {
+            // The collar-bottom node with the bit on the last element and the rock.
+            let k_last = if last > 0 { mesh.element_stiffness[last - 1] } else { 0.0 };
+            let substeps = substeps_for(dt, mesh.node_mass[last] + b.mass, b.rock_stiffness + k_last);
+            stepper.set_end_region(substeps);
         }
         if bottom == Bottom::Rigid && bit.is_none() {
             // Prescribed node: its history is the rock's (u⁻¹ = s(−dt)).
@@ -293,6 +348,40 @@ impl ExplicitStepper {
         self
     }
 
+    /// Applies a scheduled pressure gradient's fluid-flow load (seed eq. 2,
+    /// [`FluidFlowLoad`]) at every step; none when `None`.
+    pub fn with_fluid_flow(mut self, load: Option<FluidFlowLoad>) -> Self {
+        self.fluid_flow = load.filter(|l| l.nodes() == self.u.len()).map(|load| {
+            let scale = (0..self.u.len()).map(|i| 1.0 / self.denominator(i, self.dt)).collect();
+            (load, scale)
+        });
+        self
+    }
+
+    /// Node i's `m/dt² + c/(2dt) + K_b/2` at a step `dt` (s): its update's
+    /// divisor, with the rig on node 0 and the shock sub or a lumped bit on
+    /// the last node, as in [`Self::with_bit`].
+    fn denominator(&self, i: usize, dt: f64) -> f64 {
+        let last = self.u.len() - 1;
+        let (mut mass, mut damping, mut spring) = (self.node_mass[i], self.node_damping[i], 0.0);
+        if i == 0 {
+            mass += self.top.mass;
+            damping += self.top.damping;
+            spring += self.top.stiffness;
+        }
+        if i == last {
+            match (self.bottom, self.bit) {
+                (Bottom::ShockSub { stiffness, damping: c_s }, _) => {
+                    damping += c_s;
+                    spring += stiffness;
+                }
+                (Bottom::Rigid, Some(bit)) => mass += bit.contact.mass,
+                (Bottom::Rigid, None) => {}
+            }
+        }
+        mass / (dt * dt) + damping * 0.5 / dt + 0.5 * spring
+    }
+
     /// Sets the bit's sub-steps per string step (1: no sub-cycling, the
     /// bit and the collar bottom solved together at the string's step).
     /// The default is the fewest for [`SUBSTEPS_PER_CONTACT_STEP`].
@@ -300,7 +389,59 @@ impl ExplicitStepper {
         if let Some(bit) = self.bit.as_mut() {
             bit.substeps = substeps.max(1);
         }
+        if self.bottom == Bottom::Rigid {
+            self.set_end_region(substeps.max(1));
+        }
         self
+    }
+
+    /// A lumped bit sub-cycled `substeps` times a string step: the last
+    /// [`END_REGION_ELEMENTS`] elements' nodes get their update
+    /// coefficients at `h = dt/M` (no region when M = 1).
+    fn set_end_region(&mut self, substeps: u32) {
+        let Some(bit) = self.bit.as_mut() else { return };
+        bit.substeps = substeps;
+        self.end = None;
+        let last = self.u.len() - 1;
+        if substeps <= 1 || last == 0 {
+            return;
+        }
+        let first = last.saturating_sub(END_REGION_ELEMENTS);
+        let h = self.dt / f64::from(substeps);
+        let (inv_h2, half_inv_h) = (1.0 / (h * h), 0.5 / h);
+        let nodes = last - first + 1;
+        let mut region = EndRegion {
+            first,
+            coef_self: vec![0.0; nodes],
+            coef_left: vec![0.0; nodes],
+            coef_right: vec![0.0; nodes],
+            coef_prev: vec![0.0; nodes],
+            bit_denominator: 0.0,
+            denominator: vec![1.0; nodes],
+            load: vec![0.0; nodes],
+            sub_prev: self.u_prev[first..].to_vec(),
+            sub_before_next: self.u_prev[first..].to_vec(),
+            y_prev: vec![0.0; nodes],
+            y: vec![0.0; nodes],
+            y_next: vec![0.0; nodes],
+        };
+        for j in 1..nodes {
+            let i = first + j;
+            let k_left = self.element_stiffness[i - 1];
+            let k_right = if i < last { self.element_stiffness[i] } else { 0.0 };
+            let mass = self.node_mass[i] + if i == last { bit.contact.mass } else { 0.0 };
+            let damping = self.node_damping[i];
+            let denominator = mass * inv_h2 + damping * half_inv_h;
+            region.coef_self[j] = (2.0 * mass * inv_h2 - k_left - k_right) / denominator;
+            region.coef_left[j] = k_left / denominator;
+            region.coef_right[j] = k_right / denominator;
+            region.coef_prev[j] = (mass * inv_h2 - damping * half_inv_h) / denominator;
+            region.denominator[j] = denominator;
+            if i == last {
+                region.bit_denominator = denominator;
+            }
+        }
+        self.end = Some(region);
     }
 
     /// The bit's sub-steps per string step (1 without a sub-cycled bit).
@@ -308,14 +449,9 @@ impl ExplicitStepper {
         self.bit.map_or(1, |b| b.substeps)
     }
 
-    /// The body a sub-cycled bit is: the bit below a shock sub (its mass,
-    /// the shock sub K, c_s to the collar bottom). A bit lumped with the
-    /// collar bottom is not sub-cycled: its contact oscillation is the last
-    /// node's on the last element and the rock together, and the last
-    /// element is as stiff as the rock (EA/dx ≈ 1.3e9 N/m in the feet
-    /// collars): sub-cycling the node against its interpolated neighbour, or
-    /// with the element's force as an impulse, made the Courant-1 landings
-    /// chatter (+15 % and +38 % bounces a second on the feet case).
+    /// The body a sub-cycled bit is below a shock sub: its mass, the shock
+    /// sub K, c_s to the collar bottom. A bit lumped with the collar bottom
+    /// is sub-cycled with the string's end instead ([`EndRegion`]).
     fn subcycled_body(&self) -> Option<SubcycledBody> {
         let bit = self.bit?;
         match self.bottom {
@@ -374,11 +510,24 @@ impl ExplicitStepper {
             );
         }
         (self.rock_next, self.rpm_next) = self.operation.rock_and_rpm(&self.rock, (self.step + 1) as f64 * self.dt);
+        // Seed eq. 2's load at tⁿ on every free node; the last node's goes
+        // into its own update below.
+        let mut last_load = 0.0;
+        if let Some((load, scale)) = self.fluid_flow.as_ref() {
+            let gradient = load.gradient(self.step as f64 * self.dt);
+            let start = usize::from(self.operation.top_prescribed());
+            for i in start..last {
+                u_next[i] += scale[i] * load.force(i, gradient);
+            }
+            last_load = scale[last] * load.force(last, gradient);
+        }
         if let Some(bit) = self.bit {
-            if bit.substeps > 1 {
-                self.compute_subcycled_bit_next();
+            if self.end.is_some() {
+                self.compute_end_region_next();
+            } else if bit.substeps > 1 {
+                self.compute_subcycled_bit_next(last_load);
             } else {
-                self.compute_bit_next();
+                self.compute_bit_next(last_load);
             }
             return;
         }
@@ -389,7 +538,8 @@ impl ExplicitStepper {
                 let rock_mean = 0.5 * (self.rock_next.displacement + self.rock_prev.displacement);
                 u_next[last] = self.coef_self[last] * u[last] + self.coef_left[last] * u[last - 1]
                     - self.coef_prev[last] * u_prev[last]
-                    + self.bottom_force_scale * (stiffness * rock_mean + damping * rock_velocity);
+                    + self.bottom_force_scale * (stiffness * rock_mean + damping * rock_velocity)
+                    + last_load;
             }
         }
     }
@@ -415,12 +565,13 @@ impl ExplicitStepper {
     /// y, with `F(y) = max(0, f₀ + f₁ y)` the contact law at the averaged
     /// penetration `(yⁿ⁺¹ + yⁿ⁻¹)/2 − (sⁿ⁺¹ + sⁿ⁻¹)/2` and the rate
     /// `(yⁿ⁺¹ − yⁿ⁻¹)/(2dt) − ṡⁿ`; α > 0 and f₁ ≥ 0 make the root unique.
-    fn compute_bit_next(&mut self) {
+    /// `load` is the last node's scaled eq. 2 load (m, 0 without one).
+    fn compute_bit_next(&mut self, load: f64) {
         let last = self.u.len() - 1;
         let (inv_dt2, half_inv_dt) = (1.0 / (self.dt * self.dt), 0.5 / self.dt);
         let Some(bit) = self.bit.as_mut() else { return };
         let left = if last > 0 { self.coef_left[last] * self.u[last - 1] } else { 0.0 };
-        let free = self.coef_self[last] * self.u[last] + left - self.coef_prev[last] * self.u_prev[last];
+        let free = self.coef_self[last] * self.u[last] + left - self.coef_prev[last] * self.u_prev[last] + load;
         let (alpha, rhs, collar) = match self.bottom {
             // Lumped: the node's own update, `D y = D·free − (F − WOB0)`.
             Bottom::Rigid => {
@@ -460,6 +611,104 @@ impl ExplicitStepper {
         };
     }
 
+    /// A bit lumped with the collar bottom, sub-cycled: the end region's
+    /// nodes over M sub-steps of `h = dt/M` from n to n+1, the same
+    /// central differences as the string's at their own step; the
+    /// interface node (the string's, computed above from the region's
+    /// level n) interpolated linearly across the string's step; the bit's
+    /// node solved with the contact exactly at each sub-step
+    /// ([`contact_step`], as the unsplit lumped step).
+    fn compute_end_region_next(&mut self) {
+        let dt = self.dt;
+        let Some(region) = self.end.as_mut() else { return };
+        let Some(bit) = self.bit.as_mut() else { return };
+        let m_sub = bit.substeps;
+        let h = dt / f64::from(m_sub);
+        let first = region.first;
+        let k = region.y.len() - 1;
+        region.y.copy_from_slice(&self.u[first..]);
+        region.y_prev.copy_from_slice(&region.sub_prev);
+        let (x0, x1) = (self.u[first], self.u_next[first]);
+        // Seed eq. 2's load at tⁿ, scaled for the sub-step's update.
+        region.load.fill(0.0);
+        if let Some((load, _)) = self.fluid_flow.as_ref() {
+            let gradient = load.gradient(self.step as f64 * dt);
+            for (j, scaled) in region.load.iter_mut().enumerate().skip(1) {
+                *scaled = load.force(first + j, gradient) / region.denominator[j];
+            }
+        }
+        let c = bit.contact;
+        let mut surface = bit.surface;
+        let rock_cubic = RockCubic::new(self.rock_now, self.rock_next, dt);
+        let half_inv_h = 0.5 / h;
+        let inv_h2 = 1.0 / (h * h);
+        let d = region.bit_denominator;
+        let f1 = 0.5 * c.rock_stiffness + c.rock_damping * half_inv_h;
+        let inv_count = 1.0 / f64::from(m_sub);
+        let mut interval = BitSubsteps {
+            count: m_sub,
+            force_max: f64::NEG_INFINITY,
+            acceleration_min: f64::INFINITY,
+            acceleration_max: f64::NEG_INFINITY,
+            flight_time: 0.0,
+            lift_offs: 0,
+        };
+        let mut in_contact = bit.sub_in_contact;
+        for j in 0..m_sub {
+            let tau = f64::from(j) * inv_count;
+            region.y[0] = x0 + tau * (x1 - x0);
+            let (y, y_prev, y_next) = (&region.y, &region.y_prev, &mut region.y_next);
+            for i in 1..k {
+                y_next[i] =
+                    region.coef_self[i] * y[i] + region.coef_left[i] * y[i - 1] + region.coef_right[i] * y[i + 1]
+                        - region.coef_prev[i] * y_prev[i]
+                        + region.load[i];
+            }
+            let free = region.coef_self[k] * y[k] + region.coef_left[k] * y[k - 1] - region.coef_prev[k] * y_prev[k]
+                + region.load[k];
+            let (s, s_rate, s_accel) = rock_cubic.at(tau);
+            let (offset, offset_rate) = surface.map_or((0.0, 0.0), |s| (s.offset(), s.rate));
+            // (s(t+h) + s(t−h))/2 = s + h² s̈/2 to O(h⁴).
+            let rock_mean = s + 0.5 * h * h * s_accel + offset;
+            let rock_velocity = s_rate + offset_rate;
+            let f0 = c.static_wob + c.rock_stiffness * (0.5 * y_prev[k] - rock_mean)
+                - c.rock_damping * (y_prev[k] * half_inv_h + rock_velocity);
+            let (bit_next, force) = contact_step(d, d * free, c.static_wob, f0, f1);
+            y_next[k] = bit_next;
+            let acceleration = (bit_next - 2.0 * y[k] + y_prev[k]) * inv_h2;
+            interval.force_max = interval.force_max.max(force);
+            interval.acceleration_min = interval.acceleration_min.min(acceleration);
+            interval.acceleration_max = interval.acceleration_max.max(acceleration);
+            if let Some(drilled) = surface.as_mut() {
+                drilled.advance(force, h);
+            }
+            let touching = force > 0.0;
+            if !touching {
+                interval.flight_time += h;
+                if in_contact {
+                    interval.lift_offs += 1;
+                }
+            }
+            in_contact = touching;
+            if j == 0 {
+                bit.force = force;
+                bit.in_contact = touching;
+                bit.sub_next = bit_next;
+                bit.acceleration = acceleration;
+            }
+            std::mem::swap(&mut region.y_prev, &mut region.y);
+            std::mem::swap(&mut region.y, &mut region.y_next);
+        }
+        // The string's n+1 at the region's last sub-level (the interface is the string's own).
+        self.u_next[first + 1..].copy_from_slice(&region.y[1..]);
+        region.sub_before_next.copy_from_slice(&region.y_prev);
+        bit.sub_in_contact = in_contact;
+        bit.sub_before_next = region.y_prev[k];
+        bit.next = region.y[k];
+        bit.interval = interval;
+        bit.surface_next = surface;
+    }
+
     /// Unilateral contact below a shock sub, sub-cycled: the collar bottom
     /// first (under the shock sub's force from the bit at level n), then the
     /// bit body over M sub-steps of `h = dt/M` to n+1.
@@ -468,7 +717,8 @@ impl ExplicitStepper {
     /// sub-level y: `m (y⁺ − 2y + y⁻)/h² + (c₀ + η)(y⁺ − y⁻)/(2h) +
     /// κ ((y⁺ + y⁻)/2 − x) − η ẋ = −(F − WOB0)`, F the contact law at the
     /// averaged penetration, exactly as the unsplit step ([`contact_step`]).
-    fn compute_subcycled_bit_next(&mut self) {
+    /// `load` is the collar node's scaled eq. 2 load (m, 0 without one).
+    fn compute_subcycled_bit_next(&mut self, load: f64) {
         let last = self.u.len() - 1;
         let Some(body) = self.subcycled_body() else { return };
         let dt = self.dt;
@@ -480,7 +730,8 @@ impl ExplicitStepper {
         let bit_velocity = (bit.now - bit.sub_prev) / h;
         let left = if last > 0 { self.coef_left[last] * self.u[last - 1] } else { 0.0 };
         self.u_next[last] = self.coef_self[last] * self.u[last] + left - self.coef_prev[last] * self.u_prev[last]
-            + self.bottom_force_scale * (stiffness * bit.now + dashpot * bit_velocity);
+            + self.bottom_force_scale * (stiffness * bit.now + dashpot * bit_velocity)
+            + load;
         let (x0, x1) = (self.u[last], self.u_next[last]);
         let x_rate = (x1 - x0) / dt;
         let c = bit.contact;
@@ -599,6 +850,9 @@ impl ExplicitStepper {
         self.block_prev = self.block_now;
         self.block_now = self.block_next;
         self.rpm_now = self.rpm_next;
+        if let Some(region) = self.end.as_mut() {
+            std::mem::swap(&mut region.sub_prev, &mut region.sub_before_next);
+        }
         let t = self.time();
         if let Some(bit) = self.bit.as_mut() {
             bit.prev = bit.now;
@@ -630,12 +884,27 @@ impl ExplicitStepper {
     pub fn set_initial_displacement(&mut self, shape: &[f64]) {
         self.u.copy_from_slice(shape);
         self.u_prev.copy_from_slice(shape);
+        self.interpolate_end_sub_prev();
+    }
+
+    /// A sub-cycled end region's level `tⁿ − h`, interpolated linearly
+    /// between uⁿ⁻¹ and uⁿ (a start that has only the string's levels).
+    fn interpolate_end_sub_prev(&mut self) {
+        let Some(bit) = self.bit.as_mut() else { return };
+        let Some(region) = self.end.as_mut() else { return };
+        let weight = 1.0 / f64::from(bit.substeps);
+        for (j, level) in region.sub_prev.iter_mut().enumerate() {
+            let i = region.first + j;
+            *level = self.u[i] + weight * (self.u_prev[i] - self.u[i]);
+        }
+        bit.sub_prev = *region.sub_prev.last().unwrap_or(&bit.sub_prev);
     }
 
     /// Sets `u⁰` and `u⁻¹` separately (any initial velocity).
     pub fn set_initial_levels(&mut self, previous: &[f64], current: &[f64]) {
         self.u_prev.copy_from_slice(previous);
         self.u.copy_from_slice(current);
+        self.interpolate_end_sub_prev();
     }
 
     /// Current displacements `uⁿ`, m.
@@ -727,6 +996,9 @@ impl Persist for ExplicitStepper {
             state.constant("bit/substeps", f64::from(bit.substeps))?;
             state.f64("bit/sub_prev", &mut bit.sub_prev)?;
             state.bool("bit/sub_in_contact", &mut bit.sub_in_contact)?;
+            if let Some(region) = self.end.as_mut() {
+                state.f64s("bit/end_region_sub_prev", &mut region.sub_prev)?;
+            }
         }
         crate::operation::persist_operation(
             state,

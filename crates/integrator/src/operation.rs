@@ -264,3 +264,64 @@ pub(crate) fn persist_operation(
     }
     Ok(())
 }
+
+/// A scheduled `pressure_gradient` applied in time: seed eq. 2's fluid-flow
+/// force `π/4 · (ΔP/ds) · d²` per unit length of each section (N/m, d the
+/// section's outer diameter), lumped on the nodes like the mass (half of
+/// each element's length to each end node). The static state already
+/// carries the force of `fluid.pressure_gradient`, so the dynamic load is
+/// the change from it: on node i, `g(t) · per_gradient[i] − static_part[i]`
+/// (N, downward like u), g the schedule's gradient (Pa/m, the same for
+/// every section), interpolated as the schedule says.
+#[derive(Debug, Clone)]
+pub struct FluidFlowLoad {
+    schedule: Arc<Schedule>,
+    /// N per Pa/m on each node: `π/4 Σ d_s² ℓ_s`, ℓ_s the node's share of section s's length.
+    per_gradient: Vec<f64>,
+    /// N: the static eq. 2 force on each node, `π/4 Σ g_s d_s² ℓ_s`.
+    static_part: Vec<f64>,
+}
+
+impl FluidFlowLoad {
+    /// The nodal load on `mesh` when `model`'s schedule sets a pressure
+    /// gradient (`None` otherwise). A section without an outer diameter
+    /// feels none (the reader refuses a gradient without one).
+    pub fn from_model(model: &Model, mesh: &bitbounce_mesh::Mesh) -> Option<Self> {
+        let schedule = model.schedule.clone().filter(|s| s.track(ScheduleKey::PressureGradient).is_some())?;
+        let nodes = mesh.nodes();
+        let (mut per_gradient, mut static_part) = (vec![0.0; nodes], vec![0.0; nodes]);
+        for (e, (&section, &length)) in mesh.element_section.iter().zip(&mesh.element_length).enumerate() {
+            let d = model.diameters.get(section).and_then(|d| d.outer).unwrap_or(0.0);
+            let g_static = model.fluid.pressure_gradients.get(section).copied().unwrap_or(0.0);
+            let half = 0.5 * fluid_flow_per_gradient(d, length);
+            for node in [e, e + 1] {
+                per_gradient[node] += half;
+                static_part[node] += half * g_static;
+            }
+        }
+        Some(FluidFlowLoad { schedule: Arc::new(schedule), per_gradient, static_part })
+    }
+
+    /// The scheduled gradient at `t`, Pa/m.
+    pub fn gradient(&self, t: f64) -> f64 {
+        self.schedule.track(ScheduleKey::PressureGradient).map_or(0.0, |track| track.value(t))
+    }
+
+    /// The dynamic load on node `i` at gradient `gradient` (Pa/m), N.
+    #[inline]
+    pub fn force(&self, i: usize, gradient: f64) -> f64 {
+        gradient * self.per_gradient[i] - self.static_part[i]
+    }
+
+    /// Nodes.
+    pub fn nodes(&self) -> usize {
+        self.per_gradient.len()
+    }
+}
+
+/// Seed eq. 2 per gradient: the fluid-flow force on a length `length` (m)
+/// of outer diameter `outer_diameter` (m) per unit pressure gradient,
+/// `π/4 · d² · Δs`, N per Pa/m.
+pub fn fluid_flow_per_gradient(outer_diameter: f64, length: f64) -> f64 {
+    std::f64::consts::FRAC_PI_4 * outer_diameter * outer_diameter * length
+}

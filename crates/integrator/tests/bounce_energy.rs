@@ -477,6 +477,28 @@ fn subcycled_bit_balances_energy() {
     }
 }
 
+/// A bit lumped with the collar bottom, sub-cycled with the string's last
+/// elements (no shock sub, issue 11): within the 1e-3 of W_in of the other
+/// tests at Courant 1 and 0.5, and below the unsplit step's imbalance at
+/// Courant 1 (measured 3.3e-4 against 6.0e-4; 4.0e-5 at Courant 0.5): the
+/// region's interface, interpolated across the string's step, exchanges
+/// energy at O(dt) like the split bit's, far inside the bound.
+#[test]
+fn subcycled_lumped_bit_balances_energy() {
+    let case = Case { courant: 1.0, ..bouncing(Bottom::Rigid) };
+    let (stepper, _) = case.stepper();
+    assert!(stepper.bit_substeps() > 1, "the lumped contact is unresolved at Courant 1: sub-cycled");
+    let account = case.account(None);
+    let unsplit = Case { substeps: Some(1), ..case }.account(None);
+    eprintln!("lumped sub-cycled, Courant 1, {} sub-steps: {}", stepper.bit_substeps(), account.summary());
+    eprintln!("lumped unsplit, Courant 1: {}", unsplit.summary());
+    assert!(account.lift_offs >= 10 && account.flight_fraction() > 0.2, "{}", account.summary());
+    assert!(account.imbalance() <= TOLERANCE && account.imbalance() < unsplit.imbalance(), "{}", account.summary());
+    let finer = Case { courant: 0.5, ..case }.account(None);
+    eprintln!("lumped sub-cycled, Courant 0.5: imbalance {:.2e}", finer.imbalance());
+    assert!(finer.imbalance() <= TOLERANCE, "Courant 0.5: {}", finer.summary());
+}
+
 /// The explicit scheme's own discrete energy between levels n and n+1
 /// (`lower`, `upper`: nodal displacements and the bit's), J: kinetic at the
 /// half-step velocities, element strain `½ k Δuⁿ Δuⁿ⁺¹`, boundary springs

@@ -228,9 +228,19 @@ fn print_report(p: &Prepared, resolution: &TimeResolution) {
         // (The implicit scheme's own warning on this is among the prepared ones.)
         let substeps = p.bit_substeps();
         if substeps > 1 {
+            let (mass, stiffness) = p.bit_contact_body();
+            let (body, region) = if model.shock_sub.is_some() {
+                ("2√(m_b/(k_r + K))", String::new())
+            } else {
+                (
+                    "2√((m_b + m_node)/(k_r + EA/dx)) of the collar-bottom node",
+                    format!(" with the last {} elements", bitbounce_integrator::END_REGION_ELEMENTS),
+                )
+            };
             outln!(
-                "bit sub-cycled: {substeps} sub-steps of {:.4e} s per string step (2√(m_b/(k_r + K)) spans at least {:.0})",
+                "bit sub-cycled{region}: {substeps} sub-steps of {:.4e} s per string step ({body} = {:.4e} s spans at least {:.0})",
                 p.plan.dt / f64::from(substeps),
+                2.0 * (mass / stiffness).sqrt(),
                 bitbounce_integrator::SUBSTEPS_PER_CONTACT_STEP
             );
         } else if bit.contact_stable_step() < 10.0 * p.plan.dt && model.simulation.scheme == Scheme::Explicit {

@@ -40,7 +40,7 @@ pub struct ContactCase {
 
 /// The cases: the issue's (300 lbm bit below a shock sub), the shipped feet
 /// config bouncing (chaotic), and a bit lumped with the collar bottom (no
-/// shock sub: not sub-cycled).
+/// shock sub: sub-cycled with the string's last elements).
 pub fn contact_cases(quick: bool) -> Vec<ContactCase> {
     let issue = ContactCase {
         name: "issue 11: 300 lbm bit, shock sub, 120 RPM, a0 = 1.5 in, 60 s",
@@ -72,10 +72,7 @@ pub fn contact_cases(quick: bool) -> Vec<ContactCase> {
                 "bit.amplitude=0.3 in",
                 "simulation.duration=60 s",
             ]),
-            unchecked: vec![(
-                3,
-                "not met: a bit lumped with the collar bottom is not sub-cycled (its last element is as stiff as the rock)",
-            )],
+            unchecked: vec![],
         },
     ]
 }

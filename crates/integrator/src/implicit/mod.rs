@@ -46,7 +46,7 @@ use crate::boundary::{
     persist_surface, shifted, BitContact, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top,
 };
 use crate::cholesky::FactorizationError;
-use crate::operation::{BlockMotion, Operation};
+use crate::operation::{BlockMotion, FluidFlowLoad, Operation};
 use crate::run::Stepper;
 use crate::state::{Rates, StateView};
 use bitbounce_mesh::Mesh;
@@ -117,6 +117,8 @@ pub struct ImplicitStepper {
     /// The RPM applied at tⁿ and tⁿ⁺¹ (for observers).
     rpm_now: f64,
     rpm_next: f64,
+    /// A scheduled pressure gradient's nodal load (seed eq. 2).
+    fluid_flow: Option<FluidFlowLoad>,
 }
 
 /// Nodes updated at a time before their right-hand side rows are computed:
@@ -214,6 +216,7 @@ impl ImplicitStepper {
             block_next: BlockMotion::default(),
             rpm_now: 0.0,
             rpm_next: 0.0,
+            fluid_flow: None,
         };
         stepper.set_influence();
         stepper.set_prescribed(stepper.rock_now);
@@ -241,6 +244,14 @@ impl ImplicitStepper {
         if let Some(contact) = self.contact.as_mut() {
             contact.surface = drilling.map(DrilledSurface::new);
         }
+        self
+    }
+
+    /// Applies a scheduled pressure gradient's fluid-flow load (seed eq. 2,
+    /// [`FluidFlowLoad`]) at every step, at n+1−αf like any external
+    /// force; none when `None`.
+    pub fn with_fluid_flow(mut self, load: Option<FluidFlowLoad>) -> Self {
+        self.fluid_flow = load.filter(|l| l.nodes() == self.nodes);
         self
     }
 
@@ -488,7 +499,11 @@ impl ImplicitStepper {
     fn equilibrium_acceleration(&self, i: usize) -> f64 {
         let force = self.contact.as_ref().map_or(0.0, |c| c.force);
         let restoring = self.chain.restoring_force(|j| self.d[j], |j| self.v[j], i);
-        (self.external_force(i, self.rock_now, self.block_now, force) - restoring) / self.chain.mass[i]
+        let fluid_flow = match &self.fluid_flow {
+            Some(load) if i < self.nodes => load.force(i, load.gradient(self.time())),
+            _ => 0.0,
+        };
+        (self.external_force(i, self.rock_now, self.block_now, force) + fluid_flow - restoring) / self.chain.mass[i]
     }
 
     /// Rows `start..end` (interior string nodes, clipped to `1..nodes−1`) of
@@ -536,6 +551,16 @@ impl ImplicitStepper {
             };
             let restoring = self.chain.restoring_force(|j| self.late[j], |j| self.v[j] + lead * self.a[j], i);
             self.rhs[i] = external_late - alpha_m * self.chain.mass[i] * self.a[i] - restoring;
+        }
+        // Seed eq. 2's load at n+1−αf on every free string node (the
+        // schedule's gradient interpolated linearly across the step).
+        if let Some(load) = &self.fluid_flow {
+            let (now, next) = (load.gradient(self.time()), load.gradient(self.time_of(self.step + 1)));
+            let gradient = now + late * (next - now);
+            let start = usize::from(self.operation.top_prescribed());
+            for i in start..self.free.min(self.nodes) {
+                self.rhs[i] += load.force(i, gradient);
+            }
         }
     }
 
