@@ -59,13 +59,6 @@ impl Prepared {
             ));
         }
         warnings.extend(self.sampling_warning());
-        let pressure = bitbounce_model::schedule::ScheduleKey::PressureGradient;
-        if let Some(schedule) = model.schedule.as_ref().filter(|s| s.track(pressure).is_some()) {
-            warnings.push(format!(
-                "`{}`: the schedule's pressure_gradient is read and stored but not yet applied in time; the eq. 2 fluid-flow force stays the static one of fluid.pressure_gradient",
-                schedule.origin(pressure)
-            ));
-        }
         if let Some(advice) = self.unresolved_implicit_contact() {
             let ringing = if model.simulation.rho_infinity == 1.0 {
                 "; with rho_infinity = 1 (the trapezoidal rule) the contact force also rings undamped"

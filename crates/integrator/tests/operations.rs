@@ -297,3 +297,49 @@ fn a_slow_rpm_ramp_follows_the_steady_state_at_the_instantaneous_rpm() {
     }
     eprintln!("worst envelope error {worst:.2e}");
 }
+
+/// A scheduled `pressure_gradient` (seed eq. 2 in time): raised from the
+/// static 500 Pa/m to 3000 Pa/m over 1 s on a bonded two-section string
+/// (pipe 800 m, 30 cm², OD 5 in; collars 200 m, 100 cm², OD 6.5 in) held
+/// by the rig spring k at the top and the rock at the bottom. The extra
+/// downward load per length `q_s = π/4 Δg d_s²` is shared by the rig and
+/// the rock as the statically indeterminate string dictates: with
+/// `Q(x) = ∫₀ˣ q` and the bottom fixed, `k u₀ = N(0)` and
+/// `u(L) − u(0) = ∫ (N(0) − Q)/EA dx` give the rig force's change
+/// `ΔHL = ∫ Q/EA dx / (1/k + ∫ dx/EA)`, in closed form per section. Linear
+/// elements with the load lumped half to each node are nodally exact for
+/// this 1D statics, so once the transient has decayed (string damping
+/// σ = c/2ρA ≈ 6 1/s and the rig dashpot: e^{-σ·3 s} < 1e-7 of the step)
+/// the mean rig force is ΔHL to 1e-6 on both schemes; the static 500 Pa/m
+/// alone gives none (it is in HL0 already).
+#[test]
+fn a_scheduled_pressure_gradient_changes_the_hook_load_by_the_statics_closed_form() {
+    use bitbounce_integrator::{fluid_flow_per_gradient, FluidFlowLoad};
+    let text = "[string]\nyoungs_modulus = \"200 GPa\"\ndensity = \"7850 kg/m^3\"\ndamping = \"400 N*s/m^2\"\n\
+         [[string.sections]]\nlength = \"800 m\"\narea = \"30 cm^2\"\nouter_diameter = \"5 in\"\n\
+         [[string.sections]]\nlength = \"200 m\"\narea = \"100 cm^2\"\nouter_diameter = \"6.5 in\"\n\
+         [rig]\nmass = \"5000 kg\"\nstiffness = \"1e7 N/m\"\ndamping = \"1e5 N*s/m\"\n\
+         [bit]\nrpm = 60\nlobes = 3\namplitude = \"0 m\"\nwob = \"100 kN\"\n\
+         [fluid]\npressure_gradient = \"500 Pa/m\"\n\
+         [schedule]\npoints = [{ time = \"0 s\", pressure_gradient = \"500 Pa/m\" }, { time = \"1 s\", pressure_gradient = \"3000 Pa/m\" }]\n\
+         [simulation]\nduration = \"1 s\"\n";
+    let model = load_str(text, "test.toml", &[]).unwrap_or_else(|e| panic!("{e}")).model;
+    let (e, k) = (200e9, 1e7);
+    let (l1, a1, d1, l2, a2, d2) = (800.0, 30e-4, 5.0 * 0.0254, 200.0, 100e-4, 6.5 * 0.0254);
+    let dg = 3000.0 - 500.0;
+    let (q1, q2) = (dg * fluid_flow_per_gradient(d1, 1.0), dg * fluid_flow_per_gradient(d2, 1.0));
+    let integral_q = q1 * l1 * l1 / (2.0 * e * a1) + (q1 * l1 * l2 + 0.5 * q2 * l2 * l2) / (e * a2);
+    let expected = integral_q / (1.0 / k + l1 / (e * a1) + l2 / (e * a2));
+    let mesh = Mesh::new(&model.sections, 100).unwrap();
+    let still = RockSurface::from_model(&model);
+    let load = || FluidFlowLoad::from_model(&model, &mesh);
+    let mut explicit = explicit(&model, 100, still).with_fluid_flow(load());
+    let mut implicit = implicit(&model, 100, 1e-3, still).with_fluid_flow(load());
+    for (scheme, series) in [("explicit", follow(&mut explicit, 4.0)), ("implicit", follow(&mut implicit, 4.0))] {
+        let before = mean_over(&series, &series.rig, 0.0, 0.001);
+        let after = mean_over(&series, &series.rig, 3.5, 4.0);
+        eprintln!("{scheme}: ΔHL {after:.6} N vs closed form {expected:.6} N ({:+.2e})", after / expected - 1.0);
+        assert!(before.abs() < 1e-6 * expected, "{scheme}: the static gradient is in HL0 already: {before}");
+        assert!((after - expected).abs() < 1e-6 * expected, "{scheme}: ΔHL {after} vs {expected}");
+    }
+}

@@ -123,7 +123,9 @@ fn read_model(root: &toml::Table, base: &std::path::Path) -> Result<Model, Confi
             well
         }
     };
-    crate::well::require_diameters(&diameters, &well, &fluid)?;
+    let scheduled_gradient =
+        schedule.as_ref().is_some_and(|s| s.track(crate::schedule::ScheduleKey::PressureGradient).is_some());
+    crate::well::require_diameters(&diameters, &well, &fluid, scheduled_gradient)?;
 
     let (rop, rop_feed_rate) = match top.optional_table("rop")? {
         None => (None, None),

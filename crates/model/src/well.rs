@@ -155,10 +155,13 @@ pub(crate) fn require_diameters(
     diameters: &[SectionDiameters],
     well: &Well,
     fluid: &crate::Fluid,
+    scheduled_gradient: bool,
 ) -> Result<(), ConfigError> {
     for (i, (d, gradient)) in diameters.iter().zip(&fluid.pressure_gradients).enumerate() {
         let why = if *gradient > 0.0 {
             "fluid.pressure_gradient is given: the fluid-flow force (seed eq. 2) needs each section's outer diameter"
+        } else if scheduled_gradient {
+            "the schedule sets pressure_gradient: the fluid-flow force (seed eq. 2) needs each section's outer diameter"
         } else if well.survey.is_some() {
             "well.survey is given: torque & drag needs each section's outer diameter (tool_joint_od optional)"
         } else {

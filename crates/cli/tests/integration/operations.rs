@@ -166,10 +166,11 @@ fn the_shipped_operation_examples_check() {
     }
 }
 
-/// A scheduled pressure gradient is read but not yet applied in time: the
-/// run must say so, naming the point, rather than ignore it silently.
+/// A scheduled pressure gradient is applied in time (the closed-form
+/// hook-load test is the integrator's `operations.rs`): `check` no longer
+/// warns that it is not.
 #[test]
-fn a_scheduled_pressure_gradient_is_warned_about() {
+fn a_scheduled_pressure_gradient_is_applied_not_warned_about() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = dir.path().join("pressure.toml");
     let schedule =
@@ -179,5 +180,5 @@ fn a_scheduled_pressure_gradient_is_warned_about() {
     let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
     let stdout = String::from_utf8_lossy(&out.get_output().stdout).into_owned();
     let said = format!("{stdout}{stderr}");
-    assert!(said.contains("schedule.points.1.pressure_gradient") && said.contains("not yet applied"), "{said}");
+    assert!(!said.contains("not yet applied") && !said.contains("warning"), "{said}");
 }

@@ -208,3 +208,13 @@ fn resolved_config_embeds_the_survey() {
     let again = load_str(&loaded.resolved, "resolved", &[]).unwrap();
     assert_eq!(again.model, loaded.model);
 }
+
+/// A scheduled pressure gradient needs every section's outer diameter too
+/// (seed eq. 2's d), named like the static one's.
+#[test]
+fn a_scheduled_pressure_gradient_needs_outer_diameters() {
+    let schedule = "[schedule]\npoints = [{ time = \"0 s\", pressure_gradient = \"1 Pa/m\" }]\n";
+    let bare = config(schedule).replace("outer_diameter = \"6.5 in\"\n", "");
+    let wrong = load_str(&bare, "t", &[]).unwrap_err().to_string();
+    assert!(wrong.contains("outer_diameter") && wrong.contains("the schedule sets pressure_gradient"), "{wrong}");
+}
