@@ -78,9 +78,11 @@ impl Prepared {
     pub fn unresolved_implicit_contact(&self) -> Option<String> {
         let model = self.model();
         let bit = &model.bit;
+        // Below a shock sub the implicit scheme sub-cycles a bit it does not resolve.
         let unresolved = model.simulation.scheme == Scheme::Implicit
             && bit.contact == bitbounce_model::Contact::Unilateral
-            && bit.contact_stable_step() < 10.0 * self.plan.dt;
+            && bit.contact_stable_step() < 10.0 * self.plan.dt
+            && self.bit_substeps() == 1;
         unresolved.then(|| {
             format!(
                 "the implicit time step {:.3e} s does not resolve the bit–rock contact (2√(m_b/k_r) = {:.3e} s): impacts of the bit body within one step can gain energy, and a bouncing run may go unstable (it then stops with the step and time); use simulation.time_step ≤ {:.3e} s or the explicit scheme, whose contact conserves energy at any step",
@@ -91,13 +93,15 @@ impl Prepared {
         })
     }
 
-    /// Sub-steps per string step of the explicit scheme's bit body (1: not
-    /// sub-cycled — bonded, implicit, resolved by dt already, or
-    /// quasi-static beyond the sub-step cap). A bit lumped with the collar
-    /// bottom is the last node's mass on the last element and the rock.
+    /// Sub-steps per string step of the bit body (1: not sub-cycled —
+    /// bonded, resolved by dt already, quasi-static beyond the sub-step
+    /// cap, or lumped with the collar bottom on the implicit scheme). A bit
+    /// lumped with the collar bottom (explicit) is the last node's mass on
+    /// the last element and the rock.
     pub fn bit_substeps(&self) -> u32 {
         let model = self.model();
-        if model.bit.contact != bitbounce_model::Contact::Unilateral || model.simulation.scheme != Scheme::Explicit {
+        let lumped_implicit = model.simulation.scheme == Scheme::Implicit && model.shock_sub.is_none();
+        if model.bit.contact != bitbounce_model::Contact::Unilateral || lumped_implicit {
             return 1;
         }
         let (mass, stiffness) = self.bit_contact_body();

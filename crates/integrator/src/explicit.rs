@@ -66,6 +66,7 @@ use crate::boundary::{
 use crate::operation::{BlockMotion, FluidFlowLoad, Operation};
 use crate::run::Stepper;
 use crate::state::{Rates, StateView};
+use crate::subcycle::{subcycle_bit, RockCubic, SubcycleStart, SubcycledBody};
 use bitbounce_mesh::Mesh;
 use bitbounce_state::{Persist, StateError, StateVisitor, VisitorExt};
 
@@ -186,16 +187,6 @@ struct BitBody {
     /// every sub-step by its own contact force (the string's levels would
     /// sample the bit's fast oscillation and bias the drilled depth).
     surface_next: Option<DrilledSurface>,
-}
-
-/// The sub-cycled bit body: mass m, damping to ground, and the spring κ
-/// and dashpot η that tie it to the string's end point `x(t)`.
-#[derive(Debug, Clone, Copy)]
-struct SubcycledBody {
-    mass: f64,
-    ground_damping: f64,
-    spring: f64,
-    dashpot: f64,
 }
 
 impl ExplicitStepper {
@@ -733,80 +724,29 @@ impl ExplicitStepper {
             + self.bottom_force_scale * (stiffness * bit.now + dashpot * bit_velocity)
             + load;
         let (x0, x1) = (self.u[last], self.u_next[last]);
-        let x_rate = (x1 - x0) / dt;
-        let c = bit.contact;
-        let mut surface = bit.surface;
-        let rock_cubic = RockCubic::new(self.rock_now, self.rock_next, dt);
-        let (inv_h2, half_inv_h) = (1.0 / (h * h), 0.5 / h);
-        let damping = body.ground_damping + body.dashpot;
-        let alpha = body.mass * inv_h2 + damping * half_inv_h + 0.5 * body.spring;
-        let f1 = 0.5 * c.rock_stiffness + c.rock_damping * half_inv_h;
-        let (inv_contact, inv_alpha) = (1.0 / (alpha + f1), 1.0 / alpha);
-        // The equation's weights on y and y⁻ (inertia, dashpots, the averaged
-        // shock sub) and the averaged contact's on y⁻.
-        let y_weight = 2.0 * body.mass * inv_h2;
-        let prev_weight = -body.mass * inv_h2 + damping * half_inv_h - 0.5 * body.spring;
-        let rock_weight = 0.5 * c.rock_stiffness - c.rock_damping * half_inv_h;
-        let (mut y_prev, mut y) = (bit.sub_prev, bit.now);
-        let inv_count = 1.0 / f64::from(m_sub);
-        let mut interval = BitSubsteps {
-            count: m_sub,
-            force_max: f64::NEG_INFINITY,
-            acceleration_min: f64::INFINITY,
-            acceleration_max: f64::NEG_INFINITY,
-            flight_time: 0.0,
-            lift_offs: 0,
-        };
-        let mut in_contact = bit.sub_in_contact;
-        for j in 0..m_sub {
-            let tau = f64::from(j) * inv_count;
-            let x = x0 + tau * (x1 - x0);
-            let (s, s_rate, s_accel) = rock_cubic.at(tau);
-            // (s(t+h) + s(t−h))/2 = s + h² s̈/2 to O(h⁴).
-            let (offset, offset_rate) = surface.map_or((0.0, 0.0), |s| (s.offset(), s.rate));
-            let rock_mean = s + 0.5 * h * h * s_accel + offset;
-            let rock_velocity = s_rate + offset_rate;
-            // `contact_step`, regrouped so that only `free` waits on the
-            // previous sub-step (the drive and the rock's terms do not) and
-            // with its divisions hoisted: the sub-steps are a chain, and its
-            // latency is their cost.
-            let drive = body.spring * x + body.dashpot * x_rate + c.static_wob;
-            let rock_term = c.static_wob - c.rock_stiffness * rock_mean - c.rock_damping * rock_velocity;
-            let free = y_weight * y + prev_weight * y_prev;
-            let contact_y = (free - rock_weight * y_prev + (drive - rock_term)) * inv_contact;
-            let contact_force = rock_term + rock_weight * y_prev + f1 * contact_y;
-            let flight_y = (free + drive) * inv_alpha;
-            let touching = contact_force >= 0.0;
-            let (y_next, force) = if touching { (contact_y, contact_force) } else { (flight_y, 0.0) };
-            let acceleration = (y_next - 2.0 * y + y_prev) * inv_h2;
-            interval.force_max = interval.force_max.max(force);
-            interval.acceleration_min = interval.acceleration_min.min(acceleration);
-            interval.acceleration_max = interval.acceleration_max.max(acceleration);
-            if let Some(drilled) = surface.as_mut() {
-                drilled.advance(force, h);
-            }
-            let touching = touching && force > 0.0;
-            if !touching {
-                interval.flight_time += h;
-                if in_contact {
-                    interval.lift_offs += 1;
-                }
-            }
-            in_contact = touching;
-            if j == 0 {
-                bit.force = force;
-                bit.in_contact = touching;
-                bit.sub_next = y_next;
-                bit.acceleration = acceleration;
-            }
-            y_prev = y;
-            y = y_next;
-        }
-        bit.sub_in_contact = in_contact;
-        bit.sub_before_next = y_prev;
-        bit.next = y;
-        bit.interval = interval;
-        bit.surface_next = surface;
+        let out = subcycle_bit(
+            body,
+            SubcycleStart {
+                contact: bit.contact,
+                sub_prev: bit.sub_prev,
+                now: bit.now,
+                in_contact: bit.sub_in_contact,
+            },
+            bit.surface,
+            (x0, x1),
+            (self.rock_now, self.rock_next),
+            dt,
+            m_sub,
+        );
+        bit.force = out.first_force;
+        bit.in_contact = out.first_in_contact;
+        bit.sub_next = out.sub_next;
+        bit.acceleration = out.first_acceleration;
+        bit.sub_in_contact = out.in_contact;
+        bit.sub_before_next = out.sub_before_next;
+        bit.next = out.next;
+        bit.interval = out.interval;
+        bit.surface_next = out.surface;
     }
 
     /// The state at the current level n, with its neighbours n−1 and n+1
@@ -1034,35 +974,6 @@ pub fn substeps_for(dt: f64, mass: f64, stiffness: f64) -> u32 {
         wanted.max(1.0) as u32
     } else {
         1
-    }
-}
-
-/// The rock surface between levels n (`a`, at τ = 0) and n+1 (`b`, τ = 1) of
-/// a step dt (s): the cubic Hermite interpolant of s and ṡ as power-series
-/// coefficients in τ (m), and s̈ at both ends (m/s²), evaluated by
-/// [`RockCubic::at`].
-#[derive(Debug, Clone, Copy)]
-struct RockCubic {
-    c: [f64; 4],
-    dt: f64,
-    accel: (f64, f64),
-}
-
-impl RockCubic {
-    fn new(a: RockMotion, b: RockMotion, dt: f64) -> Self {
-        let (s0, s1, v0, v1) = (a.displacement, b.displacement, dt * a.velocity, dt * b.velocity);
-        // s(τ) = s0 h00 + v0 h10 + s1 h01 + v1 h11, regrouped by powers of τ.
-        let c = [s0, v0, 3.0 * (s1 - s0) - 2.0 * v0 - v1, 2.0 * (s0 - s1) + v0 + v1];
-        RockCubic { c, dt, accel: (a.acceleration, b.acceleration) }
-    }
-
-    /// s, ṡ and s̈ (linear between the levels) at τ (m, m/s, m/s²).
-    #[inline]
-    fn at(&self, tau: f64) -> (f64, f64, f64) {
-        let c = &self.c;
-        let s = c[0] + tau * (c[1] + tau * (c[2] + tau * c[3]));
-        let rate = (c[1] + tau * (2.0 * c[2] + tau * 3.0 * c[3])) / self.dt;
-        (s, rate, self.accel.0 + tau * (self.accel.1 - self.accel.0))
     }
 }
 

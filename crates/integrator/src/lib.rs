@@ -18,6 +18,7 @@ pub mod partitioned;
 pub mod plan;
 pub mod run;
 pub mod state;
+mod subcycle;
 pub mod thomas;
 
 pub use alpha::{AlphaError, GeneralizedAlpha};

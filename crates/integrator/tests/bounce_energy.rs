@@ -403,7 +403,9 @@ fn bouncing_run_with_the_bit_on_the_collar_bottom_balances_energy() {
 /// bit's influence column) balances the same way: with the shock sub and
 /// without, at the same step; its own numerical damping (ρ∞ = 0.9) acts
 /// only far above the resolved frequencies and shows as an imbalance below
-/// the quadrature's (measured 1.2e-4 and 1.3e-5).
+/// the quadrature's (measured 1.3e-5 lumped). Below the shock sub the
+/// step does not resolve the contact (Courant 0.25, 5 sub-steps), so the
+/// bit is sub-cycled outside the system: 3.6e-4, inside the same bound.
 #[test]
 fn implicit_bouncing_runs_balance_energy() {
     for bottom in [SHOCK_SUB, Bottom::Rigid] {

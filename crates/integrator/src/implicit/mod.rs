@@ -40,6 +40,7 @@
 
 mod chain;
 mod linear;
+mod subcycled;
 
 use crate::alpha::{AlphaError, GeneralizedAlpha};
 use crate::boundary::{
@@ -54,6 +55,7 @@ use bitbounce_model::LinearSolver;
 use bitbounce_state::{Persist, StateError, StateVisitor, VisitorExt};
 use chain::Chain;
 use linear::Factorization;
+use subcycled::SubcycledBit;
 
 /// Why an implicit stepper could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -119,6 +121,9 @@ pub struct ImplicitStepper {
     rpm_next: f64,
     /// A scheduled pressure gradient's nodal load (seed eq. 2).
     fluid_flow: Option<FluidFlowLoad>,
+    /// A unilateral bit below a shock sub whose contact the step does not
+    /// resolve: sub-cycled outside the system ([`subcycled`]).
+    subcycled: Option<SubcycledBit>,
 }
 
 /// Nodes updated at a time before their right-hand side rows are computed:
@@ -171,6 +176,16 @@ impl ImplicitStepper {
         }
         let params = GeneralizedAlpha::new(rho_infinity)?;
         let nodes = mesh.nodes();
+        // Below a shock sub, a bit the step does not resolve is sub-cycled:
+        // the system is then the bonded shock-sub chain.
+        let subcycled = match (bottom, bit) {
+            (Bottom::ShockSub { stiffness, damping }, Some(law)) => {
+                let substeps = crate::substeps_for(dt, law.mass, law.rock_stiffness + stiffness);
+                (substeps > 1).then(|| SubcycledBit::new(law, stiffness, damping, substeps))
+            }
+            _ => None,
+        };
+        let bit = if subcycled.is_some() { None } else { bit };
         let chain = Chain::new(mesh, top, bottom, bit);
         let size = chain.len();
         let free = if bottom == Bottom::Rigid && bit.is_none() { nodes - 1 } else { size };
@@ -217,6 +232,7 @@ impl ImplicitStepper {
             rpm_now: 0.0,
             rpm_next: 0.0,
             fluid_flow: None,
+            subcycled,
         };
         stepper.set_influence();
         stepper.set_prescribed(stepper.rock_now);
@@ -241,6 +257,9 @@ impl ImplicitStepper {
     /// Lets a unilateral bit drill: the rock surface advances by the drilled
     /// depth less the fed length ([`DrilledSurface`]). No effect when bonded.
     pub fn with_drilling(mut self, drilling: Option<Drilling>) -> Self {
+        if let Some(bit) = self.subcycled.as_mut() {
+            bit.surface = drilling.map(DrilledSurface::new);
+        }
         if let Some(contact) = self.contact.as_mut() {
             contact.surface = drilling.map(DrilledSurface::new);
         }
@@ -364,6 +383,10 @@ impl ImplicitStepper {
         // Later levels are tⁿ + k·dt.
         self.time_origin = self.time();
         self.origin_step = self.step;
+        if let (Some(bit), Bottom::ShockSub { stiffness, .. }) = (self.subcycled.as_mut(), self.bottom) {
+            let substeps = crate::substeps_for(dt, bit.law.mass, bit.law.rock_stiffness + stiffness).max(1);
+            bit.set_time_step(self.dt, dt, substeps);
+        }
         self.dt = dt;
         (self.rock_next, self.rpm_next) = self.operation.rock_and_rpm(&self.rock, self.time_of(self.step + 1));
         self.block_next = match self.operation.autodriller {
@@ -482,15 +505,21 @@ impl ImplicitStepper {
     /// External force on chain node i at a rock state, block state and
     /// contact force, N: the bonded shock sub's [`Bottom::rock_force`] on the
     /// collar bottom, `−(F − WOB0)` on a unilateral bit, the moving block's
-    /// `k z_d + c_r ż_d` through the rig on node 0, zero elsewhere.
-    fn external_force(&self, i: usize, rock: RockMotion, block: BlockMotion, contact_force: f64) -> f64 {
+    /// `k z_d + c_r ż_d` through the rig on node 0, zero elsewhere; `ahead`
+    /// (s) past tⁿ for a sub-cycled bit's extrapolation.
+    fn external_force(&self, i: usize, rock: RockMotion, block: BlockMotion, contact_force: f64, ahead: f64) -> f64 {
         let drawworks =
             if i == 0 { self.top.stiffness * block.position + self.top.damping * block.velocity } else { 0.0 };
         drawworks
             + match &self.contact {
                 Some(c) if i == c.index => c.law.static_wob - contact_force,
                 Some(_) => 0.0,
-                None if i == self.nodes - 1 => self.bottom.rock_force(rock),
+                None if i == self.nodes - 1 => match &self.subcycled {
+                    // The shock sub's far end is the sub-cycled bit, from its
+                    // level n (`ahead` later, extrapolated linearly).
+                    Some(bit) => self.bottom.rock_force(bit.anchor(self.dt, ahead)),
+                    None => self.bottom.rock_force(rock),
+                },
                 None => 0.0,
             }
     }
@@ -503,7 +532,8 @@ impl ImplicitStepper {
             Some(load) if i < self.nodes => load.force(i, load.gradient(self.time())),
             _ => 0.0,
         };
-        (self.external_force(i, self.rock_now, self.block_now, force) + fluid_flow - restoring) / self.chain.mass[i]
+        (self.external_force(i, self.rock_now, self.block_now, force, 0.0) + fluid_flow - restoring)
+            / self.chain.mass[i]
     }
 
     /// Rows `start..end` (interior string nodes, clipped to `1..nodes−1`) of
@@ -541,11 +571,11 @@ impl ImplicitStepper {
                 self.rhs[0] = self.chain.mass[0] * self.block_next.acceleration;
                 continue;
             }
-            let external_now = self.external_force(i, self.rock_now, self.block_now, force_now);
+            let external_now = self.external_force(i, self.rock_now, self.block_now, force_now, 0.0);
             let external_late = match &self.contact {
                 Some(c) if i == c.index => alpha_f * external_now,
                 _ => {
-                    let external_next = self.external_force(i, self.rock_next, self.block_next, force_now);
+                    let external_next = self.external_force(i, self.rock_next, self.block_next, force_now, self.dt);
                     external_now + late * (external_next - external_now)
                 }
             };
@@ -607,6 +637,7 @@ impl ImplicitStepper {
     fn complete_step(&mut self) {
         self.solver.solve_in_place(&mut self.rhs[..self.free]);
         self.solve_contact();
+        let (collar_now, rocks, t) = (self.d[self.nodes - 1], (self.rock_now, self.rock_next), self.time());
         self.step += 1;
         self.rock_now = self.rock_next;
         self.rpm_now = self.rpm_next;
@@ -651,7 +682,16 @@ impl ImplicitStepper {
         std::mem::swap(&mut self.a, &mut self.rhs);
         self.set_prescribed(self.rock_now);
         self.interior_ready = true;
+        if let Some(bit) = self.subcycled.as_mut() {
+            let rpm = self.operation.scheduled_rpm(t);
+            bit.advance((collar_now, self.d[self.nodes - 1]), rocks, self.dt, rpm);
+        }
         self.drive_block();
+    }
+
+    /// The bit's sub-steps per string step (1 when it is in the system).
+    pub fn bit_substeps(&self) -> u32 {
+        self.subcycled.as_ref().map_or(1, |b| b.substeps)
     }
 
     /// The Newmark update of free nodes `start..end` with `aⁿ⁺¹` in `rhs`:
@@ -674,6 +714,10 @@ impl ImplicitStepper {
 
     /// The unilateral bit at the current level.
     fn bit_view(&self) -> Option<BitView> {
+        if let Some(bit) = &self.subcycled {
+            let last = self.nodes - 1;
+            return Some(bit.view(self.dt, (self.d[last], self.v[last]), shifted(&bit.surface, self.rock_now)));
+        }
         self.contact.as_ref().map(|c| BitView {
             displacement: self.d[c.index],
             velocity: self.v[c.index],
@@ -714,6 +758,9 @@ impl Persist for ImplicitStepper {
             state.f64s("bit/force_worst_residual", &mut values)?;
             [contact.force, contact.worst_residual] = values;
             persist_surface(state, &mut contact.surface)?;
+        }
+        if let Some(bit) = self.subcycled.as_mut() {
+            bit.persist(state)?;
         }
         let mut unused = crate::operation::BlockMotion::default();
         crate::operation::persist_operation(

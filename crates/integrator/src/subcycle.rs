@@ -1,0 +1,175 @@
+//! The sub-cycled bit body below a shock sub, shared by both schemes: M
+//! sub-steps of `h = dt/M` of the averaged central-difference equation
+//! `m (y⁺ − 2y + y⁻)/h² + (c₀ + η)(y⁺ − y⁻)/(2h) + κ ((y⁺ + y⁻)/2 − x) − η ẋ
+//! = −(F − WOB0)` across one string step, the string's end point x
+//! interpolated linearly between its levels n and n+1, the rock's motion
+//! the cubic Hermite interpolant of s and ṡ, the contact law solved
+//! exactly at each sub-step (the contact branch, else flight).
+
+use crate::boundary::{BitContact, BitSubsteps, DrilledSurface, RockMotion};
+
+/// The sub-cycled bit body: mass m, damping to ground, and the spring κ
+/// and dashpot η that tie it to the string's end point `x(t)`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SubcycledBody {
+    pub mass: f64,
+    pub ground_damping: f64,
+    pub spring: f64,
+    pub dashpot: f64,
+}
+
+/// The rock surface between levels n (`a`, at τ = 0) and n+1 (`b`, τ = 1) of
+/// a step dt (s): the cubic Hermite interpolant of s and ṡ as power-series
+/// coefficients in τ (m), and s̈ at both ends (m/s²), evaluated by
+/// [`RockCubic::at`].
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct RockCubic {
+    c: [f64; 4],
+    dt: f64,
+    accel: (f64, f64),
+}
+
+impl RockCubic {
+    pub(crate) fn new(a: RockMotion, b: RockMotion, dt: f64) -> Self {
+        let (s0, s1, v0, v1) = (a.displacement, b.displacement, dt * a.velocity, dt * b.velocity);
+        // s(τ) = s0 h00 + v0 h10 + s1 h01 + v1 h11, regrouped by powers of τ.
+        let c = [s0, v0, 3.0 * (s1 - s0) - 2.0 * v0 - v1, 2.0 * (s0 - s1) + v0 + v1];
+        RockCubic { c, dt, accel: (a.acceleration, b.acceleration) }
+    }
+
+    /// s, ṡ and s̈ (linear between the levels) at τ (m, m/s, m/s²).
+    #[inline]
+    pub(crate) fn at(&self, tau: f64) -> (f64, f64, f64) {
+        let c = &self.c;
+        let s = c[0] + tau * (c[1] + tau * (c[2] + tau * c[3]));
+        let rate = (c[1] + tau * (2.0 * c[2] + tau * 3.0 * c[3])) / self.dt;
+        (s, rate, self.accel.0 + tau * (self.accel.1 - self.accel.0))
+    }
+}
+
+/// The sub-cycled bit at level n: its law, the sub-level before n and n
+/// itself (m), and whether the last sub-level touched.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SubcycleStart {
+    pub contact: BitContact,
+    pub sub_prev: f64,
+    pub now: f64,
+    pub in_contact: bool,
+}
+
+/// What M sub-steps to level n+1 give: the first sub-step's force (N),
+/// contact flag, sub-level (m) and acceleration (m/s²) — level n's, for
+/// observers — the last sub-level's contact flag, the sub-level before
+/// n+1 and n+1 itself (m), the interval's statistics and the drilled
+/// surface at n+1.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SubcycleEnd {
+    pub first_force: f64,
+    pub first_in_contact: bool,
+    pub sub_next: f64,
+    pub first_acceleration: f64,
+    pub in_contact: bool,
+    /// The sub-levels `n+1 − 2h` and `n+1 − h`, m.
+    pub sub_before_before_next: f64,
+    pub sub_before_next: f64,
+    pub next: f64,
+    pub interval: BitSubsteps,
+    pub surface: Option<DrilledSurface>,
+}
+
+/// The bit body over `m_sub` sub-steps of the string step `dt` (s) from
+/// `start`, the string's end point at `x.0` (level n) and `x.1` (n+1), m,
+/// and the rock at n and n+1.
+pub(crate) fn subcycle_bit(
+    body: SubcycledBody,
+    start: SubcycleStart,
+    surface: Option<DrilledSurface>,
+    x: (f64, f64),
+    rock: (RockMotion, RockMotion),
+    dt: f64,
+    m_sub: u32,
+) -> SubcycleEnd {
+    let (x0, x1) = x;
+    let x_rate = (x1 - x0) / dt;
+    let c = start.contact;
+    let mut surface = surface;
+    let h = dt / f64::from(m_sub);
+    let rock_cubic = RockCubic::new(rock.0, rock.1, dt);
+    let (inv_h2, half_inv_h) = (1.0 / (h * h), 0.5 / h);
+    let damping = body.ground_damping + body.dashpot;
+    let alpha = body.mass * inv_h2 + damping * half_inv_h + 0.5 * body.spring;
+    let f1 = 0.5 * c.rock_stiffness + c.rock_damping * half_inv_h;
+    let (inv_contact, inv_alpha) = (1.0 / (alpha + f1), 1.0 / alpha);
+    // The equation's weights on y and y⁻ (inertia, dashpots, the averaged
+    // shock sub) and the averaged contact's on y⁻.
+    let y_weight = 2.0 * body.mass * inv_h2;
+    let prev_weight = -body.mass * inv_h2 + damping * half_inv_h - 0.5 * body.spring;
+    let rock_weight = 0.5 * c.rock_stiffness - c.rock_damping * half_inv_h;
+    let (mut y_prev, mut y) = (start.sub_prev, start.now);
+    let inv_count = 1.0 / f64::from(m_sub);
+    let mut interval = BitSubsteps {
+        count: m_sub,
+        force_max: f64::NEG_INFINITY,
+        acceleration_min: f64::INFINITY,
+        acceleration_max: f64::NEG_INFINITY,
+        flight_time: 0.0,
+        lift_offs: 0,
+    };
+    let mut in_contact = start.in_contact;
+    let mut first = (0.0, false, 0.0, 0.0);
+    let mut before = start.sub_prev;
+    for j in 0..m_sub {
+        let tau = f64::from(j) * inv_count;
+        let x = x0 + tau * (x1 - x0);
+        let (s, s_rate, s_accel) = rock_cubic.at(tau);
+        // (s(t+h) + s(t−h))/2 = s + h² s̈/2 to O(h⁴).
+        let (offset, offset_rate) = surface.map_or((0.0, 0.0), |s| (s.offset(), s.rate));
+        let rock_mean = s + 0.5 * h * h * s_accel + offset;
+        let rock_velocity = s_rate + offset_rate;
+        // `contact_step`, regrouped so that only `free` waits on the
+        // previous sub-step (the drive and the rock's terms do not) and
+        // with its divisions hoisted: the sub-steps are a chain, and its
+        // latency is their cost.
+        let drive = body.spring * x + body.dashpot * x_rate + c.static_wob;
+        let rock_term = c.static_wob - c.rock_stiffness * rock_mean - c.rock_damping * rock_velocity;
+        let free = y_weight * y + prev_weight * y_prev;
+        let contact_y = (free - rock_weight * y_prev + (drive - rock_term)) * inv_contact;
+        let contact_force = rock_term + rock_weight * y_prev + f1 * contact_y;
+        let flight_y = (free + drive) * inv_alpha;
+        let touching = contact_force >= 0.0;
+        let (y_next, force) = if touching { (contact_y, contact_force) } else { (flight_y, 0.0) };
+        let acceleration = (y_next - 2.0 * y + y_prev) * inv_h2;
+        interval.force_max = interval.force_max.max(force);
+        interval.acceleration_min = interval.acceleration_min.min(acceleration);
+        interval.acceleration_max = interval.acceleration_max.max(acceleration);
+        if let Some(drilled) = surface.as_mut() {
+            drilled.advance(force, h);
+        }
+        let touching = touching && force > 0.0;
+        if !touching {
+            interval.flight_time += h;
+            if in_contact {
+                interval.lift_offs += 1;
+            }
+        }
+        in_contact = touching;
+        if j == 0 {
+            first = (force, touching, y_next, acceleration);
+        }
+        before = y_prev;
+        y_prev = y;
+        y = y_next;
+    }
+    SubcycleEnd {
+        first_force: first.0,
+        first_in_contact: first.1,
+        sub_next: first.2,
+        first_acceleration: first.3,
+        in_contact,
+        sub_before_before_next: before,
+        sub_before_next: y_prev,
+        next: y,
+        interval,
+        surface,
+    }
+}
