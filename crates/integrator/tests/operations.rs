@@ -197,6 +197,61 @@ fn a_fixed_top_reflects_a_bit_force_step_at_twice_the_force() {
     }
 }
 
+/// A fixed-free string rings at `(2n−1) a/4L`, seen directly in the
+/// spectrum: the fixed top's reaction after the bit is released (the rock
+/// dropped 1 m, so the bit end is free but for its 20 kg, 6e-4 of the
+/// string's mass: it lowers the first modes by under 1e-3, far inside the
+/// tolerance) over T = 20 s undamped, Hann-windowed, scanned on a grid of
+/// 2e-3 Hz over ±0.1 Hz around each expected peak. A Hann-windowed tone peaks at its
+/// frequency; the neighbouring modes are 2a/4L ≈ 2.5 Hz = 50 bins away, so
+/// their leakage moves it by far less than the tolerance, half the
+/// frequency resolution 1/(2T) = 0.025 Hz. The even multiples `2n·a/4L`
+/// (a fixed–fixed or free–free string's) must carry next to nothing:
+/// below 1 % of the first mode's magnitude.
+#[test]
+fn a_fixed_free_string_rings_at_odd_quarter_wave_frequencies() {
+    let mut model = model("0 N*s/m^2", "rpm = 0\namplitude = \"0 m\"", "");
+    model.rig.top = bitbounce_model::TopBoundary::Fixed;
+    let dropped = RockSurface { offset: 1.0, ..RockSurface::from_model(&model) };
+    let quarter = (200e9f64 / 7850.0).sqrt() / (4.0 * 1000.0);
+    let duration = 20.0;
+    let mesh = Mesh::new(&model.sections, 200).unwrap();
+    let dt_implicit = 0.25 * mesh.wave_time_step();
+    for (scheme, series) in [
+        ("explicit", follow(&mut explicit(&model, 200, dropped), duration)),
+        ("implicit", follow(&mut implicit(&model, 200, dt_implicit, dropped), duration)),
+    ] {
+        let (t0, count) = (series.time[0], series.time.len());
+        let span = series.time[count - 1] - t0;
+        let mean = series.rig.iter().sum::<f64>() / count as f64;
+        // |Σ w(t) (F(t) − mean) e^{−iωt}| with the Hann window w over the record.
+        let magnitude = |f: f64| {
+            let omega = std::f64::consts::TAU * f;
+            let (mut re, mut im) = (0.0, 0.0);
+            for (t, force) in series.time.iter().zip(&series.rig) {
+                let x = t - t0;
+                let w = 0.5 - 0.5 * (std::f64::consts::TAU * x / span).cos();
+                let (sin, cos) = (omega * x).sin_cos();
+                re += w * (force - mean) * cos;
+                im -= w * (force - mean) * sin;
+            }
+            re.hypot(im)
+        };
+        let tolerance = 0.5 / span;
+        let first = magnitude(quarter);
+        for n in 1..=3 {
+            let expected = f64::from(2 * n - 1) * quarter;
+            let grid = (-50..=50).map(|k| expected + 2e-3 * f64::from(k));
+            let (peak, height) =
+                grid.map(|f| (f, magnitude(f))).fold((0.0, 0.0), |best, p| if p.1 > best.1 { p } else { best });
+            eprintln!("{scheme}: mode {n} peak at {peak:.4} Hz vs (2n−1)a/4L = {expected:.4} Hz");
+            assert!((peak - expected).abs() <= tolerance, "{scheme}: mode {n} at {peak} Hz, expected {expected}");
+            let even = magnitude(f64::from(2 * n) * quarter);
+            assert!(even < 0.01 * first && height > 10.0 * even, "{scheme}: {}a/4L carries {even} vs {height}", 2 * n);
+        }
+    }
+}
+
 /// The rock surface under a scheduled RPM step (60 → 120 rpm at t = 1 s,
 /// 3 lobes): continuous across the step, its velocity jumping by exactly
 /// a0 Δω cos φ (Δω = 3 · 60 · 2π/60 = 6π rad/s), φ = 3 · 2π/60 · 60 · 1 s
