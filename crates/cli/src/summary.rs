@@ -221,6 +221,29 @@ pub fn write_events(writer: &mut RunWriter, bounce: &BounceTracker) -> Result<()
     writer.write_array("/events/peak_impact_force", "N", &column(|b| b.peak_impact_force))
 }
 
+/// `/events/off_bottom_time` and `/events/on_bottom_time` (s): the
+/// lift-offs that are the bit leaving bottom and the landings that bring it
+/// back ([`bitbounce_coupling::bounce::is_off_bottom`]), `threshold(t)`
+/// the flight (s) an off-bottom spell lifting off at t outlasts; the run
+/// ended at `end` (s). Returns how many of each.
+pub fn write_bottom_events(
+    writer: &mut RunWriter,
+    bounce: &BounceTracker,
+    threshold: impl Fn(f64) -> f64,
+    end: f64,
+) -> Result<(usize, usize), StoreError> {
+    let off: Vec<&bitbounce_coupling::bounce::Bounce> = bounce
+        .bounces
+        .iter()
+        .filter(|b| bitbounce_coupling::bounce::is_off_bottom(b, threshold(b.lift_off_time), end))
+        .collect();
+    let off_times: Vec<f64> = off.iter().map(|b| b.lift_off_time).collect();
+    let on_times: Vec<f64> = off.iter().map(|b| b.landing_time).filter(|t| t.is_finite()).collect();
+    writer.write_array("/events/off_bottom_time", "s", &off_times)?;
+    writer.write_array("/events/on_bottom_time", "s", &on_times)?;
+    Ok((off_times.len(), on_times.len()))
+}
+
 /// The steady part of a run's statistics in words (`from`, s, its start).
 pub fn steady_part(from: f64, duration: f64) -> String {
     if from <= 0.5 * duration {

@@ -28,6 +28,28 @@ impl Bounce {
     }
 }
 
+/// Off bottom and on bottom (issue 13): a flight is the bit *off bottom*,
+/// not a bounce, when it lasts longer than `threshold` (s; the excitation
+/// period at its lift-off — see [`off_bottom_threshold`]) — the block
+/// hoisting it clear, or a drill-off; a bounce is shorter. One still in
+/// flight at `end` (s) counts with its flight so far. Its landing, if any,
+/// is the bit back *on bottom* (tagging bottom).
+pub fn is_off_bottom(bounce: &Bounce, threshold: f64, end: f64) -> bool {
+    let landed_or_end = if bounce.landing_time.is_finite() { bounce.landing_time } else { end };
+    landed_or_end - bounce.lift_off_time > threshold
+}
+
+/// The flight an off-bottom spell outlasts at a lift-off with `lobes` and
+/// `rpm` applied, s: one excitation period `60/(lobes · RPM)`, or 1 s
+/// without rotation (no excitation to bounce on).
+pub fn off_bottom_threshold(lobes: u32, rpm: f64) -> f64 {
+    if rpm > 0.0 && lobes > 0 {
+        60.0 / (f64::from(lobes) * rpm)
+    } else {
+        1.0
+    }
+}
+
 /// The state of the bit–rock contact at one step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactSample {
@@ -217,6 +239,27 @@ impl Persist for BounceTracker {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Off bottom: a flight longer than one excitation period (60/(3·120)
+    /// = 1/6 s at 120 RPM, 3 lobes; 1 s without rotation), counted to the
+    /// run's end while still in flight.
+    #[test]
+    fn off_bottom_is_a_flight_longer_than_an_excitation_period() {
+        let flight = |lift_off_time: f64, landing_time: f64| Bounce {
+            lift_off_time,
+            landing_time,
+            max_gap: 0.0,
+            landing_velocity: 0.0,
+            peak_impact_force: 0.0,
+        };
+        let period = off_bottom_threshold(3, 120.0);
+        assert!((period - 1.0 / 6.0).abs() < 1e-15);
+        assert_eq!(off_bottom_threshold(3, 0.0), 1.0);
+        assert!(!is_off_bottom(&flight(10.0, 10.1), period, 60.0));
+        assert!(is_off_bottom(&flight(10.0, 10.2), period, 60.0));
+        assert!(is_off_bottom(&flight(59.9, f64::NAN), 0.05, 60.0));
+        assert!(!is_off_bottom(&flight(59.9, f64::NAN), period, 60.0));
+    }
 
     fn sample(time: f64, in_contact: bool, force: f64, gap: f64, closing_velocity: f64) -> ContactSample {
         ContactSample { time, force, gap, closing_velocity, in_contact, substeps: None }

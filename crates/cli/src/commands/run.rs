@@ -11,7 +11,7 @@ use crate::recorder::run_series;
 use crate::simulation::{simulate_persisted, Persistence, Simulated, Until};
 use crate::summary::{
     bounce_attributes, print_bounce, print_rop, print_steady_state, print_summary, print_tensile_wob, rop_attributes,
-    steady_attributes, steady_part, summary_attributes, write_events,
+    steady_attributes, steady_part, summary_attributes, write_bottom_events, write_events,
 };
 use anyhow::anyhow;
 use bitbounce_coupling::bounce::BounceTracker;
@@ -360,6 +360,12 @@ pub fn execute_from(
         if let Some(bounce) = &bounce {
             summary.extend(bounce_attributes(bounce, contact_residual));
             write_events(&mut writer, bounce)?;
+            let operation = bitbounce_integrator::Operation::from_model(model);
+            let threshold =
+                |t: f64| bitbounce_coupling::bounce::off_bottom_threshold(model.bit.lobes, operation.rpm(t));
+            let (off, on) = write_bottom_events(&mut writer, bounce, threshold, simulated)?;
+            summary.push(("off_bottom_events".into(), AttrValue::U64(off as u64)));
+            summary.push(("on_bottom_events".into(), AttrValue::U64(on as u64)));
         }
         if let Some(rop) = &rop {
             summary.extend(rop_attributes(rop, prepared.statics.wob, feed_rate(prepared.model())));

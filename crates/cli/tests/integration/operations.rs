@@ -168,17 +168,52 @@ fn the_shipped_operation_examples_check() {
 
 /// A scheduled pressure gradient is applied in time (the closed-form
 /// hook-load test is the integrator's `operations.rs`): `check` no longer
-/// warns that it is not.
+/// warns that it is not; without the sections' outer diameters (seed eq.
+/// 2's d) it is refused, exit 2 naming the key, instead of applying nothing.
 #[test]
 fn a_scheduled_pressure_gradient_is_applied_not_warned_about() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = dir.path().join("pressure.toml");
     let schedule =
         "[schedule]\npoints = [{ time = \"0 s\", rpm = 60 }, { time = \"1 s\", pressure_gradient = \"0.05 psi/ft\" }]";
-    std::fs::write(&cfg, spliced(schedule, true)).unwrap();
+    let bare = spliced(schedule, true);
+    std::fs::write(&cfg, &bare).unwrap();
+    let refused = bitbounce().arg("check").arg(&cfg).assert().code(2);
+    let said = String::from_utf8_lossy(&refused.get_output().stderr).into_owned();
+    assert!(said.contains("string.sections.0.outer_diameter") && said.contains("pressure_gradient"), "{said}");
+    let sized = bare.replacen("area = \"5.87 in^2\"", "area = \"5.87 in^2\"\nouter_diameter = \"5 in\"", 1).replacen(
+        "area = \"29.6 in^2\"",
+        "area = \"29.6 in^2\"\nouter_diameter = \"8 in\"",
+        1,
+    );
+    std::fs::write(&cfg, sized).unwrap();
     let out = bitbounce().arg("check").arg(&cfg).assert().success();
     let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
     let stdout = String::from_utf8_lossy(&out.get_output().stdout).into_owned();
     let said = format!("{stdout}{stderr}");
-    assert!(!said.contains("not yet applied") && !said.contains("warning"), "{said}");
+    assert!(!said.contains("not yet applied") && !said.contains("pressure_gradient"), "{said}");
+}
+
+/// Off bottom and on bottom as events of their own (issue 13): the shipped
+/// connection (pick up at 0.3 m/s from 20 s, rotation stopping, hold, slack
+/// off from 113.3 s back to bottom) leaves bottom once, during the pick-up
+/// — the block has to take back WOB0 through the string's stretch first,
+/// so after 20 s but before the 10 m pick-up ends at 53.3 s — and tags
+/// bottom once, after the slack-off starts and before rotation resumes at
+/// 157 s; its many short bounces (flights under one excitation period) are
+/// not among them.
+#[test]
+fn a_connection_goes_off_bottom_once_and_tags_bottom_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("connection.h5");
+    bitbounce().args(["run", "--quiet", "-o"]).arg(&out).arg(config("connection.toml")).assert().success();
+    let file = RunReader::open(&out).unwrap();
+    let off = file.series_f64("/events/off_bottom_time").unwrap();
+    let on = file.series_f64("/events/on_bottom_time").unwrap();
+    let lift_offs = file.series_f64("/events/lift_off_time").unwrap();
+    assert_eq!(file.units("/events/off_bottom_time").unwrap(), "s");
+    assert!(off.len() == 1 && off[0] > 20.0 && off[0] < 53.3, "off bottom at {off:?}");
+    assert!(on.len() == 1 && on[0] > 113.3 && on[0] < 157.0, "on bottom at {on:?}");
+    assert!(lift_offs.len() > 10, "the bounces stay lift-offs: {}", lift_offs.len());
+    assert_eq!(file.attribute_f64("/summary", "off_bottom_events").unwrap(), 1.0);
 }
