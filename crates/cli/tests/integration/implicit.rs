@@ -188,7 +188,8 @@ fn an_unresolved_implicit_contact_is_warned_about() {
         }
         String::from_utf8_lossy(&cmd.assert().success().get_output().stdout).to_string()
     };
-    let implicit = check(&["simulation.scheme=implicit", "simulation.time_step=1 ms"]);
+    // A lumped bit stays in the implicit system: warned about.
+    let implicit = check(&["simulation.scheme=implicit", "simulation.time_step=1 ms", "shock_sub.stiffness=rigid"]);
     for needle in [
         "does not resolve the bit–rock contact",
         "2√(m_b/k_r) = 6.325e-4 s",
@@ -197,6 +198,9 @@ fn an_unresolved_implicit_contact_is_warned_about() {
     ] {
         assert!(implicit.contains(needle), "no {needle:?} in {implicit}");
     }
+    // Below the shock sub the implicit scheme sub-cycles the bit instead.
+    let subcycled = check(&["simulation.scheme=implicit", "simulation.time_step=1 ms"]);
+    assert!(subcycled.contains("bit sub-cycled") && !subcycled.contains("does not resolve the bit–rock contact"));
     let resolved = check(&["simulation.scheme=implicit", "simulation.time_step=0.05 ms"]);
     assert!(!resolved.contains("does not resolve the bit–rock contact"), "{resolved}");
     assert!(!check(&[]).contains("does not resolve the bit–rock contact"));
