@@ -94,8 +94,16 @@ fn a_bouncing_bit_obeys_the_contact_law_to_rounding() {
         for (force, contact) in series.force.iter().zip(&series.in_contact) {
             assert_eq!(*contact, *force > 0.0, "{bottom:?}: in contact exactly when the force is positive");
         }
-        let residual = stepper.contact_residual().expect("unilateral");
-        assert!(residual < 1e-9 * WOB0, "{bottom:?}: contact law residual {residual} N");
+        // Below the shock sub this step does not resolve the bit (sub-cycled
+        // outside the system, its law solved in closed form each sub-step:
+        // no influence-column residual to track); lumped, it is in the system.
+        match bottom {
+            Bottom::Rigid => {
+                let residual = stepper.contact_residual().expect("unilateral");
+                assert!(residual < 1e-9 * WOB0, "{bottom:?}: contact law residual {residual} N");
+            }
+            _ => assert!(stepper.bit_substeps() > 1 && stepper.contact_residual().is_none(), "{bottom:?}"),
+        }
         assert!(series.collar_bottom.iter().all(|u| u.is_finite()));
     }
 }
