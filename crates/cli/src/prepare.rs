@@ -59,13 +59,6 @@ impl Prepared {
             ));
         }
         warnings.extend(self.sampling_warning());
-        let pressure = bitbounce_model::schedule::ScheduleKey::PressureGradient;
-        if let Some(schedule) = model.schedule.as_ref().filter(|s| s.track(pressure).is_some()) {
-            warnings.push(format!(
-                "`{}`: the schedule's pressure_gradient is read and stored but not yet applied in time; the eq. 2 fluid-flow force stays the static one of fluid.pressure_gradient",
-                schedule.origin(pressure)
-            ));
-        }
         if let Some(advice) = self.unresolved_implicit_contact() {
             let ringing = if model.simulation.rho_infinity == 1.0 {
                 "; with rho_infinity = 1 (the trapezoidal rule) the contact force also rings undamped"
@@ -85,9 +78,11 @@ impl Prepared {
     pub fn unresolved_implicit_contact(&self) -> Option<String> {
         let model = self.model();
         let bit = &model.bit;
+        // Below a shock sub the implicit scheme sub-cycles a bit it does not resolve.
         let unresolved = model.simulation.scheme == Scheme::Implicit
             && bit.contact == bitbounce_model::Contact::Unilateral
-            && bit.contact_stable_step() < 10.0 * self.plan.dt;
+            && bit.contact_stable_step() < 10.0 * self.plan.dt
+            && self.bit_substeps() == 1;
         unresolved.then(|| {
             format!(
                 "the implicit time step {:.3e} s does not resolve the bit–rock contact (2√(m_b/k_r) = {:.3e} s): impacts of the bit body within one step can gain energy, and a bouncing run may go unstable (it then stops with the step and time); use simulation.time_step ≤ {:.3e} s or the explicit scheme, whose contact conserves energy at any step",
@@ -98,18 +93,33 @@ impl Prepared {
         })
     }
 
-    /// Sub-steps per string step of the explicit scheme's bit body (1: not
-    /// sub-cycled — bonded, implicit, lumped with the collar bottom, resolved
-    /// by dt already, or quasi-static beyond the sub-step cap).
+    /// Sub-steps per string step of the bit body (1: not sub-cycled —
+    /// bonded, resolved by dt already, quasi-static beyond the sub-step
+    /// cap, or lumped with the collar bottom on the implicit scheme). A bit
+    /// lumped with the collar bottom (explicit) is the last node's mass on
+    /// the last element and the rock.
     pub fn bit_substeps(&self) -> u32 {
         let model = self.model();
-        match (&model.shock_sub, model.bit.contact, model.simulation.scheme) {
-            (Some(sub), bitbounce_model::Contact::Unilateral, Scheme::Explicit) => bitbounce_integrator::substeps_for(
-                self.plan.dt,
-                model.bit.mass,
-                model.bit.rock_stiffness + sub.stiffness,
-            ),
-            _ => 1,
+        let lumped_implicit = model.simulation.scheme == Scheme::Implicit && model.shock_sub.is_none();
+        if model.bit.contact != bitbounce_model::Contact::Unilateral || lumped_implicit {
+            return 1;
+        }
+        let (mass, stiffness) = self.bit_contact_body();
+        bitbounce_integrator::substeps_for(self.plan.dt, mass, stiffness)
+    }
+
+    /// The body whose contact oscillation the sub-steps resolve: (mass kg,
+    /// stiffness N/m) — the bit on the rock and the shock sub, or, lumped,
+    /// the collar-bottom node with the bit on the rock and the last element.
+    pub fn bit_contact_body(&self) -> (f64, f64) {
+        let model = self.model();
+        match &model.shock_sub {
+            Some(sub) => (model.bit.mass, model.bit.rock_stiffness + sub.stiffness),
+            None => {
+                let last = self.mesh.node_mass.len() - 1;
+                let k_last = self.mesh.element_stiffness.last().copied().unwrap_or(0.0);
+                (self.mesh.node_mass[last] + model.bit.mass, model.bit.rock_stiffness + k_last)
+            }
         }
     }
 

@@ -18,14 +18,15 @@ pub mod partitioned;
 pub mod plan;
 pub mod run;
 pub mod state;
+mod subcycle;
 pub mod thomas;
 
 pub use alpha::{AlphaError, GeneralizedAlpha};
 pub use boundary::{BitContact, BitSubsteps, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top};
 pub use cholesky::{FactorizationError, SparseCholesky};
-pub use explicit::{substeps_for, ExplicitStepper, MAX_SUBSTEPS, SUBSTEPS_PER_CONTACT_STEP};
+pub use explicit::{substeps_for, ExplicitStepper, END_REGION_ELEMENTS, MAX_SUBSTEPS, SUBSTEPS_PER_CONTACT_STEP};
 pub use implicit::{ImplicitError, ImplicitStepper};
-pub use operation::{AutodrillerState, BlockMotion, Operation, OperationView};
+pub use operation::{fluid_flow_per_gradient, AutodrillerState, BlockMotion, FluidFlowLoad, Operation, OperationView};
 pub use partitioned::PartitionedLdlt;
 pub use plan::{PlanError, StepPlan};
 pub use run::{run, run_span, Observer, ObserverError, RunError, RunOutcome, Scheduled, Stepper};

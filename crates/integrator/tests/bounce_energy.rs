@@ -404,7 +404,9 @@ fn bouncing_run_with_the_bit_on_the_collar_bottom_balances_energy() {
 /// bit's influence column) balances the same way: with the shock sub and
 /// without, at the same step; its own numerical damping (ρ∞ = 0.9) acts
 /// only far above the resolved frequencies and shows as an imbalance below
-/// the quadrature's (measured 1.2e-4 and 1.3e-5).
+/// the quadrature's (measured 1.3e-5 lumped). Below the shock sub the
+/// step does not resolve the contact (Courant 0.25, 5 sub-steps), so the
+/// bit is sub-cycled outside the system: 3.6e-4, inside the same bound.
 #[test]
 fn implicit_bouncing_runs_balance_energy() {
     for bottom in [SHOCK_SUB, Bottom::Rigid] {
@@ -476,6 +478,28 @@ fn subcycled_bit_balances_energy() {
         eprintln!("sub-cycled, Courant {courant}: imbalance {:.2e}", finer.imbalance());
         assert!(finer.imbalance() <= 3e-4, "Courant {courant}: {}", finer.summary());
     }
+}
+
+/// A bit lumped with the collar bottom, sub-cycled with the string's last
+/// elements (no shock sub, issue 11): within the 1e-3 of W_in of the other
+/// tests at Courant 1 and 0.5, and below the unsplit step's imbalance at
+/// Courant 1 (measured 3.3e-4 against 6.0e-4; 4.0e-5 at Courant 0.5): the
+/// region's interface, interpolated across the string's step, exchanges
+/// energy at O(dt) like the split bit's, far inside the bound.
+#[test]
+fn subcycled_lumped_bit_balances_energy() {
+    let case = Case { courant: 1.0, ..bouncing(Bottom::Rigid) };
+    let (stepper, _) = case.stepper();
+    assert!(stepper.bit_substeps() > 1, "the lumped contact is unresolved at Courant 1: sub-cycled");
+    let account = case.account(None);
+    let unsplit = Case { substeps: Some(1), ..case }.account(None);
+    eprintln!("lumped sub-cycled, Courant 1, {} sub-steps: {}", stepper.bit_substeps(), account.summary());
+    eprintln!("lumped unsplit, Courant 1: {}", unsplit.summary());
+    assert!(account.lift_offs >= 10 && account.flight_fraction() > 0.2, "{}", account.summary());
+    assert!(account.imbalance() <= TOLERANCE && account.imbalance() < unsplit.imbalance(), "{}", account.summary());
+    let finer = Case { courant: 0.5, ..case }.account(None);
+    eprintln!("lumped sub-cycled, Courant 0.5: imbalance {:.2e}", finer.imbalance());
+    assert!(finer.imbalance() <= TOLERANCE, "Courant 0.5: {}", finer.summary());
 }
 
 /// The explicit scheme's own discrete energy between levels n and n+1

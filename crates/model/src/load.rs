@@ -109,7 +109,9 @@ fn read_model(root: &toml::Table, base: &std::path::Path) -> Result<Model, Confi
             reason: format!("needs at least one element per section ({} sections)", model.sections.len()),
         }));
     }
-    problems.keep(crate::well::require_diameters(&model.sections, &model.well, &model.fluid));
+    let scheduled_gradient =
+        model.schedule.as_ref().is_some_and(|s| s.track(crate::schedule::ScheduleKey::PressureGradient).is_some());
+    problems.keep(crate::well::require_diameters(&model.sections, &model.well, &model.fluid, scheduled_gradient));
     problems.keep(check_unilateral(&model.bit, &model.simulation));
     if let Some(law) = &model.rop {
         problems.keep(check_rop_bound(law, &model.bit, model.rop_feed_rate));
