@@ -12,6 +12,7 @@ pub mod failure;
 pub mod interrupt;
 pub mod output_file;
 pub mod prepare;
+pub mod probes;
 pub mod progress;
 pub mod recorder;
 pub mod simulation;

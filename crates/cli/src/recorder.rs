@@ -7,32 +7,32 @@ use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{CoupledForces, ForceInputs, RunStatistics, StaticState, SteadyStateTracker};
 use bitbounce_integrator::{BitContact, Observer, ObserverError, StateView};
 use bitbounce_mesh::Mesh;
+use bitbounce_model::Model;
 use bitbounce_state::{scoped, Persist, StateError, StateVisitor, VisitorExt};
 use bitbounce_store::{AttrValue, BackgroundWriter, RunWriter, SeriesSpec, SeriesType, StoreError};
+use crate::probes::{probes, push_probe, BitReading, NodalForces, ProbeSampler, PROBE_QUANTITIES};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Samples handed to the writer thread at a time (one HDF5 chunk's worth).
 const HANDOVER_ROWS: usize = 8192;
 
-/// The probes of a run: (name, what it is).
-pub const PROBES: [&str; 3] = ["top", "collar_bottom", "bit"];
-
-/// The series of a run, in the order [`Recorder`] pushes them; with `[rop]`
-/// (`drilling`) also `/bit/drilled_depth`; with a schedule or an
-/// autodriller (`operation`) the set points applied, `/schedule/*`.
-pub fn run_series(mesh: &Mesh, drilling: bool, operation: bool) -> Vec<SeriesSpec> {
+/// The series of a run, in the order [`Recorder`] pushes them: `/time`,
+/// each probe's [`PROBE_QUANTITIES`] (the three default probes, then
+/// `[[output.probes]]`), the forces, `/bit/contact`; with `[rop]` also
+/// `/bit/drilled_depth`; with a schedule or an autodriller the set points
+/// applied, `/schedule/*`.
+pub fn run_series(mesh: &Mesh, model: &Model) -> Vec<SeriesSpec> {
     let f64_series = |path: &str, units: &str, attributes: Vec<(String, AttrValue)>| SeriesSpec {
         path: path.to_string(),
         units: units.to_string(),
         dtype: SeriesType::F64,
         attributes,
     };
-    let bottom_depth = mesh.x[mesh.collar_bottom()];
     let mut series = vec![f64_series("/time", "s", vec![])];
-    for (probe, depth) in PROBES.iter().zip([0.0, bottom_depth, bottom_depth]) {
-        for (quantity, units) in [("displacement", "m"), ("velocity", "m/s"), ("acceleration", "m/s^2")] {
-            let depth_attr = vec![("depth".to_string(), AttrValue::F64(depth))];
-            series.push(f64_series(&format!("/probes/{probe}/{quantity}"), units, depth_attr));
+    for probe in probes(mesh, model) {
+        for (quantity, units) in PROBE_QUANTITIES {
+            let depth_attr = vec![("depth".to_string(), AttrValue::F64(probe.depth))];
+            series.push(f64_series(&format!("/probes/{}/{quantity}", probe.name), units, depth_attr));
         }
     }
     for force in ["wob", "hook_load", "hook_load_scenario1", "hook_load_scenario2", "surface_wob"] {
@@ -44,10 +44,10 @@ pub fn run_series(mesh: &Mesh, drilling: bool, operation: bool) -> Vec<SeriesSpe
         dtype: SeriesType::U8,
         attributes: vec![],
     });
-    if drilling {
+    if model.rop.is_some() {
         series.push(f64_series("/bit/drilled_depth", "m", vec![]));
     }
-    if operation {
+    if stores_operation(model) {
         for (name, units) in OPERATION_SERIES {
             series.push(f64_series(&format!("/schedule/{name}"), units, vec![]));
         }
@@ -77,9 +77,6 @@ pub const STEADY_SERIES: [&str; 8] = [
     "hook_load_scenario2",
 ];
 
-/// Most series in [`run_series`] (with `[rop]` and an operation).
-const SERIES: usize = 1 + 3 * 3 + 5 + 1 + 1 + OPERATION_SERIES.len();
-
 pub struct Recorder<'a> {
     /// `None`: statistics and steady state only, nothing stored.
     writer: Option<BackgroundWriter>,
@@ -106,6 +103,14 @@ pub struct Recorder<'a> {
     /// The steady state is fitted from this time on (the last constant
     /// stretch of a schedule), s.
     pub steady_from: f64,
+    /// Where each probe reads the string, in [`run_series`] order.
+    probes: Vec<ProbeSampler>,
+    /// The axial force at nodes.
+    nodal_forces: NodalForces,
+    /// The dataset of each stored column ([`run_series`]), for errors.
+    names: Vec<String>,
+    /// One sample, reused.
+    row: Vec<f64>,
 }
 
 impl<'a> Recorder<'a> {
@@ -114,7 +119,10 @@ impl<'a> Recorder<'a> {
         statics: StaticState,
         output_stride: u64,
         steady: SteadyStateTracker,
+        mesh: &Mesh,
+        model: &Model,
     ) -> Self {
+        let names: Vec<String> = run_series(mesh, model).into_iter().map(|s| s.path).collect();
         Recorder {
             writer: writer.map(|w| BackgroundWriter::spawn(w, HANDOVER_ROWS)),
             statics,
@@ -131,6 +139,10 @@ impl<'a> Recorder<'a> {
             rop: None,
             operation: false,
             steady_from: 0.0,
+            probes: probes(mesh, model),
+            nodal_forces: NodalForces::new(mesh, model),
+            row: Vec::with_capacity(names.len()),
+            names,
         }
     }
 
@@ -234,17 +246,19 @@ impl Observer for Recorder<'_> {
         if view.step == self.next_sample {
             self.next_sample += self.output_stride;
             self.stored += 1;
-            let mut row: [f64; SERIES] = [
-                view.time,
-                view.displacement(0),
-                view.velocity(0),
-                accel_top,
-                view.displacement(last),
-                view.velocity(last),
-                accel_bottom,
-                rock,
-                rock_velocity,
-                rock_acceleration,
+            let bit = BitReading {
+                displacement: rock,
+                velocity: rock_velocity,
+                acceleration: rock_acceleration,
+                axial_force: self.statics.wob - forces.wob,
+            };
+            let mut row = std::mem::take(&mut self.row);
+            row.clear();
+            row.push(view.time);
+            for probe in &self.probes {
+                push_probe(&mut row, view, &self.nodal_forces, (ends.top, ends.bottom), &bit, probe.place);
+            }
+            row.extend([
                 forces.wob,
                 forces.hook_load,
                 forces.hook_load_scenario1,
@@ -252,31 +266,25 @@ impl Observer for Recorder<'_> {
                 // HL_off_bottom − HL, the rig's WOB: the static hook load with WOB0 added back.
                 self.statics.hook_load + self.statics.wob - forces.hook_load,
                 contact,
+            ]);
+            if let Some(rop) = &self.rop {
                 // The surface's own drilled depth under unilateral contact (the stepper
                 // advances the rock with it), the reported one when bonded.
-                match (view.bit, &self.rop) {
-                    (Some(bit), Some(_)) => bit.drilled_depth,
-                    (_, rop) => rop.map_or(0.0, |r| r.total.depth),
-                },
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-            ];
-            let mut len = SERIES - OPERATION_SERIES.len() - usize::from(self.rop.is_none());
+                row.push(view.bit.map_or(rop.total.depth, |bit| bit.drilled_depth));
+            }
             if self.operation {
                 let op = view.operation;
-                for value in [op.rpm, op.block.position, op.block.velocity, op.wob_target] {
-                    row[len] = value;
-                    len += 1;
-                }
+                row.extend([op.rpm, op.block.position, op.block.velocity, op.wob_target]);
             }
-            let stored = &row[..len];
+            self.row = row;
+            let stored = self.row.as_slice();
+            let len = stored.len();
             // NaN is the documented "no target" of /schedule/wob_target (no
             // autodriller); every other stored value must be finite.
             let no_target = |i: usize, v: f64| self.operation && i == len - 1 && v.is_nan();
             if let Some(i) = stored.iter().enumerate().position(|(i, &v)| !v.is_finite() && !no_target(i, v)) {
-                return Err(non_finite(i, row[i], self.rop.is_some()).into());
+                let name = self.names.get(i).map_or("a stored series", String::as_str);
+                return Err(non_finite(name, stored[i]).into());
             }
             if let Some(writer) = &mut self.writer {
                 writer.push(stored)?;
@@ -285,8 +293,8 @@ impl Observer for Recorder<'_> {
                 self.steady.push(
                     view.time,
                     &[
-                        row[1],
-                        row[4],
+                        view.displacement(0),
+                        view.displacement(last),
                         accel_top,
                         accel_bottom,
                         forces.wob,
@@ -311,46 +319,9 @@ impl Observer for Recorder<'_> {
     }
 }
 
-/// The stored columns before the optional ones, in [`run_series`] order.
-const FIXED_SERIES: [&str; 16] = [
-    "/time",
-    "/probes/top/displacement",
-    "/probes/top/velocity",
-    "/probes/top/acceleration",
-    "/probes/collar_bottom/displacement",
-    "/probes/collar_bottom/velocity",
-    "/probes/collar_bottom/acceleration",
-    "/probes/bit/displacement",
-    "/probes/bit/velocity",
-    "/probes/bit/acceleration",
-    "/forces/wob",
-    "/forces/hook_load",
-    "/forces/hook_load_scenario1",
-    "/forces/hook_load_scenario2",
-    "/forces/surface_wob",
-    "/bit/contact",
-];
-
-/// The dataset of stored column `index` ([`run_series`] order: the fixed
-/// series, `/bit/drilled_depth` when drilling, then `/schedule/…`).
-fn series_name(index: usize, drilling: bool) -> String {
-    if let Some(name) = FIXED_SERIES.get(index) {
-        return (*name).to_string();
-    }
-    let mut rest = index - FIXED_SERIES.len();
-    if drilling {
-        if rest == 0 {
-            return "/bit/drilled_depth".to_string();
-        }
-        rest -= 1;
-    }
-    OPERATION_SERIES.get(rest).map_or_else(|| format!("column {index}"), |(name, _)| format!("/schedule/{name}"))
-}
-
 /// A sample that is not a number stops the run, naming the series (and,
 /// for the drilled depth, the law that made it).
-fn non_finite(index: usize, value: f64, drilling: bool) -> String {
-    let name = series_name(index, drilling);
+fn non_finite(name: &str, value: f64) -> String {
     let cause = if name == "/bit/drilled_depth" {
         ": the [rop] law's rate overflows (rop.coefficient or an exponent far too large)"
     } else {

@@ -199,7 +199,7 @@ fn simulate_with<S: Stepper>(
     if let Some(rate) = prepared.decay_rate {
         steady = steady.with_transient_decay(rate, model.bit.ramp);
     }
-    let mut recorder = Recorder::new(writer, prepared.statics.clone(), plan.output_stride, steady);
+    let mut recorder = Recorder::new(writer, prepared.statics.clone(), plan.output_stride, steady, mesh, model);
     if until.settled {
         recorder.stop_when_settled(until.stop);
     }

@@ -10,6 +10,7 @@ mod error;
 mod field_units;
 mod load;
 mod operations;
+pub mod output;
 mod overrides;
 mod problem;
 mod reader;
@@ -26,6 +27,7 @@ pub use problem::{
     Autodriller, Bit, Checkpoints, Contact, Fluid, LinearSolver, Model, Rig, RopModel, Scheme, Section, ShockSub,
     Simulation, TopBoundary,
 };
+pub use output::{Output, Precision, Probe, ProbePoint, DEFAULT_PROBES};
 pub use text_file::read_config_text;
 pub use units::STANDARD_GRAVITY;
 pub use well::{Friction, FrictionInterval, SectionDiameters, Station, Survey, Well};

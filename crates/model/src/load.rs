@@ -145,6 +145,7 @@ fn read_model(root: &toml::Table, base: &std::path::Path) -> Result<Model, Confi
     let mut sim_table = top.required_table("simulation", "a [simulation] table with at least duration")?;
     let simulation = read_simulation(&mut sim_table)?;
     sim_table.finish()?;
+    let output = crate::output::read_output(top.optional_table("output")?, &sections)?;
     top.finish()?;
 
     for (i, section) in sections.iter().enumerate() {
@@ -182,6 +183,7 @@ fn read_model(root: &toml::Table, base: &std::path::Path) -> Result<Model, Confi
         rop_feed_rate,
         schedule,
         autodriller,
+        output,
     };
     crate::operations::check_operations(&model)?;
     Ok(model)

@@ -362,6 +362,8 @@ pub struct Model {
     pub schedule: Option<crate::schedule::Schedule>,
     /// `[autodriller]`, when given.
     pub autodriller: Option<Autodriller>,
+    /// `[output]`: extra probes, profiles, precision.
+    pub output: crate::output::Output,
 }
 
 impl Model {

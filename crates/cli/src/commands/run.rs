@@ -251,7 +251,7 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
 /// on, or a copy of a finished file to continue.
 fn open_writer(prepared: &Prepared, output: &Path, start: &StartFrom, overwrite: bool) -> Result<RunWriter, Failure> {
     let (mesh, model) = (&prepared.mesh, prepared.model());
-    let series = run_series(mesh, model.rop.is_some(), crate::recorder::stores_operation(model));
+    let series = run_series(mesh, model);
     let fresh = || -> Result<RunWriter, Failure> {
         let root = crate::root_attributes(&prepared.config.resolved);
         let mut writer =

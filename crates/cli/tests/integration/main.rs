@@ -11,6 +11,7 @@ mod interrupt;
 mod operations;
 mod output_files;
 mod plot;
+mod probes;
 mod robustness;
 mod run;
 mod settling;
