@@ -5,7 +5,7 @@
 use bitbounce_coupling::bounce::{BounceTracker, ContactSample, SubstepContact};
 use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{CoupledForces, ForceInputs, RunStatistics, StaticState, SteadyStateTracker};
-use bitbounce_integrator::{BitContact, Observer, ObserverError, StateView};
+use bitbounce_integrator::{BitContact, DiscreteEnergy, EnergyBudget, Observer, ObserverError, RockSurface, StateView};
 use bitbounce_mesh::Mesh;
 use bitbounce_model::Model;
 use bitbounce_state::{scoped, Persist, StateError, StateVisitor, VisitorExt};
@@ -50,6 +50,11 @@ pub fn run_series(mesh: &Mesh, model: &Model) -> Vec<SeriesSpec> {
     if stores_operation(model) {
         for (name, units) in OPERATION_SERIES {
             series.push(f64_series(&format!("/schedule/{name}"), units, vec![]));
+        }
+    }
+    if model.output.energy {
+        for name in EnergyBudget::NAMES {
+            series.push(f64_series(&format!("/energy/{name}"), "J", vec![]));
         }
     }
     series
@@ -111,6 +116,8 @@ pub struct Recorder<'a> {
     names: Vec<String>,
     /// One sample, reused.
     row: Vec<f64>,
+    /// `output.energy`: the scheme's energy account, fed every step.
+    energy: Option<DiscreteEnergy>,
 }
 
 impl<'a> Recorder<'a> {
@@ -143,6 +150,7 @@ impl<'a> Recorder<'a> {
             nodal_forces: NodalForces::new(mesh, model),
             row: Vec::with_capacity(names.len()),
             names,
+            energy: model.output.energy.then(|| DiscreteEnergy::new(RockSurface::from_model(model))),
         }
     }
 
@@ -228,6 +236,9 @@ impl Observer for Recorder<'_> {
         if let Some(rop) = self.rop.as_mut() {
             rop.push(view.time, forces.wob, view.dt);
         }
+        if let Some(energy) = self.energy.as_mut() {
+            energy.observe(view)?;
+        }
         let stats = &mut self.statistics;
         stats.push_wob(view.time, forces.wob);
         stats.hook_load.push(forces.hook_load);
@@ -276,12 +287,16 @@ impl Observer for Recorder<'_> {
                 let op = view.operation;
                 row.extend([op.rpm, op.block.position, op.block.velocity, op.wob_target]);
             }
+            if let Some(energy) = &self.energy {
+                row.extend(energy.budget().values());
+            }
             self.row = row;
             let stored = self.row.as_slice();
             let len = stored.len();
             // NaN is the documented "no target" of /schedule/wob_target (no
             // autodriller); every other stored value must be finite.
-            let no_target = |i: usize, v: f64| self.operation && i == len - 1 && v.is_nan();
+            let target = len - 1 - if self.energy.is_some() { EnergyBudget::NAMES.len() } else { 0 };
+            let no_target = |i: usize, v: f64| self.operation && i == target && v.is_nan();
             if let Some(i) = stored.iter().enumerate().position(|(i, &v)| !v.is_finite() && !no_target(i, v)) {
                 let name = self.names.get(i).map_or("a stored series", String::as_str);
                 return Err(non_finite(name, stored[i]).into());
@@ -349,6 +364,9 @@ impl Persist for Recorder<'_> {
         }
         if let Some(rop) = self.rop.as_mut() {
             scoped(state, "rop", rop)?;
+        }
+        if let Some(energy) = self.energy.as_mut() {
+            scoped(state, "energy", energy)?;
         }
         Ok(())
     }

@@ -11,6 +11,7 @@
 pub mod alpha;
 pub mod boundary;
 pub mod cholesky;
+pub mod energy;
 pub mod explicit;
 pub mod implicit;
 pub mod operation;
@@ -23,6 +24,7 @@ pub mod thomas;
 pub use alpha::{AlphaError, GeneralizedAlpha};
 pub use boundary::{BitContact, BitSubsteps, BitView, Bottom, DrilledSurface, Drilling, RockMotion, RockSurface, Top};
 pub use cholesky::{FactorizationError, SparseCholesky};
+pub use energy::{energy_parts, DiscreteEnergy, EnergyBudget, EnergyParts, ENERGY_SCOPE};
 pub use explicit::{substeps_for, ExplicitStepper, MAX_SUBSTEPS, SUBSTEPS_PER_CONTACT_STEP};
 pub use implicit::{ImplicitError, ImplicitStepper};
 pub use operation::{AutodrillerState, BlockMotion, Operation, OperationView};

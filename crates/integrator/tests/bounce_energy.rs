@@ -15,7 +15,7 @@
 //! half-step one. The residual is checked to fall at second order with dt.
 
 use bitbounce_integrator::{
-    run, BitContact, Bottom, ExplicitStepper, ImplicitStepper, Observer, ObserverError, Rates, RockSurface, Scheduled,
+    energy_parts, run, DiscreteEnergy, BitContact, Bottom, ExplicitStepper, ImplicitStepper, Observer, ObserverError, Rates, RockSurface, Scheduled,
     StateView, Stepper, Top,
 };
 use bitbounce_mesh::Mesh;
@@ -482,21 +482,8 @@ fn subcycled_bit_balances_energy() {
 /// half-step velocities, element strain `½ k Δuⁿ Δuⁿ⁺¹`, boundary springs
 /// `¼ k (xⁿ² + xⁿ⁺¹²)` (rig; shock sub on u_L − u_b).
 fn discrete_energy(view: &StateView<'_>, law: &BitContact, lower: (&[f64], f64), upper: (&[f64], f64)) -> f64 {
-    let ((l, bit_l), (h, bit_h)) = (lower, upper);
-    let (dt, last) = (view.dt, view.collar_bottom());
-    let v = |i: usize| (h[i] - l[i]) / dt;
-    let nodes: f64 = (0..l.len()).map(|i| 0.5 * view.node_mass[i] * v(i).powi(2)).sum();
-    let kinetic = nodes + 0.5 * view.top.mass * v(0).powi(2) + 0.5 * law.mass * ((bit_h - bit_l) / dt).powi(2);
-    let strain: f64 =
-        view.element_stiffness.iter().enumerate().map(|(e, k)| 0.5 * k * (h[e + 1] - h[e]) * (l[e + 1] - l[e])).sum();
-    let rig = 0.25 * view.top.stiffness * (h[0] * h[0] + l[0] * l[0]);
-    let shock_sub = match view.bottom {
-        Bottom::ShockSub { stiffness, .. } => {
-            0.25 * stiffness * ((h[last] - bit_h).powi(2) + (l[last] - bit_l).powi(2))
-        }
-        Bottom::Rigid => 0.0,
-    };
-    kinetic + strain + rig + shock_sub
+    // The library's parts (what `/energy` stores), the shock sub's far end the bit body.
+    energy_parts(view, lower, upper, law.mass).total()
 }
 
 /// The explicit scheme's exact balance: `E_d(n+½) − E_d(−½) =
@@ -549,5 +536,40 @@ fn explicit_scheme_balances_its_discrete_energy_to_rounding() {
         let relative = discrete.worst_residual / discrete.magnitude;
         eprintln!("{bottom:?}: discrete imbalance {relative:.2e} of {:.3e} J", discrete.magnitude);
         assert!(relative < 1e-10, "{bottom:?}: discrete imbalance {relative:e}");
+    }
+}
+
+/// The bonded account of `/energy` ([`DiscreteEnergy`]): with a shock sub and
+/// on a rigid bottom, damped, through the smooth start and on to the steady
+/// state, the scheme's energy balances its dissipation and the rock's work
+/// to rounding: ≤ 1e-9 of the work put in (the bound; rounding over
+/// some 10⁴ steps of sums over 10³ nodes is ~1e-12 of the energies). A wrong
+/// account fails it: leaving out the string's dashpots leaves their share,
+/// about a tenth of the work.
+#[test]
+fn bonded_account_closes_to_rounding() {
+    for bottom in [SHOCK_SUB, Bottom::Rigid] {
+        let mesh = Mesh::new(&seed_feet_sections(), 1000).unwrap();
+        let dt = mesh.wave_time_step();
+        let rock = RockSurface { amplitude: 0.0254, angular_frequency: OMEGA, ramp: TAU / OMEGA, offset: 0.0 };
+        let mut stepper = ExplicitStepper::new(&mesh, TOP, bottom, rock, dt);
+        struct Feed(DiscreteEnergy, f64);
+        impl Observer for Feed {
+            fn observe(&mut self, view: &StateView<'_>) -> Result<(), ObserverError> {
+                self.0.observe(view)?;
+                self.1 = self.1.max(self.0.budget().residual.abs());
+                Ok(())
+            }
+        }
+        let mut feed = Feed(DiscreteEnergy::new(rock), 0.0);
+        let steps = (10.0 * TAU / OMEGA / dt).round() as u64;
+        run(&mut stepper, steps, &mut [Scheduled { every: 1, observer: &mut feed }], None).expect("stable");
+        let budget = feed.0.budget();
+        let work = budget.excitation_work;
+        eprintln!("{bottom:?}: {budget:?}, worst residual {:.2e} of the work", feed.1 / work);
+        assert!(work > 0.0 && budget.dissipated_string > 0.05 * work, "{budget:?}");
+        assert!(feed.1 <= 1e-9 * work, "{bottom:?}: worst residual {:.3e} J of {work:.3e} J", feed.1);
+        let forgetting = budget.residual - budget.dissipated_string;
+        assert!(forgetting.abs() > 1e-3 * work, "the string's dashpots matter: {forgetting:e}");
     }
 }

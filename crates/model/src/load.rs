@@ -186,6 +186,7 @@ fn read_model(root: &toml::Table, base: &std::path::Path) -> Result<Model, Confi
         output,
     };
     crate::operations::check_operations(&model)?;
+    crate::output::check_energy(&model)?;
     Ok(model)
 }
 

@@ -49,6 +49,10 @@ pub struct Output {
     /// (`None`: no profiles).
     pub profile_interval: Option<f64>,
     pub precision: Precision,
+    /// `output.energy = true`: the scheme's energy budget under `/energy`
+    /// (every step's dashpot losses are summed, so it costs a pass over the
+    /// nodes a step: off by default).
+    pub energy: bool,
 }
 
 /// The probes every run stores, in this order.
@@ -116,8 +120,47 @@ pub fn read_output(t: Option<TableReader>, sections: &[Section]) -> Result<Outpu
         None | Some("double") => Precision::Double,
         Some(_) => Precision::Single,
     };
+    let energy = match t.raw("energy") {
+        None => false,
+        Some(toml::Value::Boolean(on)) => *on,
+        Some(other) => {
+            return Err(ConfigError::Invalid {
+                key: t.key_path("energy"),
+                reason: format!("expected true or false, found {other}"),
+            })
+        }
+    };
     t.finish()?;
-    Ok(Output { probes, profile_interval, precision })
+    Ok(Output { probes, profile_interval, precision, energy })
+}
+
+/// `output.energy` needs a run the discrete account covers: the explicit
+/// scheme, a bonded bit, the rig on the drawworks, no schedule or
+/// autodriller (the block at rest).
+pub fn check_energy(model: &crate::Model) -> Result<(), ConfigError> {
+    if !model.output.energy {
+        return Ok(());
+    }
+    let blocker = if model.simulation.scheme != crate::Scheme::Explicit {
+        Some("the implicit scheme")
+    } else if model.bit.contact != crate::Contact::Bonded {
+        Some("unilateral contact")
+    } else if model.rig.top != crate::TopBoundary::Drawworks {
+        Some("a prescribed top (rig.top)")
+    } else if model.schedule.is_some() || model.autodriller.is_some() {
+        Some("a schedule or an autodriller")
+    } else {
+        None
+    };
+    match blocker {
+        None => Ok(()),
+        Some(what) => Err(ConfigError::Invalid {
+            key: "output.energy".into(),
+            reason: format!(
+                "the energy budget is the explicit scheme's own account, so far for bonded runs with the block at rest; this run has {what}"
+            ),
+        }),
+    }
 }
 
 /// `top`, `collar_bottom`, `bit` or `<section name> top|bottom` as a point.
@@ -175,6 +218,7 @@ mod tests {
         assert!((mid - 500.0).abs() < 1e-3, "{mid}");
         assert_eq!(points[1..], [ProbePoint::Depth(1000.0), ProbePoint::Depth(1100.0), ProbePoint::Bit]);
         assert_eq!((output.profile_interval, output.precision), (Some(0.01), Precision::Single));
+        assert!(!output.energy && load("[output]\nenergy = true\n").unwrap().energy);
         assert_eq!(load("").unwrap(), Output::default());
     }
 
@@ -198,6 +242,8 @@ mod tests {
         }
         let text = load("[output]\nprofile_interval = \"0 s\"\n").unwrap_err().to_string();
         assert!(text.contains("`output.profile_interval`"), "{text}");
+        let text = load("[output]\nenergy = \"yes\"\n").unwrap_err().to_string();
+        assert!(text.contains("`output.energy`"), "{text}");
         let text = load("[output]\nprecision = \"half\"\n").unwrap_err().to_string();
         assert!(text.contains("`output.precision`"), "{text}");
     }

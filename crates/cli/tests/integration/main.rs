@@ -6,6 +6,7 @@ mod bounce;
 mod check;
 mod checkpoint;
 mod drilling;
+mod energy;
 mod implicit;
 mod interrupt;
 mod operations;

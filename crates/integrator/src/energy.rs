@@ -1,0 +1,192 @@
+//! The explicit scheme's own energy account: the discrete energy between
+//! levels n and n+1 that its equations balance exactly, and the work and
+//! dissipation of each boundary, so the residual is rounding.
+//!
+//! Each node's equation of the scheme (crate docs of [`crate::explicit`]),
+//! times `(uⁿ⁺¹ − uⁿ⁻¹)/2`, summed over the nodes, telescopes into
+//! `E(n+½) − E(n−½) + dt·D(n) = W(n)`: the kinetic energy at the half-step
+//! velocities, the element strain `½ k Δuⁿ Δuⁿ⁺¹` and the boundary springs
+//! averaged over n±1, `¼ k (xⁿ² + xⁿ⁺¹²)`, are [`EnergyParts`];
+//! `D` the dashpots at the centred velocities; `W` what the rock puts in
+//! (the bonded bottom). The bouncing runs' bit-level parts are shared with
+//! the contact energy tests (`tests/bounce_energy.rs`).
+
+use crate::boundary::{Bottom, RockMotion, RockSurface};
+use crate::state::{Rates, StateView};
+use bitbounce_state::{Persist, StateError, StateVisitor, VisitorExt};
+
+/// The scheme's discrete energy between two levels, J.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EnergyParts {
+    /// `½ Σ m ((uⁿ⁺¹ − uⁿ)/dt)²`: nodes, the rig mass on node 0, a bit body.
+    pub kinetic: f64,
+    /// `½ Σ k_e Δuⁿ Δuⁿ⁺¹`, the elements.
+    pub strain: f64,
+    /// `¼ k (u₀ⁿ² + u₀ⁿ⁺¹²)`, the cable/derrick spring (block at rest).
+    pub rig_spring: f64,
+    /// `¼ K (xⁿ² + xⁿ⁺¹²)`, x the shock sub's stretch (to the rock or the bit).
+    pub shock_sub: f64,
+}
+
+impl EnergyParts {
+    /// The sum, J.
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.strain + self.rig_spring + self.shock_sub
+    }
+}
+
+/// [`EnergyParts`] between the levels `lower` and `upper` (nodal
+/// displacements, m; the far end of the shock sub, m: the rock when
+/// bonded, the bit body when not; the bit body's mass, kg, 0 when bonded).
+pub fn energy_parts(view: &StateView<'_>, lower: (&[f64], f64), upper: (&[f64], f64), bit_mass: f64) -> EnergyParts {
+    let ((l, end_l), (h, end_h)) = (lower, upper);
+    let (dt, last) = (view.dt, view.collar_bottom());
+    let v = |i: usize| (h[i] - l[i]) / dt;
+    let nodes: f64 = (0..l.len()).map(|i| 0.5 * view.node_mass[i] * v(i).powi(2)).sum();
+    let kinetic = nodes + 0.5 * view.top.mass * v(0).powi(2) + 0.5 * bit_mass * ((end_h - end_l) / dt).powi(2);
+    let strain =
+        view.element_stiffness.iter().enumerate().map(|(e, k)| 0.5 * k * (h[e + 1] - h[e]) * (l[e + 1] - l[e])).sum();
+    let shock_sub = match view.bottom {
+        Bottom::ShockSub { stiffness, .. } => 0.25 * stiffness * ((h[last] - end_h).powi(2) + (l[last] - end_l).powi(2)),
+        Bottom::Rigid => 0.0,
+    };
+    EnergyParts { kinetic, strain, rig_spring: 0.25 * view.top.stiffness * (h[0] * h[0] + l[0] * l[0]), shock_sub }
+}
+
+/// The energy budget at one level, J: the parts at n+½, what was dissipated
+/// and put in from the start, and `E − E₀ + D − W`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EnergyBudget {
+    pub parts: EnergyParts,
+    /// The bit's contact (unilateral runs; 0 here).
+    pub contact: f64,
+    pub dissipated_string: f64,
+    pub dissipated_rig: f64,
+    pub dissipated_shock_sub: f64,
+    pub dissipated_contact: f64,
+    /// The rock's work on the string, J.
+    pub excitation_work: f64,
+    /// `E(n+½) − E(−½) + D − W`, J: rounding when the account is the scheme's.
+    pub residual: f64,
+}
+
+impl EnergyBudget {
+    /// Names (the `/energy/<name>` datasets) in [`Self::values`] order.
+    pub const NAMES: [&'static str; 11] = [
+        "kinetic",
+        "strain",
+        "rig_spring",
+        "shock_sub",
+        "contact",
+        "dissipated_string",
+        "dissipated_rig",
+        "dissipated_shock_sub",
+        "dissipated_contact",
+        "excitation_work",
+        "residual",
+    ];
+
+    pub fn values(&self) -> [f64; 11] {
+        let p = &self.parts;
+        [
+            p.kinetic,
+            p.strain,
+            p.rig_spring,
+            p.shock_sub,
+            self.contact,
+            self.dissipated_string,
+            self.dissipated_rig,
+            self.dissipated_shock_sub,
+            self.dissipated_contact,
+            self.excitation_work,
+            self.residual,
+        ]
+    }
+}
+
+/// Why a run has no discrete account (yet): what the account needs.
+pub const ENERGY_SCOPE: &str =
+    "the explicit scheme with a bonded bit, the rig on the drawworks with the block at rest and no schedule";
+
+/// The running account of a bonded explicit run, fed every level.
+#[derive(Debug, Clone)]
+pub struct DiscreteEnergy {
+    rock: RockSurface,
+    /// E(−½), J (set at the first level seen).
+    initial: Option<f64>,
+    budget: EnergyBudget,
+}
+
+impl DiscreteEnergy {
+    /// The account of a run on `rock` (the stepper's, without a schedule:
+    /// its levels n±1 are evaluated here exactly as the stepper does).
+    pub fn new(rock: RockSurface) -> Self {
+        DiscreteEnergy { rock, initial: None, budget: EnergyBudget::default() }
+    }
+
+    /// The budget after the latest level.
+    pub fn budget(&self) -> EnergyBudget {
+        self.budget
+    }
+
+    /// Adds level n: its dissipation and work over `dt`, the parts at n+½.
+    /// Fails (naming what it needs) on levels it cannot account for.
+    pub fn observe(&mut self, view: &StateView<'_>) -> Result<(), String> {
+        let Rates::CentralDifferences { u_prev, u_next } = view.rates else {
+            return Err(format!("the energy account needs {ENERGY_SCOPE}"));
+        };
+        if view.bit.is_some() {
+            return Err(format!("the energy account needs {ENERGY_SCOPE}"));
+        }
+        let (dt, last) = (view.dt, view.collar_bottom());
+        // The rock at n±1 as the stepper evaluates it ((n±1)·dt; −dt before the start).
+        let rock_at = |step: i64| RockMotion::of(&self.rock, step as f64 * dt);
+        let n = view.step as i64;
+        let (s_prev, s_now, s_next) = (rock_at(n - 1), view.rock, rock_at(n + 1));
+        let (end_prev, end_now, end_next) = (s_prev.displacement, s_now.displacement, s_next.displacement);
+        if self.initial.is_none() {
+            self.initial = Some(energy_parts(view, (u_prev, end_prev), (view.u, end_now), 0.0).total());
+        }
+        let b = &mut self.budget;
+        let v = |i: usize| (u_next[i] - u_prev[i]) / (2.0 * dt);
+        b.dissipated_string += dt * (0..view.u.len()).map(|i| view.node_damping[i] * v(i).powi(2)).sum::<f64>();
+        b.dissipated_rig += dt * view.top.damping * v(0).powi(2);
+        match view.bottom {
+            // The prescribed collar bottom: the rock's reaction on it, from
+            // the node's own equation, `R = m ü + c u̇ + k (u_L − u_{L−1})`.
+            Bottom::Rigid => {
+                let a = (u_next[last] - 2.0 * view.u[last] + u_prev[last]) / (dt * dt);
+                let spring = if last > 0 { view.element_stiffness[last - 1] * (view.u[last] - view.u[last - 1]) } else { 0.0 };
+                let reaction = view.node_mass[last] * a + view.node_damping[last] * v(last) + spring;
+                b.excitation_work += reaction * 0.5 * (u_next[last] - u_prev[last]);
+            }
+            // `K (ū_L − s̄) + c_s (u̇_L − ṡⁿ)` on node L: its part along the
+            // rock's move is the rock's work, the rest the spring's change
+            // and the dashpot's loss.
+            Bottom::ShockSub { stiffness, damping } => {
+                let stretch = 0.5 * (u_next[last] + u_prev[last]) - 0.5 * (end_next + end_prev);
+                let rate = v(last) - s_now.velocity;
+                b.dissipated_shock_sub += dt * damping * rate * rate;
+                b.excitation_work += -stiffness * stretch * 0.5 * (end_next - end_prev) - damping * rate * s_now.velocity * dt;
+            }
+        }
+        b.parts = energy_parts(view, (view.u, end_now), (u_next, end_next), 0.0);
+        let dissipated = b.dissipated_string + b.dissipated_rig + b.dissipated_shock_sub + b.dissipated_contact;
+        b.residual = b.parts.total() - self.initial.unwrap_or(0.0) + dissipated - b.excitation_work;
+        Ok(())
+    }
+}
+
+impl Persist for DiscreteEnergy {
+    /// The initial energy and the running integrals.
+    fn persist(&mut self, state: &mut dyn StateVisitor) -> Result<(), StateError> {
+        let mut initial = [self.initial.unwrap_or(f64::NAN)];
+        state.f64s("initial", &mut initial)?;
+        self.initial = (!initial[0].is_nan()).then_some(initial[0]);
+        let b = &mut self.budget;
+        state.f64("dissipated_string", &mut b.dissipated_string)?;
+        state.f64("dissipated_rig", &mut b.dissipated_rig)?;
+        state.f64("dissipated_shock_sub", &mut b.dissipated_shock_sub)?;
+        state.f64("excitation_work", &mut b.excitation_work)
+    }
+}
