@@ -18,6 +18,7 @@
 //! what it has.
 
 mod contour;
+mod energy;
 mod error;
 mod figure;
 mod font;

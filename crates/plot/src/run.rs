@@ -13,7 +13,7 @@ use crate::units::{display_unit, LengthScale};
 use crate::{Picture, Plan, PlotError, PlotOptions};
 
 /// Every `--what` of a run file, the default first.
-const WHATS: [&str; 10] = [
+const WHATS: [&str; 12] = [
     "forces",
     "wob",
     "hook_load",
@@ -24,6 +24,8 @@ const WHATS: [&str; 10] = [
     "acceleration",
     "contact",
     "operation",
+    "axial_force",
+    "energy",
 ];
 
 /// The probes of a run, with their names in words.
@@ -92,6 +94,20 @@ fn traces(what: &str) -> Option<(&'static str, Vec<Trace>)> {
             }],
         ),
         "operation" => ("Operation: RPM, block position, hook load and WOB", operation_traces()),
+        "axial_force" => ("Dynamic axial force, tension positive", probes("axial_force", LengthScale::Geometry)),
+        "energy" => (
+            "Energy budget (the scheme's own discrete energy)",
+            crate::energy::ENERGY_PANELS
+                .iter()
+                .map(|(dataset, title, name)| Trace {
+                    dataset: (*dataset).into(),
+                    title: (*title).into(),
+                    name,
+                    scale: LengthScale::Geometry,
+                    static_value: None,
+                })
+                .collect(),
+        ),
         _ => return None,
     })
 }

@@ -33,6 +33,12 @@ fn energy_budget_closes_and_matches_the_analytic_dissipation() {
     assert!(total_work > 0.0);
     let worst = residual.iter().fold(0.0f64, |m, r| m.max(r.abs()));
     assert!(worst <= 1e-9 * total_work, "residual {worst:e} J of {total_work:e} J");
+    // The figures of the budget and of the probes' axial force draw (PNG signature).
+    for what in ["energy", "axial_force"] {
+        let png = dir.path().join(format!("{what}.png"));
+        bitbounce().arg("plot").arg(&out).args(["--what", what, "-o"]).arg(&png).assert().success();
+        assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG", "{what}");
+    }
     for name in ["contact", "dissipated_contact", "dissipated_rig", "dissipated_shock_sub"] {
         // Seed Table 1 has no rig or shock-sub dashpot, and the bit is bonded.
         assert!(read(name).iter().all(|&v| v == 0.0), "{name}");
