@@ -284,3 +284,57 @@ pub fn print_rop(rop: &RopTracker, static_wob: f64, feed: Option<f64>, part: &st
         rop.total.depth
     );
 }
+
+/// The units of the `/summary` attribute `name` (SI, as the datasets'
+/// `units`: `1` for counts, fractions and flags, `%`, `text` for
+/// sentences); `None` for a name this list does not know.
+pub fn summary_units(name: &str) -> Option<&'static str> {
+    let series_units = |series: &str| match series {
+        s if s.starts_with("displacement_") => Some("m"),
+        s if s.starts_with("acceleration_") => Some("m/s^2"),
+        "wob" | "hook_load" | "hook_load_scenario1" | "hook_load_scenario2" => Some("N"),
+        _ => None,
+    };
+    if let Some(rest) = name.strip_prefix("steady_") {
+        for (suffix, units) in [("_amplitude", None), ("_mean", None), ("_peak", None), ("_phase", Some("rad"))] {
+            if let Some(series) = rest.strip_suffix(suffix).filter(|s| STEADY_SERIES.contains(s)) {
+                return units.or_else(|| series_units(series));
+            }
+        }
+        if rest.starts_with("contact_wob_") {
+            return Some("N");
+        }
+    }
+    for force in ["wob", "hook_load_scenario1", "hook_load_scenario2", "hook_load"] {
+        if let Some(stat) = name.strip_prefix(force).and_then(|s| s.strip_prefix('_')) {
+            match stat {
+                "min" | "max" | "mean" | "rms_fluctuation" | "fluctuation" => return Some("N"),
+                "fluctuation_percent" => return Some("%"),
+                _ => {}
+            }
+        }
+    }
+    Some(match name {
+        "static_wob" | "static_hook_load" | "buoyed_weight" | "contact_law_residual" => "N",
+        "dt" | "simulated_time" | "first_tensile_wob_time" | "steady_state_from" | "steady_part_from" => "s",
+        "courant" | "steps" | "tensile_wob_steps" | "tensile_wob_fraction" | "lift_off_count" | "steady_settled"
+        | "steady_period_change" | "steady_periods" | "lift_off_fraction" | "lift_offs" => "1",
+        "steady_verdict" | "failure" => "text",
+        "steady_decay_rate" | "bounces_per_second" => "1/s",
+        "rop_mean" | "rop_static" | "rop_feed_rate" => "m/s",
+        "rop_reduction_percent" => "%",
+        "drilled_depth" => "m",
+        n if n.starts_with("peak_acceleration_") => "m/s^2",
+        _ => return None,
+    })
+}
+
+/// The `/summary/units` table: one string attribute per `/summary`
+/// attribute, its units (`?` for one [`summary_units`] does not know, which
+/// the tests refuse).
+pub fn units_table(summary: &[(String, AttrValue)]) -> Vec<(String, AttrValue)> {
+    summary
+        .iter()
+        .map(|(name, _)| (name.clone(), AttrValue::Str(summary_units(name).unwrap_or("?").to_string())))
+        .collect()
+}

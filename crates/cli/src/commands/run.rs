@@ -368,6 +368,7 @@ pub fn execute_from(
             summary.push(("failure".into(), AttrValue::Str(error.to_string())));
         }
         writer.write_group_attributes("/summary", &summary)?;
+        writer.write_group_attributes("/summary/units", &crate::summary::units_table(&summary))?;
         if let Some(state) = &end_state {
             // The end state, to continue this run (`--resume`) or start another from it (`--initial-state`).
             writer.write_state("/restart", state)?;

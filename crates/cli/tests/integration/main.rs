@@ -17,6 +17,7 @@ mod robustness;
 mod run;
 mod settling;
 mod shard;
+mod summary_units;
 mod sweep;
 mod torque_drag;
 
