@@ -177,6 +177,29 @@ enum Command {
     },
     /// Figures of run, frequency-response, sweep and modes files (PNG or SVG).
     Plot(commands::plot::PlotArgs),
+    /// A table of a run or sweep file as CSV or Parquet (columns named with units, e.g. wob_N).
+    Export {
+        /// The run or sweep file (HDF5).
+        input: PathBuf,
+        /// OUT.csv or OUT.parquet.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Run: forces (default), probes, energy, summary; sweep: sweep.
+        #[arg(long)]
+        what: Option<String>,
+        /// Start of the time window, s (runs).
+        #[arg(long, value_name = "T")]
+        from: Option<f64>,
+        /// End of the time window, s (runs).
+        #[arg(long, value_name = "T")]
+        to: Option<f64>,
+        /// Every N-th sample of the window (N ≥ 1).
+        #[arg(long, value_name = "N")]
+        every: Option<u64>,
+        /// Replace an existing output file (never an input, a link or a directory).
+        #[arg(long)]
+        overwrite: bool,
+    },
     /// Validates a config and prints derived quantities and warnings.
     Check {
         config: PathBuf,
@@ -301,6 +324,11 @@ fn main() -> ExitCode {
             commands::modes::modes(&config, &overrides, count, output, json, overwrite)
         }
         Command::Plot(args) => commands::plot::plot(args),
+        Command::Export { input, output, what, from, to, every, overwrite } => commands::export::export(
+            &input,
+            &output,
+            &commands::export::ExportOptions { what, from, to, every, overwrite },
+        ),
         Command::TorqueDrag { config, output, overwrite, overrides, json } => {
             commands::torque_drag::torque_drag(&config, &overrides, output, json, overwrite)
         }

@@ -143,13 +143,18 @@ pub fn store_failure(error: StoreError, output: &Path) -> Failure {
 /// when `overwrite`). A failed write removes the `.partial` (ours) and is
 /// exit 1.
 pub fn write_text_file(path: &Path, text: &str, overwrite: bool) -> Result<(), Failure> {
+    write_bytes_file(path, text.as_bytes(), overwrite)
+}
+
+/// [`write_text_file`] of bytes (an exported table).
+pub fn write_bytes_file(path: &Path, bytes: &[u8], overwrite: bool) -> Result<(), Failure> {
     use std::io::Write;
     let partial = partial_path(path);
     let file = LockedFile::create_new(&partial).map_err(|e| store_failure(e, path))?;
     let written = std::fs::OpenOptions::new()
         .write(true)
         .open(file.path())
-        .and_then(|mut out| out.write_all(text.as_bytes()))
+        .and_then(|mut out| out.write_all(bytes))
         .map_err(|source| StoreError::Io { path: partial.clone(), action: "write", source })
         .and_then(|()| file.sync())
         .and_then(|()| bitbounce_store::files::rename_into_place(&partial, path, overwrite));

@@ -2,6 +2,8 @@
 
 pub mod analytic;
 pub mod check;
+pub mod export;
+pub mod export_parquet;
 pub mod merge;
 pub mod modes;
 pub mod plot;

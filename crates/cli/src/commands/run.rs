@@ -69,6 +69,9 @@ pub struct RunOptions {
 
 /// `bitbounce run`.
 pub fn run(config: &Path, options: RunOptions) -> Result<(), Failure> {
+    if let Some(output) = &options.output {
+        crate::commands::export::require_hdf5_output(output)?;
+    }
     let mut overrides = options.overrides.clone();
     if let Some(interval) = &options.checkpoint_interval {
         overrides.push(format!("simulation.checkpoint_interval={interval}"));

@@ -209,14 +209,17 @@ pub fn sweep(request: SweepRequest<'_>) -> Result<(), Failure> {
         }
         _ => None,
     };
+    let recorded = recorded_settings(&request, &settings, threads.count);
     let table = SweepTable {
         varied: &varied,
         identity: &identity,
         results: &results,
         onset: onset.as_ref(),
         dense: dense.as_deref(),
+        recorded: &recorded,
     };
-    write_sweep(&request.output, &base.resolved, &table, request.overwrite)?;
+    let config = config_as_run(&base.resolved, &settings);
+    write_sweep(&request.output, &config, &table, request.overwrite)?;
     journal.remove().runtime()?;
     if !request.quiet {
         print_table(&varied, first, &results, onset.as_ref());
@@ -487,10 +490,42 @@ struct SweepTable<'a> {
     onset: Option<&'a Onset>,
     /// The analytic curve on its own fine grid (one varied RPM, `--analytic`).
     dense: Option<&'a [ResponsePoint]>,
+    /// The settings that shaped the sweep ([`recorded_settings`]).
+    recorded: &'a [(String, AttrValue)],
+}
+
+/// The `/sweep` attributes of every setting that shaped the cases:
+/// `max_duration` (s) and `max_duration_given` (the `--max-duration` text,
+/// empty: the config's duration, extended to the transient's decay),
+/// `tolerance` (1) and `tolerance_given` (whether `--tolerance` set it),
+/// `threads` (the worker threads used), `vary_given` (each `--vary` as typed).
+fn recorded_settings(request: &SweepRequest<'_>, settings: &SweepSettings, threads: usize) -> Vec<(String, AttrValue)> {
+    vec![
+        ("max_duration".into(), AttrValue::F64(settings.max_duration)),
+        ("max_duration_given".into(), AttrValue::Str(request.max_duration.clone().unwrap_or_default())),
+        ("extend_to_decay".into(), AttrValue::Bool(settings.extend_to_decay)),
+        ("tolerance".into(), AttrValue::F64(settings.tolerance)),
+        ("tolerance_given".into(), AttrValue::Bool(request.tolerance.is_some())),
+        ("threads".into(), AttrValue::U64(threads as u64)),
+        // Each `--vary` as typed, one per line.
+        ("vary_given".into(), AttrValue::Str(request.vary.join("\n"))),
+    ]
+}
+
+/// The stored config as the cases ran it: `simulation.duration` the
+/// sweep's longest case time and `simulation.steady_tolerance` its
+/// tolerance (the config's own values otherwise say what did not happen).
+fn config_as_run(resolved: &str, settings: &SweepSettings) -> String {
+    let Ok(mut root) = resolved.parse::<toml::Table>() else { return resolved.to_string() };
+    if let Some(toml::Value::Table(simulation)) = root.get_mut("simulation") {
+        simulation.insert("duration".into(), toml::Value::String(format!("{} s", settings.max_duration)));
+        simulation.insert("steady_tolerance".into(), toml::Value::Float(settings.tolerance));
+    }
+    toml::to_string(&root).unwrap_or_else(|_| resolved.to_string())
 }
 
 fn write_sweep(output: &Path, config: &str, table: &SweepTable<'_>, overwrite: bool) -> Result<(), Failure> {
-    let SweepTable { varied, identity, results, onset, dense } = *table;
+    let SweepTable { varied, identity, results, onset, dense, recorded } = *table;
     let mut columns = Vec::new();
     let first = identity.shard.as_ref().map_or(0, |(_, cases)| cases.start);
     if let Some(points) = dense {
@@ -549,6 +584,7 @@ fn write_sweep(output: &Path, config: &str, table: &SweepTable<'_>, overwrite: b
         ),
     ];
     sweep_attrs.extend(identity.attributes(&whole_sweep));
+    sweep_attrs.extend(recorded.iter().cloned());
     let mut group_attrs = vec![("/sweep".to_string(), sweep_attrs)];
     for v in varied {
         group_attrs.push((

@@ -24,7 +24,7 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The time-domain figures of a case, with their units, in column order.
-pub const QUANTITIES: [(&str, &str); 18] = [
+pub const QUANTITIES: [(&str, &str); 25] = [
     ("amplitude_top", "m"),
     ("amplitude_collar_bottom", "m"),
     ("amplitude_bit", "m"),
@@ -43,6 +43,15 @@ pub const QUANTITIES: [(&str, &str); 18] = [
     ("rop_reduction_percent", "%"),
     ("decay_rate", "1/s"),
     ("transient_decay_time", "s"),
+    // Extremes over every step of the whole run (start-up included), and
+    // the bounces of its steady part (unilateral; NaN when bonded).
+    ("peak_wob", "N"),
+    ("min_wob", "N"),
+    ("peak_contact_force", "N"),
+    ("peak_bit_acceleration", "m/s^2"),
+    ("bounces_per_second", "1/s"),
+    ("mean_flight_time", "s"),
+    ("peak_hook_load", "N"),
 ];
 
 /// The analytic figures, with their units, in column order.
@@ -223,6 +232,7 @@ pub fn run_case(prepared: &Prepared, settings: &SweepSettings, interrupt: &Atomi
     let amplitude = |series: &str| if failure.is_some() { f64::NAN } else { simulated.steady_amplitude(series) };
     let wob = amplitude("wob");
     let wob_mean = model.bit.wob;
+    let extreme = |value: f64| if failure.is_some() { f64::NAN } else { value };
     let time_domain = [
         amplitude("displacement_top"),
         amplitude("displacement_collar_bottom"),
@@ -254,6 +264,25 @@ pub fn run_case(prepared: &Prepared, settings: &SweepSettings, interrupt: &Atomi
         },
         prepared.decay_rate.unwrap_or(f64::NAN),
         prepared.decay_rate.map_or(f64::NAN, |rate| transient_decay_time(rate, model.bit.ramp, settings.tolerance)),
+        extreme(simulated.statistics.wob.max),
+        extreme(simulated.statistics.wob.min),
+        // The largest force of any landing (unilateral), NaN when bonded or without one.
+        match &simulated.bounce {
+            Some(bounce) if failure.is_none() => {
+                bounce.bounces.iter().map(|b| b.peak_impact_force).filter(|f| f.is_finite()).fold(f64::NAN, f64::max)
+            }
+            _ => f64::NAN,
+        },
+        extreme(simulated.statistics.acceleration_bit.peak_magnitude()),
+        match &simulated.bounce {
+            Some(bounce) if failure.is_none() => bounce.bounces_per_second(),
+            _ => f64::NAN,
+        },
+        match &simulated.bounce {
+            Some(bounce) if failure.is_none() => mean_flight_time(bounce),
+            _ => f64::NAN,
+        },
+        extreme(simulated.statistics.hook_load.max),
     ];
     let analytic = settings.analytic.then(|| {
         let omega = model.bit.excitation_angular_frequency();
@@ -271,6 +300,16 @@ pub fn run_case(prepared: &Prepared, settings: &SweepSettings, interrupt: &Atomi
         }
     });
     Some(CaseResult { time_domain, analytic, failure })
+}
+
+/// Mean duration of the finished flights of the steady part, s (NaN: none).
+fn mean_flight_time(bounce: &bitbounce_coupling::bounce::BounceTracker) -> f64 {
+    let flights: Vec<f64> = bounce.steady_bounces().map(|b| b.flight_duration()).filter(|d| d.is_finite()).collect();
+    if flights.is_empty() {
+        f64::NAN
+    } else {
+        flights.iter().sum::<f64>() / flights.len() as f64
+    }
 }
 
 /// Fraction of a period a bonded WOB `mean + A sin(ωt + φ)` is tensile —

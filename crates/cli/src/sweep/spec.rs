@@ -74,7 +74,9 @@ pub fn parse_vary(text: &str) -> Result<Varied, Failure> {
         }
         (0..count as u64)
             .map(|i| {
+                // Twelve significant digits: `0.1:0.5:0.1` gives 0.3, not 0.30000000000000004.
                 let value = start + i as f64 * step;
+                let value: f64 = format!("{value:.11e}").parse().unwrap_or(value);
                 if unit.is_empty() {
                     format!("{value}")
                 } else {

@@ -7,6 +7,7 @@ mod check;
 mod checkpoint;
 mod drilling;
 mod energy;
+mod export;
 mod implicit;
 mod interrupt;
 mod operations;
