@@ -20,6 +20,7 @@ mod settling;
 mod shard;
 mod summary_units;
 mod sweep;
+mod sweep_records;
 mod torque_drag;
 
 use std::path::PathBuf;
