@@ -141,12 +141,7 @@ pub fn push_probe(
         Place::Bit => row.extend([bit.displacement, bit.velocity, bit.acceleration, bit.axial_force]),
         Place::String { node, weight } => {
             let at = |i: usize| {
-                [
-                    view.displacement(i),
-                    view.velocity(i),
-                    view.acceleration(i),
-                    forces.at(view, ends.0, ends.1, i),
-                ]
+                [view.displacement(i), view.velocity(i), view.acceleration(i), forces.at(view, ends.0, ends.1, i)]
             };
             let here = at(node);
             if weight == 0.0 {

@@ -2,6 +2,7 @@
 //! hook loads and updates the run statistics; every output stride it stores
 //! one sample of every series of the HDF5 layout (docs/contract.md).
 
+use crate::probes::{probes, push_probe, BitReading, NodalForces, ProbeSampler, PROBE_QUANTITIES};
 use bitbounce_coupling::bounce::{BounceTracker, ContactSample, SubstepContact};
 use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{CoupledForces, ForceInputs, RunStatistics, StaticState, SteadyStateTracker};
@@ -10,7 +11,6 @@ use bitbounce_mesh::Mesh;
 use bitbounce_model::Model;
 use bitbounce_state::{scoped, Persist, StateError, StateVisitor, VisitorExt};
 use bitbounce_store::{AttrValue, BackgroundWriter, RunWriter, SeriesSpec, SeriesType, StoreError};
-use crate::probes::{probes, push_probe, BitReading, NodalForces, ProbeSampler, PROBE_QUANTITIES};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Samples handed to the writer thread at a time (one HDF5 chunk's worth).

@@ -317,8 +317,16 @@ pub fn summary_units(name: &str) -> Option<&'static str> {
     Some(match name {
         "static_wob" | "static_hook_load" | "buoyed_weight" | "contact_law_residual" => "N",
         "dt" | "simulated_time" | "first_tensile_wob_time" | "steady_state_from" | "steady_part_from" => "s",
-        "courant" | "steps" | "tensile_wob_steps" | "tensile_wob_fraction" | "lift_off_count" | "steady_settled"
-        | "steady_period_change" | "steady_periods" | "lift_off_fraction" | "lift_offs" => "1",
+        "courant"
+        | "steps"
+        | "tensile_wob_steps"
+        | "tensile_wob_fraction"
+        | "lift_off_count"
+        | "steady_settled"
+        | "steady_period_change"
+        | "steady_periods"
+        | "lift_off_fraction"
+        | "lift_offs" => "1",
         "steady_verdict" | "failure" => "text",
         "steady_decay_rate" | "bounces_per_second" => "1/s",
         "rop_mean" | "rop_static" | "rop_feed_rate" => "m/s",

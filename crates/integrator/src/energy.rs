@@ -47,7 +47,9 @@ pub fn energy_parts(view: &StateView<'_>, lower: (&[f64], f64), upper: (&[f64], 
     let strain =
         view.element_stiffness.iter().enumerate().map(|(e, k)| 0.5 * k * (h[e + 1] - h[e]) * (l[e + 1] - l[e])).sum();
     let shock_sub = match view.bottom {
-        Bottom::ShockSub { stiffness, .. } => 0.25 * stiffness * ((h[last] - end_h).powi(2) + (l[last] - end_l).powi(2)),
+        Bottom::ShockSub { stiffness, .. } => {
+            0.25 * stiffness * ((h[last] - end_h).powi(2) + (l[last] - end_l).powi(2))
+        }
         Bottom::Rigid => 0.0,
     };
     EnergyParts { kinetic, strain, rig_spring: 0.25 * view.top.stiffness * (h[0] * h[0] + l[0] * l[0]), shock_sub }
@@ -156,7 +158,8 @@ impl DiscreteEnergy {
             // the node's own equation, `R = m ü + c u̇ + k (u_L − u_{L−1})`.
             Bottom::Rigid => {
                 let a = (u_next[last] - 2.0 * view.u[last] + u_prev[last]) / (dt * dt);
-                let spring = if last > 0 { view.element_stiffness[last - 1] * (view.u[last] - view.u[last - 1]) } else { 0.0 };
+                let spring =
+                    if last > 0 { view.element_stiffness[last - 1] * (view.u[last] - view.u[last - 1]) } else { 0.0 };
                 let reaction = view.node_mass[last] * a + view.node_damping[last] * v(last) + spring;
                 b.excitation_work += reaction * 0.5 * (u_next[last] - u_prev[last]);
             }
@@ -167,7 +170,8 @@ impl DiscreteEnergy {
                 let stretch = 0.5 * (u_next[last] + u_prev[last]) - 0.5 * (end_next + end_prev);
                 let rate = v(last) - s_now.velocity;
                 b.dissipated_shock_sub += dt * damping * rate * rate;
-                b.excitation_work += -stiffness * stretch * 0.5 * (end_next - end_prev) - damping * rate * s_now.velocity * dt;
+                b.excitation_work +=
+                    -stiffness * stretch * 0.5 * (end_next - end_prev) - damping * rate * s_now.velocity * dt;
             }
         }
         b.parts = energy_parts(view, (view.u, end_now), (u_next, end_next), 0.0);

@@ -15,8 +15,8 @@
 //! half-step one. The residual is checked to fall at second order with dt.
 
 use bitbounce_integrator::{
-    energy_parts, run, DiscreteEnergy, BitContact, Bottom, ExplicitStepper, ImplicitStepper, Observer, ObserverError, Rates, RockSurface, Scheduled,
-    StateView, Stepper, Top,
+    energy_parts, run, BitContact, Bottom, DiscreteEnergy, ExplicitStepper, ImplicitStepper, Observer, ObserverError,
+    Rates, RockSurface, Scheduled, StateView, Stepper, Top,
 };
 use bitbounce_mesh::Mesh;
 use bitbounce_model::Section;

@@ -22,12 +22,12 @@ pub mod well;
 
 pub use error::ConfigError;
 pub use load::{load_file, load_str, load_str_in, LoadedConfig};
+pub use output::{Output, Precision, Probe, ProbePoint, DEFAULT_PROBES};
 pub use overrides::{apply_override, parse_override};
 pub use problem::{
     Autodriller, Bit, Checkpoints, Contact, Fluid, LinearSolver, Model, Rig, RopModel, Scheme, Section, ShockSub,
     Simulation, TopBoundary,
 };
-pub use output::{Output, Precision, Probe, ProbePoint, DEFAULT_PROBES};
 pub use text_file::read_config_text;
 pub use units::STANDARD_GRAVITY;
 pub use well::{Friction, FrictionInterval, SectionDiameters, Station, Survey, Well};

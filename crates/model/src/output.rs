@@ -67,7 +67,11 @@ pub fn read_output(t: Option<TableReader>, sections: &[Section]) -> Result<Outpu
     for mut p in t.optional_table_array("probes")?.unwrap_or_default() {
         let name = p.optional_string("name")?.map(str::trim).unwrap_or("");
         let valid = !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c));
-        p.require("name", valid, "every probe needs a name of letters, digits, '_', '-' or '.' (it names /probes/<name>)")?;
+        p.require(
+            "name",
+            valid,
+            "every probe needs a name of letters, digits, '_', '-' or '.' (it names /probes/<name>)",
+        )?;
         p.require(
             "name",
             !DEFAULT_PROBES.contains(&name) && !probes.iter().any(|q| q.name == name),

@@ -132,7 +132,9 @@ pub fn read_table(reader: &RunReader, input: &Path, options: &ExportOptions) -> 
     };
     match what {
         "summary" => {
-            for name in reader.attribute_names("/summary").bad_input_with(format!("{}: no /summary", input.display()))? {
+            for name in
+                reader.attribute_names("/summary").bad_input_with(format!("{}: no /summary", input.display()))?
+            {
                 let value = match reader.attribute("/summary", &name) {
                     Ok(AttrValue::F64(v)) => v,
                     Ok(AttrValue::U64(v)) => v as f64,

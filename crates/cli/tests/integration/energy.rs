@@ -67,7 +67,10 @@ fn energy_budget_closes_and_matches_the_analytic_dissipation() {
     let put_in = rate(&work);
     for (what, value) in [("string dissipation", dissipated), ("rock's work", put_in)] {
         let error = (value - analytic).abs() / analytic;
-        eprintln!("{what}: {value} W vs analytic {analytic} W ({error:.2e}); worst residual {:.2e} of the work", worst / total_work);
+        eprintln!(
+            "{what}: {value} W vs analytic {analytic} W ({error:.2e}); worst residual {:.2e} of the work",
+            worst / total_work
+        );
         assert!(error <= 2e-3, "{what}: {value} W vs analytic {analytic} W ({error:.2e})");
     }
 }

@@ -52,9 +52,17 @@ fn exports_round_trip_bit_for_bit() {
     let run = dir.path().join("run.h5");
     let cfg = dir.path().join("probes.toml");
     let text = std::fs::read_to_string(config("seed-table1.toml")).unwrap();
-    std::fs::write(&cfg, format!("{text}\n[output]\nenergy = true\n[[output.probes]]\nname = \"mid\"\ndepth = \"100 m\"\n"))
-        .unwrap();
-    bitbounce().args(["run", "--quiet", "--set", "simulation.duration=1.5 s", "-o"]).arg(&run).arg(&cfg).assert().success();
+    std::fs::write(
+        &cfg,
+        format!("{text}\n[output]\nenergy = true\n[[output.probes]]\nname = \"mid\"\ndepth = \"100 m\"\n"),
+    )
+    .unwrap();
+    bitbounce()
+        .args(["run", "--quiet", "--set", "simulation.duration=1.5 s", "-o"])
+        .arg(&run)
+        .arg(&cfg)
+        .assert()
+        .success();
     let file = RunReader::open(&run).unwrap();
     let time = file.series_f64("/time").unwrap();
     for extension in ["csv", "parquet"] {

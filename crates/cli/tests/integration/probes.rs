@@ -79,7 +79,13 @@ fn probes_match_the_analytic_steady_state_at_their_depths() {
     let text = std::fs::read_to_string(config("seed-table1.toml")).unwrap();
     std::fs::write(&cfg, format!("{text}\n{PROBES}")).unwrap();
     let out = dir.path().join("run.h5");
-    bitbounce().args(["run", "--quiet", "-o"]).arg(&out).arg(&cfg).args(RESONANCE.map(|s| format!("--set={s}"))).assert().success();
+    bitbounce()
+        .args(["run", "--quiet", "-o"])
+        .arg(&out)
+        .arg(&cfg)
+        .args(RESONANCE.map(|s| format!("--set={s}")))
+        .assert()
+        .success();
 
     let overrides: Vec<String> = RESONANCE.iter().map(|s| s.to_string()).collect();
     let model = bitbounce_model::load_file(&cfg, &overrides).unwrap().model;

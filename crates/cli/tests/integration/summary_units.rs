@@ -20,7 +20,8 @@ fn every_summary_attribute_has_units() {
         let names = file.attribute_names("/summary").unwrap();
         assert!(names.len() > 40, "{name}: {names:?}");
         for attribute in &names {
-            let units = file.attribute_string("/summary/units", attribute).unwrap_or_else(|e| panic!("{attribute}: {e}"));
+            let units =
+                file.attribute_string("/summary/units", attribute).unwrap_or_else(|e| panic!("{attribute}: {e}"));
             assert!(units != "?" && !units.is_empty(), "{name}: /summary/{attribute} has units {units:?}");
         }
         for (attribute, expected) in [
