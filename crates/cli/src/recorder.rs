@@ -118,6 +118,12 @@ pub struct Recorder<'a> {
     row: Vec<f64>,
     /// `output.energy`: the scheme's energy account, fed every step.
     energy: Option<DiscreteEnergy>,
+    /// `output.profile_interval` as steps: a `/profiles` snapshot every so many.
+    profile_stride: Option<u64>,
+    /// Snapshots taken so far.
+    pub profiles_taken: u64,
+    /// One snapshot, reused.
+    snapshot: Vec<f64>,
 }
 
 impl<'a> Recorder<'a> {
@@ -151,6 +157,9 @@ impl<'a> Recorder<'a> {
             row: Vec::with_capacity(names.len()),
             names,
             energy: model.output.energy.then(|| DiscreteEnergy::new(RockSurface::from_model(model))),
+            profile_stride: None,
+            profiles_taken: 0,
+            snapshot: Vec::new(),
         }
     }
 
@@ -159,6 +168,12 @@ impl<'a> Recorder<'a> {
     pub fn track_bounces(&mut self, contact: Option<BitContact>, steady_from: f64) {
         self.contact = contact;
         self.bounce = contact.map(|_| BounceTracker::new(steady_from));
+    }
+
+    /// Stores a `/profiles` snapshot at every `stride`-th step (steps
+    /// that are multiples of it), when there is a writer.
+    pub fn record_profiles(&mut self, stride: u64) {
+        self.profile_stride = Some(stride.max(1));
     }
 
     /// Raise `flag` (the run loop's stop flag) as soon as the steady state
@@ -254,6 +269,19 @@ impl Observer for Recorder<'_> {
             stats.acceleration_bit.include(sub.acceleration_max);
         }
 
+        if let (Some(stride), Some(writer)) = (self.profile_stride, self.writer.as_mut()) {
+            if view.step % stride == 0 {
+                let nodes = view.u.len();
+                let snapshot = &mut self.snapshot;
+                snapshot.clear();
+                snapshot.push(view.time);
+                snapshot.extend((0..nodes).map(|i| self.nodal_forces.at(view, ends.top, ends.bottom, i)));
+                snapshot.extend_from_slice(view.u);
+                snapshot.extend((0..nodes).map(|i| view.velocity(i)));
+                writer.push_profile(snapshot)?;
+                self.profiles_taken += 1;
+            }
+        }
         if view.step == self.next_sample {
             self.next_sample += self.output_stride;
             self.stored += 1;
@@ -355,6 +383,9 @@ impl Persist for Recorder<'_> {
         state.constant("output_stride", self.output_stride as f64)?;
         state.u64("next_sample", &mut self.next_sample)?;
         state.u64("stored", &mut self.stored)?;
+        if self.profile_stride.is_some() {
+            state.u64("profiles_taken", &mut self.profiles_taken)?;
+        }
         state.f64("last_time", &mut self.last_time)?;
         state.usize("periods_checked", &mut self.periods_checked)?;
         scoped(state, "statistics", &mut self.statistics)?;

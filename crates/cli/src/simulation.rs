@@ -200,6 +200,11 @@ fn simulate_with<S: Stepper>(
         steady = steady.with_transient_decay(rate, model.bit.ramp);
     }
     let mut recorder = Recorder::new(writer, prepared.statics.clone(), plan.output_stride, steady, mesh, model);
+    if let Some(interval) = model.output.profile_interval {
+        // A whole number of output strides, so every snapshot is also a sample.
+        let strides = (interval / (plan.dt * plan.output_stride as f64)).round().max(1.0) as u64;
+        recorder.record_profiles(strides * plan.output_stride);
+    }
     if until.settled {
         recorder.stop_when_settled(until.stop);
     }

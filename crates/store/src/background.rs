@@ -22,6 +22,8 @@ type Outcome = Option<(RunWriter, Result<(), StoreError>)>;
 /// What goes to the writer thread: rows, or a request to make them durable.
 enum Message {
     Block(Vec<f64>),
+    /// One `/profiles` snapshot ([`RunWriter::push_profile`]).
+    Profile(Vec<f64>),
     /// [`RunWriter::sync`], answered with the samples written so far.
     Sync(SyncSender<Result<(usize, Vec<f64>), StoreError>>),
 }
@@ -65,6 +67,13 @@ impl BackgroundWriter {
             for message in blocks {
                 let mut block = match message {
                     Message::Block(block) => block,
+                    Message::Profile(snapshot) => {
+                        // The rows before it first: the file's order is the run's.
+                        if let Err(error) = writer.push_profile(&snapshot) {
+                            return Some((writer, Err(error)));
+                        }
+                        continue;
+                    }
                     Message::Sync(reply) => {
                         let synced = writer.sync();
                         let failed = synced.is_err();
@@ -184,6 +193,28 @@ impl BackgroundWriter {
                 result.and(Err(stopped))
             }
             _ => Err(stopped),
+        }
+    }
+
+    /// Appends one `/profiles` snapshot (as [`RunWriter::push_profile`]),
+    /// after the rows pushed before it.
+    pub fn push_profile(&mut self, snapshot: &[f64]) -> Result<(), StoreError> {
+        match &mut self.mode {
+            Mode::Inline(writer) => writer.push_profile(snapshot),
+            Mode::Failed(_) => Err(StoreError::WriterStopped { path: self.path.clone() }),
+            Mode::Threaded { .. } => {
+                if !self.block.is_empty() {
+                    self.hand_over()?;
+                }
+                let Mode::Threaded { sender, .. } = &self.mode else {
+                    return Err(StoreError::WriterStopped { path: self.path.clone() });
+                };
+                if sender.send(Message::Profile(snapshot.to_vec())).is_ok() {
+                    Ok(())
+                } else {
+                    self.stopped_thread()
+                }
+            }
         }
     }
 

@@ -14,6 +14,7 @@ use hdf5::{Dataset, Extent, File, Group, H5Type};
 
 use crate::attrs::{components, ensure_group, h5err, invalid, write_attr};
 use crate::files::{rename_into_place, unlocked_access, LockedFile};
+use crate::profiles::ProfileSet;
 use crate::{partial_path, AttrValue, StoreError};
 
 /// Deflate (zlib) level used for the time-series datasets.
@@ -106,6 +107,8 @@ pub struct RunWriter {
     chunk_len: usize,
     buffered: usize,
     flushed: usize,
+    /// `/profiles`, when declared.
+    profiles: Option<ProfileSet>,
 }
 
 impl RunWriter {
@@ -157,6 +160,7 @@ impl RunWriter {
                 chunk_len,
                 buffered: 0,
                 flushed: 0,
+                profiles: None,
             }),
             Err(e) => {
                 drop(file);
@@ -218,7 +222,32 @@ impl RunWriter {
             chunk_len,
             buffered: 0,
             flushed: samples,
+            profiles: None,
         })
+    }
+
+    /// Declares `/profiles` for `nodes` nodes (a new file), or opens them
+    /// cut to `resumed` snapshots (a resumed one): see [`crate::PROFILE_FIELDS`].
+    pub fn with_profiles(&mut self, nodes: usize, resumed: Option<usize>) -> Result<(), StoreError> {
+        self.profiles = Some(match resumed {
+            None => ProfileSet::create(&self.file, &self.partial_path, nodes)?,
+            Some(count) => ProfileSet::reopen(&self.file, &self.partial_path, nodes, count)?,
+        });
+        Ok(())
+    }
+
+    /// Appends one snapshot to `/profiles`, written at once:
+    /// `[time, axial_force × nodes, displacement × nodes, velocity × nodes]`.
+    pub fn push_profile(&mut self, row: &[f64]) -> Result<(), StoreError> {
+        match self.profiles.as_mut() {
+            Some(profiles) => profiles.push(&self.partial_path, row),
+            None => Err(invalid(&self.partial_path, "/profiles", "no profiles were declared")),
+        }
+    }
+
+    /// Snapshots in `/profiles` (0 without).
+    pub fn profiles(&self) -> usize {
+        self.profiles.as_ref().map_or(0, ProfileSet::len)
     }
 
     /// Whether [`Self::finish`] may replace an existing final file
@@ -382,8 +411,8 @@ impl RunWriter {
     pub fn finish(mut self, status: RunStatus) -> Result<PathBuf, StoreError> {
         self.write_buffers()?;
         write_attr(&self.partial_path, "/", &self.file, "status", &AttrValue::Str(status.as_str().to_owned()))?;
-        let RunWriter { file, lock, replace, final_path, partial_path, series, .. } = self;
-        drop(series);
+        let RunWriter { file, lock, replace, final_path, partial_path, series, profiles, .. } = self;
+        drop((series, profiles));
         file.flush().and_then(|()| file.close()).map_err(|e| h5err(&partial_path, "closing the file".into(), e))?;
         // Durable before it takes the final name: a closed-looking file is never short.
         lock.sync()?;
@@ -394,8 +423,8 @@ impl RunWriter {
 
     /// Closes the file and removes it (used when building a file failed half-way).
     pub(crate) fn abandon(self) {
-        let RunWriter { file, lock, partial_path, series, .. } = self;
-        drop(series);
+        let RunWriter { file, lock, partial_path, series, profiles, .. } = self;
+        drop((series, profiles));
         drop(file);
         // Ours (created exclusively), so ours to remove.
         let _ = std::fs::remove_file(partial_path);

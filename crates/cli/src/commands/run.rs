@@ -260,21 +260,26 @@ fn open_writer(prepared: &Prepared, output: &Path, start: &StartFrom, overwrite:
         let mut writer =
             RunWriter::create(output, &root, &series, CHUNK_SAMPLES).map_err(|e| store_failure(e, output))?;
         writer.write_array("/mesh/x", "m", &mesh.x).runtime()?;
+        if model.output.profile_interval.is_some() {
+            writer.with_profiles(mesh.nodes(), None).runtime()?;
+        }
         writer.write_group_attributes("/", &[("kind".into(), AttrValue::Str("run".into()))]).runtime()?;
         Ok(writer.replacing(overwrite))
     };
     match start {
         StartFrom::Rest | StartFrom::Initial(_) => fresh(),
         StartFrom::Resume(Resumed { saved, from_checkpoint: true }) => {
-            RunWriter::reopen(output, &series, CHUNK_SAMPLES, saved_samples(&saved.record))
-                .map(|w| w.replacing(true))
-                .map_err(|e| resume_failure(e, output))
+            let mut writer = RunWriter::reopen(output, &series, CHUNK_SAMPLES, saved_samples(&saved.record))
+                .map_err(|e| resume_failure(e, output))?;
+            reopen_profiles(&mut writer, prepared, &saved.record).map_err(|e| resume_failure(e, output))?;
+            Ok(writer.replacing(true))
         }
         StartFrom::Resume(Resumed { saved, from_checkpoint: false }) => {
             let partial = partial_path(output);
             bitbounce_store::files::copy_to_new(output, &partial).map_err(|e| store_failure(e, output))?;
             let mut writer = RunWriter::reopen(output, &series, CHUNK_SAMPLES, saved_samples(&saved.record))
                 .map_err(|e| resume_failure(e, output))?;
+            reopen_profiles(&mut writer, prepared, &saved.record).map_err(|e| resume_failure(e, output))?;
             for object in ["/summary", "/events", "/restart"] {
                 writer.remove_object(object).runtime()?;
             }
@@ -284,6 +289,22 @@ fn open_writer(prepared: &Prepared, output: &Path, start: &StartFrom, overwrite:
             Ok(writer.replacing(true))
         }
     }
+}
+
+/// A resumed run's `/profiles`, cut to the snapshots its saved state had taken.
+fn reopen_profiles(
+    writer: &mut RunWriter,
+    prepared: &Prepared,
+    record: &StateRecord,
+) -> Result<(), bitbounce_store::StoreError> {
+    if prepared.model().output.profile_interval.is_none() {
+        return Ok(());
+    }
+    let taken = match record.entries.get("recorder/profiles_taken") {
+        Some(StateArray::U64(v)) => v.first().copied().unwrap_or(0) as usize,
+        _ => 0,
+    };
+    writer.with_profiles(prepared.mesh.nodes(), Some(taken))
 }
 
 fn resume_failure(error: bitbounce_store::StoreError, output: &Path) -> Failure {

@@ -14,6 +14,7 @@ mod operations;
 mod output_files;
 mod plot;
 mod probes;
+mod profiles;
 mod robustness;
 mod run;
 mod settling;

@@ -1,0 +1,79 @@
+//! `output.profile_interval`: snapshots of the whole string under `/profiles`.
+
+use super::{bitbounce, config};
+use bitbounce_store::RunReader;
+
+/// The snapshots are the probes' numbers at the probes' nodes, exactly (one
+/// nodal field feeds both), at the samples they share; 2-D, time × node,
+/// one row per interval, the nodes those of `/mesh/x`; and a checkpointed,
+/// killed and resumed run ends with the same profiles bit for bit.
+#[test]
+fn profiles_equal_the_probes_at_their_nodes() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("profiles.toml");
+    let text = std::fs::read_to_string(config("seed-table1.toml")).unwrap();
+    // 5000 in and the crossover (9400 in) are nodes of the 10 in mesh.
+    let output = "[output]\nprofile_interval = \"10 ms\"\n\
+                  [[output.probes]]\nname = \"node500\"\ndepth = \"5000 in\"\n\
+                  [[output.probes]]\nname = \"crossover\"\nat = \"drill pipe bottom\"\n";
+    std::fs::write(&cfg, format!("{text}\n{output}")).unwrap();
+    let out = dir.path().join("run.h5");
+    bitbounce().args(["run", "--quiet", "--set", "simulation.duration=2 s", "-o"]).arg(&out).arg(&cfg).assert().success();
+    let file = RunReader::open(&out).unwrap();
+    let x = file.series_f64("/mesh/x").unwrap();
+    let nodes = x.len();
+    let snapshot_time = file.series_f64("/profiles/time").unwrap();
+    for (field, units) in [("axial_force", "N"), ("displacement", "m"), ("velocity", "m/s")] {
+        let path = format!("/profiles/{field}");
+        assert_eq!(file.units(&path).unwrap(), units);
+        let (_, shape) = file.dataset_type(&path).unwrap();
+        assert_eq!(shape, vec![snapshot_time.len(), nodes], "{path}");
+    }
+    // Every 10 ms as a whole number of output intervals (1 ms → 20 steps of
+    // 49.5 µs: 9.9 ms) from t = 0 to the end of the 2 s.
+    let interval = snapshot_time[1] - snapshot_time[0];
+    assert!((interval - 0.01).abs() <= 5e-4, "{interval}");
+    assert_eq!(snapshot_time.len(), (2.0 / interval + 1e-9).floor() as usize + 1);
+    let time = file.series_f64("/time").unwrap();
+    for (probe, node) in [("top", 0), ("node500", 500), ("crossover", 940), ("collar_bottom", nodes - 1)] {
+        let depth = file.attribute_f64(&format!("/probes/{probe}/displacement"), "depth").unwrap();
+        assert_eq!(x[node], depth, "{probe}");
+        for (field, quantity) in [("axial_force", "axial_force"), ("displacement", "displacement"), ("velocity", "velocity")]
+        {
+            let profile = file.series_f64(&format!("/profiles/{field}")).unwrap();
+            let series = file.series_f64(&format!("/probes/{probe}/{quantity}")).unwrap();
+            let mut matched = 0;
+            for (k, t) in snapshot_time.iter().enumerate() {
+                if let Some(i) = time.iter().position(|s| s == t) {
+                    let (a, b) = (profile[k * nodes + node], series[i]);
+                    assert_eq!(a.to_bits(), b.to_bits(), "{probe} {field} at t = {t}: {a} vs {b}");
+                    matched += 1;
+                }
+            }
+            assert_eq!(matched, snapshot_time.len(), "{probe}: every snapshot is a sample");
+        }
+    }
+
+    // Checkpoints every 0.5 s, stopped after the second by a shorter run, then resumed:
+    // the profiles are the uninterrupted run's.
+    let resumed = dir.path().join("resumed.h5");
+    bitbounce()
+        .args(["run", "--quiet", "--set", "simulation.duration=1.2 s", "--checkpoint-interval", "0.5 s", "-o"])
+        .arg(&resumed)
+        .arg(&cfg)
+        .assert()
+        .success();
+    bitbounce()
+        .args(["run", "--quiet", "--resume", "--set", "simulation.duration=2 s", "-o"])
+        .arg(&resumed)
+        .arg(&cfg)
+        .assert()
+        .success();
+    let again = RunReader::open(&resumed).unwrap();
+    for field in ["time", "axial_force", "displacement", "velocity"] {
+        let path = format!("/profiles/{field}");
+        let (a, b) = (file.series_f64(&path).unwrap(), again.series_f64(&path).unwrap());
+        assert_eq!(a.len(), b.len(), "{path}");
+        assert!(a.iter().zip(&b).all(|(p, q)| p.to_bits() == q.to_bits()), "{path} differs after the resume");
+    }
+}
