@@ -55,8 +55,10 @@ impl ProfileSet {
     /// Opens the `/profiles` of a file being resumed, cut to `count` snapshots.
     pub(crate) fn reopen(file: &File, path: &Path, nodes: usize, count: usize) -> Result<Self, StoreError> {
         let open = |name: &str| {
-            file.dataset(&format!("/profiles/{name}"))
-                .map_err(|_| StoreError::MissingObject { path: path.to_path_buf(), object: format!("/profiles/{name}") })
+            file.dataset(&format!("/profiles/{name}")).map_err(|_| StoreError::MissingObject {
+                path: path.to_path_buf(),
+                object: format!("/profiles/{name}"),
+            })
         };
         let time = open("time")?;
         let found = time.shape().first().copied().unwrap_or(0);

@@ -11,7 +11,7 @@ use bitbounce_store::{AttrValue, RunReader};
 use std::path::Path;
 
 /// What `export --what` can take, by file kind.
-pub const RUN_WHATS: [&str; 4] = ["forces", "probes", "energy", "summary"];
+pub const RUN_WHATS: [&str; 5] = ["forces", "probes", "energy", "summary", "profiles"];
 
 /// `export`'s options (the command line's).
 #[derive(Debug, Clone, Default)]
@@ -113,8 +113,13 @@ pub fn read_table(reader: &RunReader, input: &Path, options: &ExportOptions) -> 
         }
     };
     let what = options.what.as_deref().unwrap_or(default);
-    if what == "profiles" {
-        return Err(anyhow!("{}: has no /profiles (--what {})", input.display(), whats.join(", "))).bad_input();
+    if what == "profiles" && !paths.iter().any(|p| p == "/profiles/time") {
+        return Err(anyhow!(
+            "{}: has no /profiles (set output.profile_interval to store them; --what {})",
+            input.display(),
+            whats.join(", ")
+        ))
+        .bad_input();
     }
     if !whats.contains(&what) {
         return Err(anyhow!("--what {what}: a {kind} file exports --what {}", whats.join(", "))).bad_input();
@@ -154,6 +159,24 @@ pub fn read_table(reader: &RunReader, input: &Path, options: &ExportOptions) -> 
             }
             for path in paths.iter().filter(|p| p.matches('/').count() == 2 && p.starts_with("/sweep/")) {
                 push(column(path)?);
+            }
+            return Ok(table);
+        }
+        "profiles" => {
+            // Long form: one row per snapshot and node, `time_s, depth_m, <field>…`.
+            let (_, time) = column("/profiles/time")?;
+            let mut snapshots = Table { names: vec!["time_s".into()], columns: vec![time] };
+            window(&mut snapshots, options)?;
+            let kept = &snapshots.columns[0];
+            let all_time = reader.series_f64("/profiles/time").bad_input()?;
+            let rows: Vec<usize> = kept.iter().filter_map(|t| all_time.iter().position(|s| s == t)).collect();
+            let x = reader.series_f64("/mesh/x").bad_input_with(format!("{}: no /mesh/x", input.display()))?;
+            let nodes = x.len();
+            push(("time_s".into(), rows.iter().flat_map(|&k| std::iter::repeat_n(all_time[k], nodes)).collect()));
+            push(("depth_m".into(), rows.iter().flat_map(|_| x.iter().copied()).collect()));
+            for (field, _) in bitbounce_store::PROFILE_FIELDS {
+                let (name, values) = column(&format!("/profiles/{field}"))?;
+                push((name, rows.iter().flat_map(|&k| values[k * nodes..(k + 1) * nodes].iter().copied()).collect()));
             }
             return Ok(table);
         }

@@ -147,7 +147,7 @@ fn bad_exports_exit_2_and_write_nothing() {
     let out = dir.path().join("out.csv");
     for (args, expected) in [
         (vec!["--what", "sweep"], "--what sweep"),
-        (vec!["--what", "profiles"], "no /profiles"),
+        (vec!["--what", "profiles"], "output.profile_interval"),
         (vec!["--every", "0"], "--every 0"),
         (vec!["--from", "5"], "keep no sample"),
         (vec!["--every", "x"], "--every"),

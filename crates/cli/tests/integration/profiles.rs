@@ -18,7 +18,12 @@ fn profiles_equal_the_probes_at_their_nodes() {
                   [[output.probes]]\nname = \"crossover\"\nat = \"drill pipe bottom\"\n";
     std::fs::write(&cfg, format!("{text}\n{output}")).unwrap();
     let out = dir.path().join("run.h5");
-    bitbounce().args(["run", "--quiet", "--set", "simulation.duration=2 s", "-o"]).arg(&out).arg(&cfg).assert().success();
+    bitbounce()
+        .args(["run", "--quiet", "--set", "simulation.duration=2 s", "-o"])
+        .arg(&out)
+        .arg(&cfg)
+        .assert()
+        .success();
     let file = RunReader::open(&out).unwrap();
     let x = file.series_f64("/mesh/x").unwrap();
     let nodes = x.len();
@@ -38,7 +43,8 @@ fn profiles_equal_the_probes_at_their_nodes() {
     for (probe, node) in [("top", 0), ("node500", 500), ("crossover", 940), ("collar_bottom", nodes - 1)] {
         let depth = file.attribute_f64(&format!("/probes/{probe}/displacement"), "depth").unwrap();
         assert_eq!(x[node], depth, "{probe}");
-        for (field, quantity) in [("axial_force", "axial_force"), ("displacement", "displacement"), ("velocity", "velocity")]
+        for (field, quantity) in
+            [("axial_force", "axial_force"), ("displacement", "displacement"), ("velocity", "velocity")]
         {
             let profile = file.series_f64(&format!("/profiles/{field}")).unwrap();
             let series = file.series_f64(&format!("/probes/{probe}/{quantity}")).unwrap();
@@ -52,6 +58,22 @@ fn profiles_equal_the_probes_at_their_nodes() {
             }
             assert_eq!(matched, snapshot_time.len(), "{probe}: every snapshot is a sample");
         }
+    }
+
+    // The long-form export: a row per snapshot and node, the file's doubles.
+    let csv = dir.path().join("profiles.csv");
+    bitbounce().args(["export", "--what", "profiles", "--every", "50", "-o"]).arg(&csv).arg(&out).assert().success();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("time_s,depth_m,axial_force_N,displacement_m,velocity_m_per_s"));
+    let force = file.series_f64("/profiles/axial_force").unwrap();
+    let kept: Vec<usize> = (0..snapshot_time.len()).step_by(50).collect();
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|c| c.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), kept.len() * nodes);
+    for (r, row) in rows.iter().enumerate() {
+        let (k, node) = (kept[r / nodes], r % nodes);
+        assert_eq!((row[0], row[1]), (snapshot_time[k], x[node]));
+        assert_eq!(row[2].to_bits(), force[k * nodes + node].to_bits());
     }
 
     // Checkpoints every 0.5 s, stopped after the second by a shorter run, then resumed:
