@@ -48,15 +48,13 @@ fn first_harmonic(time: &[f64], q: &[f64], omega: f64, periods: f64) -> (f64, f6
     }
     // Gauss–Jordan on the 3×3 system (well conditioned over whole periods).
     for col in 0..3 {
-        let pivot = m[col][col];
-        for k in col..4 {
-            m[col][k] /= pivot;
-        }
-        for row in 0..3 {
-            if row != col {
-                let f = m[row][col];
-                for k in col..4 {
-                    m[row][k] -= f * m[col][k];
+        let pivot = m[col].map(|v| v / m[col][col]);
+        m[col] = pivot;
+        for (r, row) in m.iter_mut().enumerate() {
+            if r != col {
+                let f = row[col];
+                for (v, p) in row.iter_mut().zip(pivot) {
+                    *v -= f * p;
                 }
             }
         }
