@@ -37,8 +37,12 @@ pub struct Table {
 /// `export` (the run would otherwise write HDF5 under a misleading name).
 pub fn require_hdf5_output(output: &Path) -> Result<(), Failure> {
     let extension = output.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    // No extension, or a directory: the output checks say what is wrong, if anything.
+    if output.is_dir() {
+        return Ok(());
+    }
     match extension.as_deref() {
-        Some("h5" | "hdf5") => Ok(()),
+        None | Some("h5" | "hdf5") => Ok(()),
         other => Err(anyhow!(
             "-o {}: run writes HDF5 (.h5 or .hdf5){}; write the run to OUT.h5, then `bitbounce export OUT.h5 -o {}` for CSV or Parquet",
             output.display(),

@@ -69,9 +69,6 @@ pub struct RunOptions {
 
 /// `bitbounce run`.
 pub fn run(config: &Path, options: RunOptions) -> Result<(), Failure> {
-    if let Some(output) = &options.output {
-        crate::commands::export::require_hdf5_output(output)?;
-    }
     let mut overrides = options.overrides.clone();
     if let Some(interval) = &options.checkpoint_interval {
         overrides.push(format!("simulation.checkpoint_interval={interval}"));
@@ -93,6 +90,8 @@ pub fn run(config: &Path, options: RunOptions) -> Result<(), Failure> {
     } else {
         let hint = format!("bitbounce run {} -o {}", config.display(), output.display());
         check_run_output(&output, &inputs, options.overwrite, &hint)?;
+        // After the path checks (an input, an existing file), before anything is written.
+        crate::commands::export::require_hdf5_output(&output)?;
         let checkpoint = checkpoint_path(&output);
         if std::fs::symlink_metadata(&checkpoint).is_ok() {
             return Err(anyhow!(

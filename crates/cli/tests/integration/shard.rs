@@ -49,10 +49,13 @@ fn stderr_of(assert: &assert_cmd::assert::Assert) -> String {
     String::from_utf8_lossy(&assert.get_output().stderr).into_owned()
 }
 
-/// Every attribute of one object, as text (f64 bits compared through Debug).
+/// Every attribute of one object, as text (f64 bits compared through Debug),
+/// but `/sweep`'s `threads`: the threads a file was computed with are recorded
+/// and may differ, its results may not.
 fn attributes(file: &RunReader, path: &str) -> Vec<(String, String)> {
     let names = file.attribute_names(path).unwrap();
-    names.into_iter().map(|n| (n.clone(), format!("{:?}", file.attribute(path, &n).unwrap()))).collect()
+    let names = names.into_iter().filter(|n| !(path == "/sweep" && n == "threads"));
+    names.map(|n| (n.clone(), format!("{:?}", file.attribute(path, &n).unwrap()))).collect()
 }
 
 /// Bit-identical datasets and identical attributes of every object.
