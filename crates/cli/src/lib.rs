@@ -13,6 +13,7 @@ pub mod hints;
 pub mod interrupt;
 pub mod output_file;
 pub mod prepare;
+pub mod probes;
 pub mod progress;
 pub mod recorder;
 pub mod simulation;

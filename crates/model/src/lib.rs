@@ -11,6 +11,7 @@ mod error;
 mod field_units;
 mod load;
 mod operations;
+pub mod output;
 mod overrides;
 mod pipe;
 mod problem;
@@ -24,6 +25,7 @@ pub mod well;
 pub use error::ConfigError;
 pub(crate) use error::Problems;
 pub use load::{load_file, load_str, load_str_in, overridden_keys, LoadedConfig, OVERRIDES_NOTE};
+pub use output::{Output, Precision, Probe, ProbePoint, DEFAULT_PROBES};
 pub use overrides::{apply_override, parse_override};
 pub use pipe::{jointed_mass_per_length, tube_area};
 pub use problem::{

@@ -117,6 +117,7 @@ fn read_model(root: &toml::Table, base: &std::path::Path) -> Result<Model, Confi
         problems.keep(check_rop_bound(law, &model.bit, model.rop_feed_rate));
     }
     problems.keep(crate::operations::check_operations(&model));
+    problems.keep(crate::output::check_energy(&model));
     problems.into_result()?;
     Ok(model)
 }
@@ -205,6 +206,12 @@ fn read_parts(root: &toml::Table, base: &std::path::Path, problems: &Problems) -
             read_simulation(t, problems)
         })
         .flatten();
+    // Probes are placed on the string: without good sections they cannot be checked.
+    let output = match (problems.keep(top.optional_table("output")), sections.as_ref()) {
+        (Some(table), Some(sections)) => problems.keep(crate::output::read_output(table, sections)),
+        (Some(None), None) => Some(crate::output::Output::default()),
+        _ => None,
+    };
     problems.keep(top.finish());
     let (rop, rop_feed_rate) = match rop? {
         Some((rop, feed_rate)) => (Some(rop), feed_rate),
@@ -223,6 +230,7 @@ fn read_parts(root: &toml::Table, base: &std::path::Path, problems: &Problems) -
         rop_feed_rate,
         schedule: schedule?,
         autodriller: autodriller?,
+        output: output?,
     })
 }
 

@@ -14,7 +14,7 @@ use crate::units::{display_unit, LengthScale};
 use crate::{Picture, Plan, PlotError, PlotOptions};
 
 /// Every `--what` of a run file, the default first.
-const WHATS: [&str; 10] = [
+const WHATS: [&str; 12] = [
     "forces",
     "wob",
     "hook_load",
@@ -25,6 +25,8 @@ const WHATS: [&str; 10] = [
     "acceleration",
     "contact",
     "operation",
+    "axial_force",
+    "energy",
 ];
 
 /// The probes of a run, with their names in words.
@@ -86,6 +88,20 @@ fn traces(what: &str) -> Option<(&'static str, Vec<Trace>)> {
         // the flights (bit off bottom, /bit/contact 0) shaded under it.
         "contact" => ("Bit contact: WOB, flights shaded", vec![force("wob")]),
         "operation" => ("Operation: RPM, block position, hook load and WOB", operation_traces()),
+        "axial_force" => ("Dynamic axial force, tension positive", probes("axial_force", LengthScale::Geometry)),
+        "energy" => (
+            "Energy budget (the scheme's own discrete energy)",
+            crate::energy::ENERGY_PANELS
+                .iter()
+                .map(|(dataset, title, name)| Trace {
+                    dataset: (*dataset).into(),
+                    title: (*title).into(),
+                    name,
+                    scale: LengthScale::Geometry,
+                    static_value: None,
+                })
+                .collect(),
+        ),
         _ => return None,
     })
 }

@@ -90,6 +90,8 @@ pub fn run(config: &Path, options: RunOptions) -> Result<(), Failure> {
     } else {
         let hint = format!("bitbounce run {} -o {}", config.display(), output.display());
         check_run_output(&output, &inputs, options.overwrite, &hint)?;
+        // After the path checks (an input, an existing file), before anything is written.
+        crate::commands::export::require_hdf5_output(&output)?;
         let checkpoint = checkpoint_path(&output);
         if std::fs::symlink_metadata(&checkpoint).is_ok() {
             return Err(anyhow!(
@@ -251,27 +253,32 @@ pub fn execute(prepared: &Prepared, output: &Path, quiet: bool, stop: &AtomicBoo
 /// on, or a copy of a finished file to continue.
 fn open_writer(prepared: &Prepared, output: &Path, start: &StartFrom, overwrite: bool) -> Result<RunWriter, Failure> {
     let (mesh, model) = (&prepared.mesh, prepared.model());
-    let series = run_series(mesh, model.rop.is_some(), crate::recorder::stores_operation(model));
+    let series = run_series(mesh, model);
     let fresh = || -> Result<RunWriter, Failure> {
         let root = crate::root_attributes(&prepared.config.resolved);
         let mut writer =
             RunWriter::create(output, &root, &series, CHUNK_SAMPLES).map_err(|e| store_failure(e, output))?;
         writer.write_array("/mesh/x", "m", &mesh.x).runtime()?;
+        if model.output.profile_interval.is_some() {
+            writer.with_profiles(mesh.nodes(), None).runtime()?;
+        }
         writer.write_group_attributes("/", &[("kind".into(), AttrValue::Str("run".into()))]).runtime()?;
         Ok(writer.replacing(overwrite))
     };
     match start {
         StartFrom::Rest | StartFrom::Initial(_) => fresh(),
         StartFrom::Resume(Resumed { saved, from_checkpoint: true }) => {
-            RunWriter::reopen(output, &series, CHUNK_SAMPLES, saved_samples(&saved.record))
-                .map(|w| w.replacing(true))
-                .map_err(|e| resume_failure(e, output))
+            let mut writer = RunWriter::reopen(output, &series, CHUNK_SAMPLES, saved_samples(&saved.record))
+                .map_err(|e| resume_failure(e, output))?;
+            reopen_profiles(&mut writer, prepared, &saved.record).map_err(|e| resume_failure(e, output))?;
+            Ok(writer.replacing(true))
         }
         StartFrom::Resume(Resumed { saved, from_checkpoint: false }) => {
             let partial = partial_path(output);
             bitbounce_store::files::copy_to_new(output, &partial).map_err(|e| store_failure(e, output))?;
             let mut writer = RunWriter::reopen(output, &series, CHUNK_SAMPLES, saved_samples(&saved.record))
                 .map_err(|e| resume_failure(e, output))?;
+            reopen_profiles(&mut writer, prepared, &saved.record).map_err(|e| resume_failure(e, output))?;
             for object in ["/summary", "/events", "/restart"] {
                 writer.remove_object(object).runtime()?;
             }
@@ -281,6 +288,22 @@ fn open_writer(prepared: &Prepared, output: &Path, start: &StartFrom, overwrite:
             Ok(writer.replacing(true))
         }
     }
+}
+
+/// A resumed run's `/profiles`, cut to the snapshots its saved state had taken.
+fn reopen_profiles(
+    writer: &mut RunWriter,
+    prepared: &Prepared,
+    record: &StateRecord,
+) -> Result<(), bitbounce_store::StoreError> {
+    if prepared.model().output.profile_interval.is_none() {
+        return Ok(());
+    }
+    let taken = match record.entries.get("recorder/profiles_taken") {
+        Some(StateArray::U64(v)) => v.first().copied().unwrap_or(0) as usize,
+        _ => 0,
+    };
+    writer.with_profiles(prepared.mesh.nodes(), Some(taken))
 }
 
 fn resume_failure(error: bitbounce_store::StoreError, output: &Path) -> Failure {
@@ -374,6 +397,7 @@ pub fn execute_from(
             summary.push(("failure".into(), AttrValue::Str(error.to_string())));
         }
         writer.write_group_attributes("/summary", &summary)?;
+        writer.write_group_attributes("/summary/units", &crate::summary::units_table(&summary))?;
         if let Some(state) = &end_state {
             // The end state, to continue this run (`--resume`) or start another from it (`--initial-state`).
             writer.write_state("/restart", state)?;
