@@ -16,8 +16,9 @@
 //! is a sum of these modes; the slowest σ bounds how long it takes to decay.
 
 use crate::error::{check_model, AnalyticError};
+use crate::field::{Field, WaveSegment};
 use crate::modes::natural_frequencies;
-use crate::transfer::cos_sinc;
+use crate::transfer::axial_field;
 use bitbounce_model::Model;
 use num_complex::Complex64;
 
@@ -37,71 +38,67 @@ const CONTINUATION_STEPS: usize = 16;
 /// Newton iterations per continuation step.
 const NEWTON_ITERATIONS: usize = 40;
 
-/// The damped characteristic function at complex `omega` (rad/s), every
-/// dashpot scaled by `scale`: zero exactly at the complex natural
-/// frequencies of the bit-held system (m rigid, N with a shock sub).
-fn damped_characteristic(model: &Model, omega: Complex64, scale: f64) -> Complex64 {
-    let i = Complex64::i();
-    let rig = &model.rig;
-    let mut u = Complex64::new(1.0, 0.0);
-    let mut n = rig.stiffness + i * omega * (scale * rig.damping) - rig.mass * omega * omega;
-    for section in &model.sections {
-        let ea = section.axial_stiffness();
-        let lambda2 = (section.mass_per_length() * omega * omega - i * omega * (scale * section.damping)) / ea;
-        let l = section.length;
-        let (cos, sinc) = cos_sinc(lambda2 * (l * l));
-        let next_u = cos * u + sinc * (l / ea) * n;
-        n = -(lambda2 * sinc) * (ea * l) * u + cos * n;
-        u = next_u;
-    }
-    match &model.shock_sub {
-        None => u,
-        Some(sub) => n + (sub.stiffness + i * omega * (scale * sub.damping)) * u,
-    }
-}
-
-/// Newton's method on [`damped_characteristic`] from `start`, with the
-/// derivative by a central difference (the function is entire; a step of
-/// 1e-6 of |ω| leaves an error far below the root's precision needs).
-fn newton(model: &Model, start: Complex64, scale: f64) -> Option<Complex64> {
+/// Newton's method on the field's damped characteristic function from
+/// `start`, with the derivative by a central difference (the function is
+/// entire; a step of 1e-6 of |ω| leaves an error far below the root's
+/// precision needs). `floor` (rad/s) is the smallest |ω| the step tolerance
+/// is relative to, so a root at or near 0 (a rigid-body mode) converges.
+fn newton<S: WaveSegment>(field: &Field<'_, S>, start: Complex64, scale: f64, floor: f64) -> Option<Complex64> {
+    let f = |omega: Complex64| field.damped_characteristic(omega, scale);
     let mut omega = start;
     for _ in 0..NEWTON_ITERATIONS {
         let h = 1e-6 * omega.norm().max(1e-3);
-        let f = damped_characteristic(model, omega, scale);
-        let df = (damped_characteristic(model, omega + h, scale) - damped_characteristic(model, omega - h, scale))
-            / (2.0 * h);
-        if !(f.is_finite() && df.is_finite()) || df.norm() == 0.0 {
+        let value = f(omega);
+        let df = (f(omega + h) - f(omega - h)) / (2.0 * h);
+        if !(value.is_finite() && df.is_finite()) || df.norm() == 0.0 {
             return None;
         }
-        let delta = f / df;
+        let delta = value / df;
         omega -= delta;
-        if delta.norm() <= 1e-13 * omega.norm() {
+        if delta.norm() <= 1e-13 * omega.norm().max(floor) {
             return Some(omega);
         }
     }
     // Converged to rounding but not below the threshold: accept a small residual step.
-    let f = damped_characteristic(model, omega, scale);
-    let df = (damped_characteristic(model, omega * (1.0 + 1e-6), scale) - f) / (omega * 1e-6);
-    ((f / df).norm() <= 1e-9 * omega.norm()).then_some(omega)
+    let value = f(omega);
+    let df = if omega.norm() >= floor {
+        (f(omega * (1.0 + 1e-6)) - value) / (omega * 1e-6)
+    } else {
+        let h = floor * 1e-6;
+        (f(omega + h) - value) / h
+    };
+    ((value / df).norm() <= 1e-9 * omega.norm().max(floor)).then_some(omega)
+}
+
+/// Follows each undamped root `undamped` (rad/s; 0 for a rigid-body mode)
+/// of `field` as every dashpot is scaled from 0 to its value: the damped
+/// modes in the same order. `floor` as for [`newton`].
+pub(crate) fn field_damped_modes<S: WaveSegment>(
+    field: &Field<'_, S>,
+    undamped: &[f64],
+    floor: f64,
+) -> Result<Vec<DampedMode>, AnalyticError> {
+    let mut modes = Vec::with_capacity(undamped.len());
+    for &w0 in undamped {
+        let mut omega = Complex64::new(w0, 0.0);
+        for step in 1..=CONTINUATION_STEPS {
+            let scale = step as f64 / CONTINUATION_STEPS as f64;
+            omega = newton(field, omega, scale, floor)
+                .ok_or(AnalyticError::DampedModeNotFound { frequency_hz: w0 / std::f64::consts::TAU })?;
+        }
+        modes.push(DampedMode { undamped: w0, angular_frequency: omega.re, decay_rate: omega.im });
+    }
+    Ok(modes)
 }
 
 /// The lowest `count` damped modes, in the order of their undamped
 /// frequencies.
 pub fn damped_modes(model: &Model, count: usize) -> Result<Vec<DampedMode>, AnalyticError> {
     check_model(model)?;
-    let undamped = natural_frequencies(model, count)?;
-    let mut modes = Vec::with_capacity(undamped.len());
-    for mode in &undamped {
-        let w0 = mode.angular_frequency;
-        let mut omega = Complex64::new(w0, 0.0);
-        for step in 1..=CONTINUATION_STEPS {
-            let scale = step as f64 / CONTINUATION_STEPS as f64;
-            omega = newton(model, omega, scale)
-                .ok_or(AnalyticError::DampedModeNotFound { frequency_hz: mode.frequency })?;
-        }
-        modes.push(DampedMode { undamped: w0, angular_frequency: omega.re, decay_rate: omega.im });
-    }
-    Ok(modes)
+    let undamped: Vec<f64> = natural_frequencies(model, count)?.iter().map(|m| m.angular_frequency).collect();
+    // The axial field has no rigid-body mode (the collar bottom is held or
+    // on the shock-sub spring): no floor below the roots' own size.
+    field_damped_modes(&axial_field(model), &undamped, 0.0)
 }
 
 /// Modes the start-up transient is taken over by [`slowest_decay_rate`].

@@ -16,6 +16,7 @@ mod contact;
 mod decay;
 mod discrete;
 mod error;
+mod field;
 mod modes;
 mod response;
 mod roots;

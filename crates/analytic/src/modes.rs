@@ -26,10 +26,10 @@
 //! reported as [`AnalyticError::MissedModes`].
 
 use crate::error::{check_model, AnalyticError};
+use crate::field::{Field, WaveSegment};
 use crate::roots::{brent, golden_section_minimum};
-use crate::transfer::{shock_sub_impedance, state_at_bottom, state_at_depth, top_impedance, Damping, WaveState};
+use crate::transfer::{axial_field, state_at_depth, Damping};
 use bitbounce_model::Model;
-use num_complex::Complex64;
 use std::f64::consts::{PI, TAU};
 
 /// Scan samples per fixed-free spacing `π·min(a)/L_total`.
@@ -65,37 +65,38 @@ impl NaturalMode {
     /// held collar bottom of a rigid string) is returned unscaled.
     pub fn shape(&self, model: &Model, depths: &[f64]) -> Result<Vec<f64>, AnalyticError> {
         check_model(model)?;
-        let length = model.string_length();
-        let omega = self.angular_frequency;
-        let top = unit_top(model, omega);
-        let mut shape = Vec::with_capacity(depths.len());
-        for &depth in depths {
-            if !(depth >= 0.0 && depth <= length * (1.0 + 1e-9)) {
-                return Err(AnalyticError::DepthOutOfRange { depth, length });
-            }
-            shape.push(state_at_depth(&model.sections, omega, Damping::Ignored, top, depth).displacement.re);
-        }
-        let peak = shape.iter().copied().fold(0.0, |p: f64, u| if u.abs() > p.abs() { u } else { p });
-        if peak != 0.0 {
-            shape.iter_mut().for_each(|u| *u /= peak);
-        }
-        Ok(shape)
+        field_shape(&axial_field(model), self.angular_frequency, depths)
     }
 }
 
-/// The top state `[1, k − Mω²]` of the undamped problem (U(0) = 1).
-fn unit_top(model: &Model, omega: f64) -> WaveState {
-    WaveState { displacement: Complex64::new(1.0, 0.0), force: top_impedance(&model.rig, omega, Damping::Ignored) }
+/// Mode shape `q(x)` of `field` at the natural angular frequency `omega`
+/// (rad/s) at `depths` (m, 0 … L), the largest |q| among them scaled to 1.
+pub(crate) fn field_shape<S: WaveSegment>(
+    field: &Field<'_, S>,
+    omega: f64,
+    depths: &[f64],
+) -> Result<Vec<f64>, AnalyticError> {
+    let length = field.length();
+    let top = field.unit_top(omega, Damping::Ignored);
+    let mut shape = Vec::with_capacity(depths.len());
+    for &depth in depths {
+        if !(depth >= 0.0 && depth <= length * (1.0 + 1e-9)) {
+            return Err(AnalyticError::DepthOutOfRange { depth, length });
+        }
+        let state = state_at_depth(field.segments, omega, Damping::Ignored, top, depth);
+        shape.push(state.displacement.re);
+    }
+    let peak = shape.iter().copied().fold(0.0, |p: f64, u| if u.abs() > p.abs() { u } else { p });
+    if peak != 0.0 {
+        shape.iter_mut().for_each(|u| *u /= peak);
+    }
+    Ok(shape)
 }
 
 /// The characteristic function of the undamped, bit-held system (real):
 /// `U(L)` (rigid) or `N(L) + K U(L)` (shock sub, N) with `U(0) = 1`.
 fn characteristic(model: &Model, omega: f64) -> f64 {
-    let bottom = state_at_bottom(&model.sections, omega, Damping::Ignored, unit_top(model, omega));
-    match &model.shock_sub {
-        None => bottom.displacement.re,
-        Some(sub) => (bottom.force + shock_sub_impedance(sub, omega, Damping::Ignored) * bottom.displacement).re,
-    }
+    axial_field(model).characteristic(omega)
 }
 
 /// The characteristic function at `omega` (rad/s): zero exactly at the
@@ -114,13 +115,27 @@ pub fn natural_frequencies(model: &Model, count: usize) -> Result<Vec<NaturalMod
     if count == 0 {
         return Err(AnalyticError::NoModesRequested);
     }
-    let slowest_section = model.sections.iter().map(|s| s.wave_speed() / s.length).fold(f64::INFINITY, f64::min);
+    if model.bit.lobes == 0 {
+        return Err(AnalyticError::NoLobes);
+    }
+    let roots = field_natural_frequencies(&axial_field(model), count)?;
+    Ok(roots.into_iter().map(|w| NaturalMode::new(w, model.bit.lobes)).collect())
+}
+
+/// The lowest `count` natural angular frequencies of `field` (rad/s),
+/// ascending, with the min-max guarantee of the module doc.
+pub(crate) fn field_natural_frequencies<S: WaveSegment>(
+    field: &Field<'_, S>,
+    count: usize,
+) -> Result<Vec<f64>, AnalyticError> {
+    let slowest_section =
+        field.segments.iter().map(|s| s.wave_speed() / s.length()).fold(f64::INFINITY, f64::min);
     let band = count as f64 * PI * slowest_section * (1.0 + 1e-9);
-    let roots = scan(model, band, Some(count))?;
+    let roots = scan(field, band, Some(count))?;
     if roots.len() < count {
         return Err(AnalyticError::MissedModes { requested: count, found: roots.len(), max_frequency_hz: band / TAU });
     }
-    Ok(roots.into_iter().map(|w| NaturalMode::new(w, model.bit.lobes)).collect())
+    Ok(roots)
 }
 
 /// Every natural mode below `max_frequency_hz` (Hz), ascending; an error if
@@ -130,7 +145,10 @@ pub fn natural_frequencies_below(model: &Model, max_frequency_hz: f64) -> Result
     if !(max_frequency_hz.is_finite() && max_frequency_hz > 0.0) {
         return Err(AnalyticError::InvalidFrequency { omega: max_frequency_hz * TAU });
     }
-    let roots = scan(model, max_frequency_hz * TAU, None)?;
+    if model.bit.lobes == 0 {
+        return Err(AnalyticError::NoLobes);
+    }
+    let roots = scan(&axial_field(model), max_frequency_hz * TAU, None)?;
     if roots.is_empty() {
         return Err(AnalyticError::NoModesInBand { max_frequency_hz });
     }
@@ -139,26 +157,27 @@ pub fn natural_frequencies_below(model: &Model, max_frequency_hz: f64) -> Result
 
 /// Roots of the characteristic function in `(0, band]` (rad/s), ascending,
 /// stopping once `wanted` are found.
-fn scan(model: &Model, band: f64, wanted: Option<usize>) -> Result<Vec<f64>, AnalyticError> {
-    if model.bit.lobes == 0 {
-        return Err(AnalyticError::NoLobes);
-    }
-    let slowest = model.sections.iter().map(|s| s.wave_speed()).fold(f64::INFINITY, f64::min);
-    let step = PI * slowest / model.string_length() / SAMPLES_PER_SPACING;
+pub(crate) fn scan<S: WaveSegment>(
+    field: &Field<'_, S>,
+    band: f64,
+    wanted: Option<usize>,
+) -> Result<Vec<f64>, AnalyticError> {
+    let slowest = field.segments.iter().map(|s| s.wave_speed()).fold(f64::INFINITY, f64::min);
+    let step = PI * slowest / field.length() / SAMPLES_PER_SPACING;
     let steps = (band / step).ceil();
     if steps.is_nan() || steps > MAX_SCAN_STEPS as f64 {
         return Err(AnalyticError::BandTooWide { max_frequency_hz: band / TAU, limit: MAX_SCAN_STEPS });
     }
     let steps = (steps as usize).max(1);
     let f = |omega: f64| -> Result<f64, AnalyticError> {
-        let value = characteristic(model, omega);
+        let value = field.characteristic(omega);
         if value.is_finite() {
             Ok(value)
         } else {
             Err(AnalyticError::NonFinite { what: "characteristic function", frequency_hz: omega / TAU })
         }
     };
-    let g = |omega: f64| characteristic(model, omega);
+    let g = |omega: f64| field.characteristic(omega);
     let mut roots = Vec::new();
     let mut before: Option<(f64, f64)> = None;
     let (mut x0, mut f0) = (0.0, f(0.0)?);

@@ -12,7 +12,10 @@
 //! model and re-walks the sections when asked for a depth.
 
 use crate::error::{check_model, AnalyticError};
-use crate::transfer::{shock_sub_impedance, state_at_bottom, state_at_depth, top_impedance, Damping, WaveState};
+use crate::field::{Field, WaveSegment};
+use crate::transfer::{axial_field, shock_sub_impedance, state_at_bottom, state_at_depth, Damping, WaveState};
+#[cfg(test)]
+use crate::transfer::top_impedance;
 use bitbounce_model::Model;
 use num_complex::Complex64;
 use std::f64::consts::TAU;
@@ -65,39 +68,46 @@ pub fn steady_state(model: &Model, omega: f64) -> Result<SteadyState<'_>, Analyt
     if !(omega.is_finite() && omega >= 0.0) {
         return Err(AnalyticError::InvalidFrequency { omega });
     }
+    let field = axial_field(model);
+    let rock = Complex64::new(model.bit.amplitude, 0.0);
+    // Bottom condition: U(L) = S (rigid), or N(L) = −Z_s (U(L) − S)  ⇔
+    // N(L) + Z_s U(L) = Z_s S (shock sub).
+    let forcing = match &model.shock_sub {
+        None => rock,
+        Some(sub) => shock_sub_impedance(sub, omega, Damping::Included) * rock,
+    };
+    let (top, collar_bottom) = field_steady(&field, omega, forcing)?;
+    Ok(SteadyState { model, omega, top, collar_bottom, bit: rock })
+}
+
+/// The damped steady state of `field` at `omega` (rad/s) whose bottom
+/// condition is forced: `q(L) = forcing` (held end) or `F(L) + Z q(L) =
+/// forcing` (lumped end). Returns the states at the top and the bottom.
+/// Errors: an undamped field exactly at resonance, or overflow.
+pub(crate) fn field_steady<S: WaveSegment>(
+    field: &Field<'_, S>,
+    omega: f64,
+    forcing: Complex64,
+) -> Result<(WaveState, WaveState), AnalyticError> {
     let frequency_hz = omega / TAU;
     let damping = Damping::Included;
-    let unit_top =
-        WaveState { displacement: Complex64::new(1.0, 0.0), force: top_impedance(&model.rig, omega, damping) };
-    let unit_bottom = state_at_bottom(&model.sections, omega, damping, unit_top);
-    let rock = Complex64::new(model.bit.amplitude, 0.0);
-    // Bottom condition on α·unit_bottom.
-    let (numerator, denominator) = match &model.shock_sub {
-        // Rigid: U(L) = S.
-        None => (rock, unit_bottom.displacement),
-        // Shock sub: N(L) = −Z_s (U(L) − S)  ⇔  α (N₁ + Z_s U₁) = Z_s S.
-        Some(sub) => {
-            let z = shock_sub_impedance(sub, omega, damping);
-            (z * rock, unit_bottom.force + z * unit_bottom.displacement)
-        }
-    };
+    let unit_top = field.unit_top(omega, damping);
+    let unit_bottom = state_at_bottom(field.segments, omega, damping, unit_top);
+    let denominator = field.bottom_residual(unit_bottom, omega, damping);
     if !(denominator.re.is_finite() && denominator.im.is_finite()) {
         return Err(AnalyticError::NonFinite { what: "transfer through the string", frequency_hz });
     }
     if denominator == Complex64::new(0.0, 0.0) {
         return Err(AnalyticError::Resonance { frequency_hz });
     }
-    let alpha = numerator / denominator;
+    let alpha = forcing / denominator;
     let scale = |s: WaveState| WaveState { displacement: alpha * s.displacement, force: alpha * s.force };
-    let state = SteadyState { model, omega, top: scale(unit_top), collar_bottom: scale(unit_bottom), bit: rock };
+    let (top, bottom) = (scale(unit_top), scale(unit_bottom));
     let finite = |c: Complex64| c.re.is_finite() && c.im.is_finite();
-    if ![state.top.displacement, state.top.force, state.collar_bottom.displacement, state.collar_bottom.force]
-        .into_iter()
-        .all(finite)
-    {
+    if ![top.displacement, top.force, bottom.displacement, bottom.force].into_iter().all(finite) {
         return Err(AnalyticError::NonFinite { what: "steady state", frequency_hz });
     }
-    Ok(state)
+    Ok((top, bottom))
 }
 
 impl SteadyState<'_> {

@@ -7,7 +7,8 @@
 //! static limit) and never divides by λ. The rig (top) and shock sub
 //! (bottom) enter as impedances `N = Z U`.
 
-use bitbounce_model::{Rig, Section, ShockSub};
+use crate::field::{End, Field, Lumped, WaveSegment};
+use bitbounce_model::{Model, Rig, Section, ShockSub};
 use num_complex::Complex64;
 
 /// Whether viscous damping terms are kept: the forced steady state keeps
@@ -28,15 +29,35 @@ pub struct WaveState {
     pub force: Complex64,
 }
 
-/// Seed eq. 7a/7b in the frequency domain: the squared complex wavenumber
-/// `λ² = (ρAω² − iωc)/(EA)`, 1/m².
-pub(crate) fn wavenumber_squared(section: &Section, omega: f64, damping: Damping) -> Complex64 {
+/// The axial field's segments are the model's sections (seed eq. 7a/7b).
+impl WaveSegment for Section {
+    fn length(&self) -> f64 {
+        self.length
+    }
+    fn stiffness(&self) -> f64 {
+        self.axial_stiffness()
+    }
+    fn inertia(&self) -> f64 {
+        self.mass_per_length()
+    }
+    fn damping(&self) -> f64 {
+        self.damping
+    }
+    fn wave_speed(&self) -> f64 {
+        Section::wave_speed(self)
+    }
+}
+
+/// The field equation `I q_tt + C q_t = (S q_x)_x` in the frequency domain
+/// (axial: seed eq. 7a/7b): the squared complex wavenumber
+/// `λ² = (Iω² − iωC)/S`, 1/m².
+pub(crate) fn wavenumber_squared<S: WaveSegment>(section: &S, omega: f64, damping: Damping) -> Complex64 {
     let c = match damping {
-        Damping::Included => section.damping,
+        Damping::Included => section.damping(),
         Damping::Ignored => 0.0,
     };
-    let ea = section.axial_stiffness();
-    Complex64::new(section.mass_per_length() * omega * omega / ea, -omega * c / ea)
+    let ea = section.stiffness();
+    Complex64::new(section.inertia() * omega * omega / ea, -omega * c / ea)
 }
 
 /// `(cos √z, sin √z / √z)` for complex `z` (dimensionless); both are entire
@@ -57,10 +78,17 @@ pub(crate) fn cos_sinc(z: Complex64) -> (Complex64, Complex64) {
 }
 
 /// Section transfer matrix over a length `l` (m) of `section`:
-/// `U(l) = U₀ cos λl + N₀ sin(λl)/(EAλ)`, `N(l) = −EAλ U₀ sin λl + N₀ cos λl`,
-/// written as `sin(λl)/(EAλ) = l·sinc/EA` and `EAλ sin λl = EA λ² l·sinc`.
-pub(crate) fn propagate(section: &Section, omega: f64, damping: Damping, length: f64, start: WaveState) -> WaveState {
-    let ea = section.axial_stiffness();
+/// `U(l) = U₀ cos λl + N₀ sin(λl)/(Sλ)`, `N(l) = −Sλ U₀ sin λl + N₀ cos λl`,
+/// written as `sin(λl)/(Sλ) = l·sinc/S` and `Sλ sin λl = S λ² l·sinc`
+/// (S = EA axially, GJ in torsion).
+pub(crate) fn propagate<S: WaveSegment>(
+    section: &S,
+    omega: f64,
+    damping: Damping,
+    length: f64,
+    start: WaveState,
+) -> WaveState {
+    let ea = section.stiffness();
     let lambda2 = wavenumber_squared(section, omega, damping);
     let (cos, sinc) = cos_sinc(lambda2 * (length * length));
     WaveState {
@@ -69,30 +97,44 @@ pub(crate) fn propagate(section: &Section, omega: f64, damping: Damping, length:
     }
 }
 
+/// The rig as the axial field's top end: `M ü(0) = N(0) − k u(0) − c_r u̇(0)`,
+/// i.e. `N(0) = (k + iωc_r − Mω²) U(0)`.
+pub(crate) fn rig_end(rig: &Rig) -> Lumped {
+    Lumped { mass: rig.mass, damping: rig.damping, stiffness: rig.stiffness }
+}
+
+/// The shock sub as the axial field's bottom end (bit held):
+/// `N(L) = −K u(L) − c_s u̇(L)`, a massless spring and dashpot.
+pub(crate) fn shock_sub_end(sub: &ShockSub) -> Lumped {
+    Lumped { mass: 0.0, damping: sub.damping, stiffness: sub.stiffness }
+}
+
+/// The axial field of `model`: its sections, the rig on top, the collar
+/// bottom held (rigid, bit on the rock) or on the shock sub.
+pub(crate) fn axial_field(model: &Model) -> Field<'_, Section> {
+    Field {
+        segments: &model.sections,
+        top: End::Lumped(rig_end(&model.rig)),
+        bottom: model.shock_sub.as_ref().map_or(End::Held, |sub| End::Lumped(shock_sub_end(sub))),
+    }
+}
+
 /// Top condition `M ü(0) = N(0) − k u(0) − c_r u̇(0)` in the frequency
 /// domain: `N(0) = (k + iωc_r − Mω²) U(0)`; returns the impedance, N/m.
 pub(crate) fn top_impedance(rig: &Rig, omega: f64, damping: Damping) -> Complex64 {
-    let c = match damping {
-        Damping::Included => rig.damping,
-        Damping::Ignored => 0.0,
-    };
-    Complex64::new(rig.stiffness - rig.mass * omega * omega, omega * c)
+    rig_end(rig).impedance(omega, damping)
 }
 
 /// Shock-sub law `N(L) = −K (u(L) − s) − c_s (u̇(L) − ṡ)` in the frequency
 /// domain, `N(L) = −(K + iωc_s)(U(L) − S)`; returns `K + iωc_s`, N/m.
 pub(crate) fn shock_sub_impedance(sub: &ShockSub, omega: f64, damping: Damping) -> Complex64 {
-    let c = match damping {
-        Damping::Included => sub.damping,
-        Damping::Ignored => 0.0,
-    };
-    Complex64::new(sub.stiffness, omega * c)
+    shock_sub_end(sub).impedance(omega, damping)
 }
 
 /// Carries `top` (the state at x = 0) down to `depth` (m, clamped to the
 /// string) through the sections in order.
-pub(crate) fn state_at_depth(
-    sections: &[Section],
+pub(crate) fn state_at_depth<S: WaveSegment>(
+    sections: &[S],
     omega: f64,
     damping: Damping,
     top: WaveState,
@@ -102,18 +144,18 @@ pub(crate) fn state_at_depth(
     let mut remaining = depth.max(0.0);
     for (i, section) in sections.iter().enumerate() {
         let last = i + 1 == sections.len();
-        if remaining < section.length || last {
-            return propagate(section, omega, damping, remaining.min(section.length), state);
+        if remaining < section.length() || last {
+            return propagate(section, omega, damping, remaining.min(section.length()), state);
         }
-        state = propagate(section, omega, damping, section.length, state);
-        remaining -= section.length;
+        state = propagate(section, omega, damping, section.length(), state);
+        remaining -= section.length();
     }
     state
 }
 
 /// Carries `top` through the whole string to the collar bottom.
-pub(crate) fn state_at_bottom(sections: &[Section], omega: f64, damping: Damping, top: WaveState) -> WaveState {
-    sections.iter().fold(top, |state, section| propagate(section, omega, damping, section.length, state))
+pub(crate) fn state_at_bottom<S: WaveSegment>(sections: &[S], omega: f64, damping: Damping, top: WaveState) -> WaveState {
+    sections.iter().fold(top, |state, section| propagate(section, omega, damping, section.length(), state))
 }
 
 #[cfg(test)]
