@@ -103,7 +103,9 @@ impl<S: WaveSegment> Field<'_, S> {
     pub fn unit_top(&self, omega: f64, damping: Damping) -> WaveState {
         match &self.top {
             End::Held => WaveState { displacement: Complex64::new(0.0, 0.0), force: Complex64::new(1.0, 0.0) },
-            End::Lumped(top) => WaveState { displacement: Complex64::new(1.0, 0.0), force: top.impedance(omega, damping) },
+            End::Lumped(top) => {
+                WaveState { displacement: Complex64::new(1.0, 0.0), force: top.impedance(omega, damping) }
+            }
         }
     }
 
@@ -148,6 +150,11 @@ impl<S: WaveSegment> Field<'_, S> {
             End::Lumped(end) => n + end.impedance_complex(omega, scale) * u,
         };
         if self.has_rigid_body_mode() {
+            // f(ω)/ω; at ω = 0 its limit f'(0), taken at a tiny ω (the
+            // next terms are O(ω) relative, far below rounding).
+            if omega == Complex64::new(0.0, 0.0) {
+                return self.damped_characteristic(Complex64::new(1e-150, 0.0), scale);
+            }
             residual / omega
         } else {
             residual

@@ -21,6 +21,7 @@ mod modes;
 mod response;
 mod roots;
 mod steady;
+mod torsion;
 mod transfer;
 
 #[cfg(test)]
@@ -34,4 +35,9 @@ pub use modes::{characteristic_function, critical_rpm, natural_frequencies, natu
 pub use num_complex::Complex64;
 pub use response::{frequency_response, resonance_peak, response_at_rpm, ResponsePoint};
 pub use steady::{steady_state, Phasor, SteadyState};
+pub use torsion::{
+    default_shear_modulus, linear_stability, polar_moment, section_bore, torsional_model, torsional_steady_state,
+    SectionBore, StabilityCheck, StribeckLaw, TopDrive, TopDriveControl, TorsionInputs, TorsionalModel,
+    TorsionalSection, TorsionalSteadyState, DEFAULT_POISSON_RATIO, STABILITY_MODES,
+};
 pub use transfer::WaveState;

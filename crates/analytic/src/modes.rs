@@ -128,8 +128,7 @@ pub(crate) fn field_natural_frequencies<S: WaveSegment>(
     field: &Field<'_, S>,
     count: usize,
 ) -> Result<Vec<f64>, AnalyticError> {
-    let slowest_section =
-        field.segments.iter().map(|s| s.wave_speed() / s.length()).fold(f64::INFINITY, f64::min);
+    let slowest_section = field.segments.iter().map(|s| s.wave_speed() / s.length()).fold(f64::INFINITY, f64::min);
     let band = count as f64 * PI * slowest_section * (1.0 + 1e-9);
     let roots = scan(field, band, Some(count))?;
     if roots.len() < count {

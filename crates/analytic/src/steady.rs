@@ -13,9 +13,9 @@
 
 use crate::error::{check_model, AnalyticError};
 use crate::field::{Field, WaveSegment};
-use crate::transfer::{axial_field, shock_sub_impedance, state_at_bottom, state_at_depth, Damping, WaveState};
 #[cfg(test)]
 use crate::transfer::top_impedance;
+use crate::transfer::{axial_field, shock_sub_impedance, state_at_bottom, state_at_depth, Damping, WaveState};
 use bitbounce_model::Model;
 use num_complex::Complex64;
 use std::f64::consts::TAU;

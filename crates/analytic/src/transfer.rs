@@ -154,7 +154,12 @@ pub(crate) fn state_at_depth<S: WaveSegment>(
 }
 
 /// Carries `top` through the whole string to the collar bottom.
-pub(crate) fn state_at_bottom<S: WaveSegment>(sections: &[S], omega: f64, damping: Damping, top: WaveState) -> WaveState {
+pub(crate) fn state_at_bottom<S: WaveSegment>(
+    sections: &[S],
+    omega: f64,
+    damping: Damping,
+    top: WaveState,
+) -> WaveState {
     sections.iter().fold(top, |state, section| propagate(section, omega, damping, section.length(), state))
 }
 
