@@ -4,7 +4,11 @@
 //! solution) for any number of sections, its frequency response over RPM,
 //! the natural frequencies, critical RPMs and mode shapes of the undamped,
 //! bit-held system, and the same frequencies of the discretised mesh for
-//! cross-checks.
+//! cross-checks. The transfer matrices, root search, mode shapes, damped
+//! modes and steady state are written once over a wave field
+//! ([`field`](self) module): the axial model is one instance, the torsional
+//! model ([`TorsionalModel`]: top drive, bit inertia, stability of steady
+//! rotation under a velocity-weakening bit torque) the other.
 //!
 //! Conventions: SI throughout; x downward from the top of the pipe, u
 //! downward from static equilibrium, N = EA u_x tension positive; the rock
