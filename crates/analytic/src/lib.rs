@@ -6,7 +6,7 @@
 //! bit-held system, and the same frequencies of the discretised mesh for
 //! cross-checks. The transfer matrices, root search, mode shapes, damped
 //! modes and steady state are written once over a wave field
-//! ([`field`](self) module): the axial model is one instance, the torsional
+//! (`field.rs`): the axial model is one instance, the torsional
 //! model ([`TorsionalModel`]: top drive, bit inertia, stability of steady
 //! rotation under a velocity-weakening bit torque) the other.
 //!

@@ -71,6 +71,9 @@ enum Command {
         /// Number of modes.
         #[arg(short = 'n', long = "count", default_value_t = 5)]
         count: usize,
+        /// Which wave: axial, torsional (needs [torsion]) or both.
+        #[arg(long, value_enum, default_value = "axial")]
+        kind: commands::modes::ModeKind,
         /// Write the modes to HDF5 (/modes/…), e.g. for a critical-speed chart.
         #[arg(short, long)]
         output: Option<PathBuf>,
@@ -297,8 +300,8 @@ fn main() -> ExitCode {
         Command::Validate { quick, report, overwrite } => {
             commands::validate::validate(quick, report.as_deref(), overwrite)
         }
-        Command::Modes { config, count, output, overwrite, overrides, json } => {
-            commands::modes::modes(&config, &overrides, count, output, json, overwrite)
+        Command::Modes { config, count, kind, output, overwrite, overrides, json } => {
+            commands::modes::modes(&config, &overrides, count, kind, output, json, overwrite)
         }
         Command::Plot(args) => commands::plot::plot(args),
         Command::TorqueDrag { config, output, overwrite, overrides, json } => {

@@ -66,6 +66,11 @@ impl Prepared {
                 schedule.origin(pressure)
             ));
         }
+        if model.torsion.is_some() {
+            warnings.push(
+                "`[torsion]` is read for the torsional analytic model only (`bitbounce modes --kind torsional`); the time domain does not carry the torsional wave yet".into(),
+            );
+        }
         if let Some(advice) = self.unresolved_implicit_contact() {
             let ringing = if model.simulation.rho_infinity == 1.0 {
                 "; with rho_infinity = 1 (the trapezoidal rule) the contact force also rings undamped"

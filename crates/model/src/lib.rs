@@ -16,6 +16,7 @@ mod reader;
 pub mod rop;
 pub mod schedule;
 pub mod text_file;
+mod torsion;
 pub mod units;
 pub mod well;
 
@@ -27,5 +28,6 @@ pub use problem::{
     Simulation, TopBoundary,
 };
 pub use text_file::read_config_text;
+pub use torsion::{TopDrive, TopDriveControl, Torsion};
 pub use units::STANDARD_GRAVITY;
 pub use well::{Friction, FrictionInterval, SectionDiameters, Station, Survey, Well};

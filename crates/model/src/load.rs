@@ -145,6 +145,7 @@ fn read_model(root: &toml::Table, base: &std::path::Path) -> Result<Model, Confi
     let mut sim_table = top.required_table("simulation", "a [simulation] table with at least duration")?;
     let simulation = read_simulation(&mut sim_table)?;
     sim_table.finish()?;
+    let torsion = crate::torsion::read_torsion(&mut top)?;
     top.finish()?;
 
     for (i, section) in sections.iter().enumerate() {
@@ -182,6 +183,7 @@ fn read_model(root: &toml::Table, base: &std::path::Path) -> Result<Model, Confi
         rop_feed_rate,
         schedule,
         autodriller,
+        torsion,
     };
     crate::operations::check_operations(&model)?;
     Ok(model)
@@ -269,7 +271,8 @@ fn read_bit(t: &mut TableReader, schedule: Option<&crate::schedule::Schedule>) -
     let mass = t.non_negative_quantity("mass", D::MASS, Bit::DEFAULT_MASS)?;
     let rock_stiffness = t.non_negative_quantity("rock_stiffness", D::STIFFNESS, Bit::DEFAULT_ROCK_STIFFNESS)?;
     let rock_damping = t.non_negative_quantity("rock_damping", D::DAMPING, 0.0)?;
-    Ok(Bit { rpm, lobes, amplitude, wob, contact, ramp, mass, rock_stiffness, rock_damping })
+    let inertia = t.non_negative_quantity("inertia", D::ROTARY_INERTIA, 0.0)?;
+    Ok(Bit { rpm, lobes, amplitude, wob, contact, ramp, mass, rock_stiffness, rock_damping, inertia })
 }
 
 /// `[rop]`: `law = "bingham"` (coefficient K in SI, `wob_exponent` a,

@@ -155,6 +155,8 @@ pub struct Bit {
     pub rock_stiffness: f64,
     /// Unilateral contact: rock damping c_r under the bit, N·s/m.
     pub rock_damping: f64,
+    /// Rotary inertia of the bit, kg·m² (`bit.inertia`; torsional model).
+    pub inertia: f64,
 }
 
 impl Bit {
@@ -362,6 +364,8 @@ pub struct Model {
     pub schedule: Option<crate::schedule::Schedule>,
     /// `[autodriller]`, when given.
     pub autodriller: Option<Autodriller>,
+    /// `[torsion]` (and `[top_drive]`), when given.
+    pub torsion: Option<crate::torsion::Torsion>,
 }
 
 impl Model {

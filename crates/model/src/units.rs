@@ -57,6 +57,12 @@ impl Dimension {
     pub const TORQUE: Self = Self::new(2, 1, -2);
     /// Pressure gradient (pressure loss per length of hole), Pa/m.
     pub const PRESSURE_GRADIENT: Self = Self::new(-2, 1, -2);
+    /// Rotary inertia, kg·m².
+    pub const ROTARY_INERTIA: Self = Self::new(2, 1, 0);
+    /// Rotary dashpot (torque per angular velocity), N·m·s/rad.
+    pub const ROTARY_DAMPING: Self = Self::new(2, 1, -1);
+    /// Torsional damping per length of string, N·m·s/rad per m.
+    pub const TORSIONAL_DAMPING_PER_LENGTH: Self = Self::new(1, 1, -1);
 
     fn pow(self, p: i8) -> Self {
         Self::new(self.length * p, self.mass * p, self.time * p)
@@ -127,6 +133,9 @@ impl Dimension {
             d if d == Self::VELOCITY => "m/s, ft/h",
             d if d == Self::TORQUE => "N*m, kN*m, lbf*ft, klbf*ft",
             d if d == Self::PRESSURE_GRADIENT => "Pa/m, kPa/m, bar/m, psi/ft",
+            d if d == Self::ROTARY_INERTIA => "kg*m^2, lbm*ft^2",
+            d if d == Self::ROTARY_DAMPING => "N*m*s, kN*m*s (per rad)",
+            d if d == Self::TORSIONAL_DAMPING_PER_LENGTH => "N*m*s/m (per rad)",
             _ => "SI base units",
         }
     }

@@ -256,6 +256,25 @@ impl Default for TorsionInputs {
     }
 }
 
+impl TorsionInputs {
+    /// The inputs of `model`'s `[torsion]`, `[top_drive]` and `bit.inertia`;
+    /// `None` without `[torsion]`.
+    pub fn from_config(model: &Model) -> Option<Self> {
+        let torsion = model.torsion.as_ref()?;
+        let control = match torsion.top_drive.control {
+            bitbounce_model::TopDriveControl::Stiff => TopDriveControl::Stiff,
+            bitbounce_model::TopDriveControl::Pi { gain_p, gain_i } => TopDriveControl::Pi { gain_p, gain_i },
+        };
+        Some(TorsionInputs {
+            shear_modulus: torsion.shear_modulus,
+            poisson_ratio: torsion.poisson_ratio,
+            damping: torsion.damping,
+            top_drive: TopDrive { inertia: torsion.top_drive.inertia, control },
+            bit_inertia: model.bit.inertia,
+        })
+    }
+}
+
 /// The torsional model of `model`'s string: per section G (given or from E
 /// and ν), J from its bore ([`section_bore`]), ρ, c_t; the top drive and bit
 /// from `inputs`.

@@ -1,9 +1,15 @@
-//! `bitbounce modes CONFIG [-n N] [--json]`: natural frequencies of the
-//! undamped string with the bit held, the critical RPMs `60·f/lobes`, and
-//! the same frequencies of the configured mesh beside them.
+//! `bitbounce modes CONFIG [-n N] [--kind axial|torsional|both] [--json]`:
+//! natural frequencies of the undamped string with the bit held, the
+//! critical RPMs `60·f/lobes`, and the same frequencies of the configured
+//! mesh beside them; with `--kind torsional|both` also (or only) the
+//! torsional modes of the `[torsion]` model (top drive held or on its PI
+//! controller, bit inertia; no torsional mesh yet).
 
 use crate::failure::{Classify, Failure};
-use bitbounce_analytic::{discrete_natural_frequencies, natural_frequencies, EigenSolver, NaturalMode};
+use bitbounce_analytic::{
+    discrete_natural_frequencies, natural_frequencies, torsional_model, EigenSolver, NaturalMode, TorsionInputs,
+    TorsionalModel,
+};
 use bitbounce_model::{load_file, Model};
 use bitbounce_store::{write_table, AttrValue, Column};
 use serde_json::json;
@@ -17,10 +23,29 @@ pub fn modes_of(model: &Model, count: usize) -> Result<(Vec<NaturalMode>, Vec<Na
     Ok((continuum, discrete))
 }
 
+/// Which wave's modes `modes` lists.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModeKind {
+    Axial,
+    Torsional,
+    Both,
+}
+
+/// The torsional model of the config's `[torsion]` table.
+pub fn torsional_of(model: &Model) -> Result<TorsionalModel, Failure> {
+    let inputs = TorsionInputs::from_config(model)
+        .ok_or_else(|| {
+            anyhow::anyhow!("--kind torsional needs a [torsion] table in the config (and [top_drive], bit.inertia)")
+        })
+        .bad_input()?;
+    torsional_model(model, &inputs).bad_input()
+}
+
 pub fn modes(
     config: &Path,
     overrides: &[String],
     count: usize,
+    kind: ModeKind,
     output: Option<PathBuf>,
     json: bool,
     overwrite: bool,
@@ -30,40 +55,86 @@ pub fn modes(
     }
     let loaded = load_file(config, overrides).bad_input()?;
     let model = &loaded.model;
-    // The mesh's eigenvalues need its arrays: the same guard as a run's.
-    crate::prepare::check_memory(model)?;
-    let (continuum, discrete) = modes_of(model, count)?;
+    let axial = if kind == ModeKind::Torsional {
+        None
+    } else {
+        // The mesh's eigenvalues need its arrays: the same guard as a run's.
+        crate::prepare::check_memory(model)?;
+        Some(modes_of(model, count)?)
+    };
+    let torsional = if kind == ModeKind::Axial {
+        None
+    } else {
+        let torsion = torsional_of(model)?;
+        let modes = torsion.natural_frequencies(count).bad_input()?;
+        Some((torsion, modes))
+    };
     if let Some(output) = output {
-        write_modes(&output, &loaded.resolved, model.bit.lobes, &continuum, &discrete, overwrite)?;
+        let torsional_modes = torsional.as_ref().map(|(_, m)| m.as_slice());
+        write_modes(&output, &loaded.resolved, model.bit.lobes, axial.as_ref(), torsional_modes, overwrite)?;
     }
     if json {
-        let list: Vec<_> = continuum
+        let mut list: Vec<_> = axial
             .iter()
-            .zip(&discrete)
+            .flat_map(|(continuum, discrete)| continuum.iter().zip(discrete))
             .enumerate()
             .map(|(i, (c, d))| {
                 json!({
-                    "mode": i + 1, "frequency_hz": c.frequency, "angular_frequency_rad_s": c.angular_frequency,
-                    "critical_rpm": c.critical_rpm, "mesh_frequency_hz": d.frequency,
+                    "kind": "axial", "mode": i + 1, "frequency_hz": c.frequency,
+                    "angular_frequency_rad_s": c.angular_frequency, "critical_rpm": c.critical_rpm,
+                    "mesh_frequency_hz": d.frequency,
                 })
             })
             .collect();
+        list.extend(torsional.iter().flat_map(|(_, m)| m.iter()).enumerate().map(|(i, c)| {
+            json!({
+                "kind": "torsional", "mode": i + 1, "frequency_hz": c.frequency,
+                "angular_frequency_rad_s": c.angular_frequency, "critical_rpm": c.critical_rpm,
+            })
+        }));
         let doc = json!({ "lobes": model.bit.lobes, "elements": model.simulation.elements, "modes": list });
         outln!("{}", serde_json::to_string_pretty(&doc).runtime()?);
     } else {
-        outln!("{}: natural modes, bit held, undamped ({} lobes)", model.title, model.bit.lobes);
-        print_modes(&continuum, &discrete, model.simulation.elements);
+        if let Some((continuum, discrete)) = &axial {
+            outln!("{}: natural modes, bit held, undamped ({} lobes)", model.title, model.bit.lobes);
+            print_modes(continuum, discrete, model.simulation.elements);
+        }
+        if let Some((torsion, modes)) = &torsional {
+            let top = match torsion.top_drive.control {
+                bitbounce_analytic::TopDriveControl::Stiff => "top drive held (stiff)".to_string(),
+                bitbounce_analytic::TopDriveControl::Pi { .. } => {
+                    format!("top drive on its PI controller, J_td = {} kg·m²", torsion.top_drive.inertia)
+                }
+            };
+            outln!(
+                "{}: torsional natural modes, undamped, {top}, bit inertia {} kg·m² ({} lobes)",
+                model.title,
+                torsion.bit_inertia,
+                model.bit.lobes
+            );
+            print_torsional_modes(modes);
+        }
     }
     Ok(())
 }
 
-/// `/modes/{frequency, critical_rpm, mesh_frequency}`, group attribute `lobes`.
+/// The torsional modes table.
+fn print_torsional_modes(modes: &[NaturalMode]) {
+    outln!("  {:>4} {:>12} {:>14} {:>13}", "mode", "f Hz", "ω rad/s", "critical RPM");
+    for (i, m) in modes.iter().enumerate() {
+        outln!("  {:>4} {:>12.6} {:>14.5} {:>13.3}", i + 1, m.frequency, m.angular_frequency, m.critical_rpm);
+    }
+}
+
+/// `/modes/{frequency, critical_rpm, mesh_frequency}` (axial) and
+/// `/modes/{torsional_frequency, torsional_critical_rpm}`, group attribute
+/// `lobes`.
 fn write_modes(
     output: &Path,
     config: &str,
     lobes: u32,
-    continuum: &[NaturalMode],
-    discrete: &[NaturalMode],
+    axial: Option<&(Vec<NaturalMode>, Vec<NaturalMode>)>,
+    torsional: Option<&[NaturalMode]>,
     overwrite: bool,
 ) -> Result<(), Failure> {
     let column = |name: &str, units: &str, values: Vec<f64>| Column {
@@ -71,11 +142,20 @@ fn write_modes(
         units: units.into(),
         values,
     };
-    let columns = [
-        column("frequency", "Hz", continuum.iter().map(|m| m.frequency).collect()),
-        column("critical_rpm", "rpm", continuum.iter().map(|m| m.critical_rpm).collect()),
-        column("mesh_frequency", "Hz", discrete.iter().map(|m| m.frequency).collect()),
-    ];
+    let mut columns = Vec::new();
+    if let Some((continuum, discrete)) = axial {
+        columns.extend([
+            column("frequency", "Hz", continuum.iter().map(|m| m.frequency).collect()),
+            column("critical_rpm", "rpm", continuum.iter().map(|m| m.critical_rpm).collect()),
+            column("mesh_frequency", "Hz", discrete.iter().map(|m| m.frequency).collect()),
+        ]);
+    }
+    if let Some(modes) = torsional {
+        columns.extend([
+            column("torsional_frequency", "Hz", modes.iter().map(|m| m.frequency).collect()),
+            column("torsional_critical_rpm", "rpm", modes.iter().map(|m| m.critical_rpm).collect()),
+        ]);
+    }
     let group_attrs = [
         ("/modes".to_string(), vec![("lobes".to_string(), AttrValue::U64(u64::from(lobes)))]),
         ("/".to_string(), vec![("kind".to_string(), AttrValue::Str("modes".into()))]),

@@ -81,3 +81,53 @@ fn modes_json_lists_critical_speeds() {
     let f = modes[0]["frequency_hz"].as_f64().unwrap();
     assert!((critical - 60.0 * f / 3.0).abs() < 1e-9);
 }
+
+/// `modes --kind both`: every mode says its kind, the axial list is the
+/// one `--kind axial` gives, and the torsional modes of the shipped
+/// vertical string with its top drive held and no bit inertia solve the
+/// two-section condition of a held top and a free bottom,
+/// `Z_c sin θ_p sin θ_c − Z_p cos θ_p cos θ_c = 0` (θ = ωl√(ρ/G),
+/// Z = J√(Gρ), J = π(OD⁴ − ID⁴)/32 from the config's OD and area,
+/// G = E/2.6), to 1e-9 of Z_p + Z_c (the roots are refined to full
+/// precision; the JSON prints them round-trip).
+#[test]
+fn modes_kind_both_lists_axial_and_torsional_modes() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(config("torsion-vertical.toml")).unwrap();
+    let stiff = text
+        .replace("control = \"pi\"", "control = \"stiff\"")
+        .lines()
+        .filter(|l| !l.starts_with("gain_") && !l.starts_with("inertia = \"40"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let path = dir.path().join("stiff.toml");
+    std::fs::write(&path, stiff).unwrap();
+    let run = |kind: &str| {
+        let out = bitbounce().args(["modes", "-n", "4", "--json", "--kind", kind]).arg(&path).assert().success();
+        let doc: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+        doc["modes"].as_array().unwrap().clone()
+    };
+    let both = run("both");
+    let axial: Vec<_> = both.iter().filter(|m| m["kind"] == "axial").cloned().collect();
+    let torsional: Vec<_> = both.iter().filter(|m| m["kind"] == "torsional").cloned().collect();
+    assert_eq!((axial.len(), torsional.len(), both.len()), (4, 4, 8));
+    assert_eq!(axial, run("axial"));
+    assert_eq!(torsional, run("torsional"));
+    let (g, rho) = (207e9 / 2.6, 7850.0);
+    let polar = |od_in: f64, area: f64| {
+        let od = od_in * 0.0254;
+        let id2 = od * od - 4.0 * area / std::f64::consts::PI;
+        std::f64::consts::PI * (od.powi(4) - id2 * id2) / 32.0
+    };
+    let (zp, zc) = (polar(5.0, 3.64e-3) * (g * rho).sqrt(), polar(8.0, 1.9e-2) * (g * rho).sqrt());
+    let slowness = (rho / g).sqrt();
+    for mode in &torsional {
+        let w = mode["angular_frequency_rad_s"].as_f64().unwrap();
+        let (tp, tc) = (w * 2800.0 * slowness, w * 200.0 * slowness);
+        let residual = zc * tp.sin() * tc.sin() - zp * tp.cos() * tc.cos();
+        assert!(residual.abs() < 1e-9 * (zp + zc), "{mode}: {residual}");
+    }
+    // Without [torsion] the torsional kind is refused, naming the table.
+    let refused = bitbounce().args(["modes", "--kind", "torsional"]).arg(config("seed-table1.toml")).assert().code(2);
+    assert!(String::from_utf8_lossy(&refused.get_output().stderr).contains("[torsion]"));
+}

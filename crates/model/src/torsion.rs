@@ -1,0 +1,169 @@
+//! `[torsion]` and `[top_drive]` (issue 18): what the torsional model needs
+//! beyond the axial one, SI. Read here, used so far by the torsional
+//! analytic model only (`bitbounce modes --kind torsional`); the time
+//! domain does not carry the torsional wave yet.
+
+use crate::reader::TableReader;
+use crate::units::Dimension as D;
+use crate::ConfigError;
+
+/// How the top drive holds its speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TopDriveControl {
+    /// The speed is held whatever the torque.
+    Stiff,
+    /// PI on the speed: `gain_p` N·m·s/rad, `gain_i` N·m/rad.
+    Pi { gain_p: f64, gain_i: f64 },
+}
+
+/// `[top_drive]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TopDrive {
+    /// Rotor and gearbox inertia J_td, kg·m².
+    pub inertia: f64,
+    pub control: TopDriveControl,
+    /// Largest motor torque, N·m (`None`: unlimited).
+    pub torque_limit: Option<f64>,
+}
+
+/// `[torsion]` with the `[top_drive]` it implies.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Torsion {
+    /// G for every section, Pa (`None`: E / (2(1 + ν)) per section).
+    pub shear_modulus: Option<f64>,
+    /// ν for the default G.
+    pub poisson_ratio: f64,
+    /// Torsional damping per length c_t, N·m·s/rad per m, every section.
+    pub damping: f64,
+    pub top_drive: TopDrive,
+}
+
+/// Reads `[torsion]` (`shear_modulus`, `poisson_ratio` default 0.3,
+/// `torsional_damping`) and `[top_drive]` (`inertia`, `control = "stiff" |
+/// "pi"`, `gain_p`, `gain_i`, `torque_limit`) from the top-level table.
+/// `None` without `[torsion]`; `[top_drive]` alone is an error.
+pub(crate) fn read_torsion(top: &mut TableReader) -> Result<Option<Torsion>, ConfigError> {
+    let torsion = top.optional_table("torsion")?;
+    let top_drive = top.optional_table("top_drive")?;
+    let Some(mut t) = torsion else {
+        if top_drive.is_some() {
+            return Err(ConfigError::Invalid {
+                key: "top_drive".into(),
+                reason: "needs a [torsion] table (the torsional model is off without it)".into(),
+            });
+        }
+        return Ok(None);
+    };
+    let shear_modulus = t.optional_quantity("shear_modulus", D::PRESSURE)?;
+    if let Some(g) = shear_modulus {
+        t.require("shear_modulus", g > 0.0, "must be positive")?;
+    }
+    let poisson_ratio = t.optional_number("poisson_ratio")?.unwrap_or(0.3);
+    t.require("poisson_ratio", poisson_ratio > -1.0 && poisson_ratio < 0.5, "must lie between −1 and 0.5")?;
+    let damping = t.non_negative_quantity("torsional_damping", D::TORSIONAL_DAMPING_PER_LENGTH, 0.0)?;
+    t.finish()?;
+    let top_drive = match top_drive {
+        None => TopDrive { inertia: 0.0, control: TopDriveControl::Stiff, torque_limit: None },
+        Some(mut d) => {
+            let inertia = d.non_negative_quantity("inertia", D::ROTARY_INERTIA, 0.0)?;
+            let control = match d.optional_choice("control", &["stiff", "pi", "soft_speed"])? {
+                None | Some("stiff") => {
+                    for key in ["gain_p", "gain_i"] {
+                        if d.optional_quantity(key, if key == "gain_p" { D::ROTARY_DAMPING } else { D::TORQUE })?
+                            .is_some()
+                        {
+                            return Err(ConfigError::Invalid {
+                                key: d.key_path(key),
+                                reason: "is only used with control = \"pi\" (a stiff top drive holds its speed)".into(),
+                            });
+                        }
+                    }
+                    TopDriveControl::Stiff
+                }
+                Some("pi") => TopDriveControl::Pi {
+                    gain_p: d.required_non_negative("gain_p", D::ROTARY_DAMPING)?,
+                    gain_i: d.non_negative_quantity("gain_i", D::TORQUE, 0.0)?,
+                },
+                Some(_) => {
+                    return Err(ConfigError::Invalid {
+                        key: d.key_path("control"),
+                        reason: "\"soft_speed\" is not implemented yet; use \"stiff\" or \"pi\"".into(),
+                    })
+                }
+            };
+            let torque_limit = d.optional_quantity("torque_limit", D::TORQUE)?;
+            if let Some(limit) = torque_limit {
+                d.require("torque_limit", limit > 0.0, "must be positive")?;
+            }
+            d.finish()?;
+            TopDrive { inertia, control, torque_limit }
+        }
+    };
+    Ok(Some(Torsion { shear_modulus, poisson_ratio, damping, top_drive }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::load_str;
+
+    const BASE: &str = r#"
+[string]
+youngs_modulus = "207 GPa"
+density = "7850 kg/m^3"
+[[string.sections]]
+length = "1000 m"
+area = "3.6e-3 m^2"
+outer_diameter = "5 in"
+[rig]
+mass = "1000 kg"
+stiffness = "1e7 N/m"
+[bit]
+rpm = 100
+amplitude = "1 mm"
+wob = "50 kN"
+[simulation]
+duration = "1 s"
+"#;
+
+    fn load(extra: &str) -> Result<crate::Model, ConfigError> {
+        load_str(&format!("{BASE}{extra}"), "test", &[]).map(|c| c.model)
+    }
+
+    /// Values in their units come out SI (1 lbm·ft² = 0.0421401 kg·m²).
+    #[test]
+    fn torsion_and_top_drive_are_read_in_si() {
+        assert_eq!(load("").unwrap().torsion, None);
+        let m = load(
+            "[torsion]\nshear_modulus = \"80 GPa\"\ntorsional_damping = \"0.2 N*m*s/m\"\n\
+             [top_drive]\ninertia = \"10000 lbm*ft^2\"\ncontrol = \"pi\"\ngain_p = \"2 kN*m*s\"\ngain_i = \"500 N*m\"\n\
+             torque_limit = \"40 kN*m\"\n",
+        )
+        .unwrap();
+        let t = m.torsion.unwrap();
+        assert_eq!((t.shear_modulus, t.poisson_ratio, t.damping), (Some(8e10), 0.3, 0.2));
+        assert!((t.top_drive.inertia - 421.401_1).abs() < 1e-3, "{}", t.top_drive.inertia);
+        assert_eq!(t.top_drive.control, TopDriveControl::Pi { gain_p: 2000.0, gain_i: 500.0 });
+        assert_eq!(t.top_drive.torque_limit, Some(4e4));
+        assert_eq!(load("[torsion]\n").unwrap().torsion.unwrap().top_drive.control, TopDriveControl::Stiff);
+    }
+
+    /// Each bad value is refused with its key.
+    #[test]
+    fn bad_torsion_input_names_the_key() {
+        for (extra, key) in [
+            ("[top_drive]\ninertia = \"1 kg*m^2\"\n", "top_drive"),
+            ("[torsion]\npoisson_ratio = 0.7\n", "torsion.poisson_ratio"),
+            ("[torsion]\ntorsional_damping = \"3 N*s/m\"\n", "torsion.torsional_damping"),
+            ("[torsion]\n[top_drive]\ncontrol = \"pi\"\n", "top_drive.gain_p"),
+            ("[torsion]\n[top_drive]\ncontrol = \"soft_speed\"\n", "top_drive.control"),
+            ("[torsion]\n[top_drive]\ninertia = \"-1 kg*m^2\"\n", "top_drive.inertia"),
+            ("[torsion]\nshear_modulus = \"0 Pa\"\n", "torsion.shear_modulus"),
+            ("[torsion]\nsheer_modulus = \"80 GPa\"\n", "sheer_modulus"),
+            ("[torsion]\n[top_drive]\ngain_i = \"5 N*m\"\n", "top_drive.gain_i"),
+        ] {
+            let error = load(extra).unwrap_err().to_string();
+            assert!(error.contains(key), "{extra:?}: {error}");
+        }
+    }
+}
