@@ -113,7 +113,7 @@ fn modes_kind_both_lists_axial_and_torsional_modes() {
     assert_eq!((axial.len(), torsional.len(), both.len()), (4, 4, 8));
     assert_eq!(axial, run("axial"));
     assert_eq!(torsional, run("torsional"));
-    let (g, rho) = (207e9 / 2.6, 7850.0);
+    let (g, rho): (f64, f64) = (207e9 / 2.6, 7850.0);
     let polar = |od_in: f64, area: f64| {
         let od = od_in * 0.0254;
         let id2 = od * od - 4.0 * area / std::f64::consts::PI;
