@@ -24,6 +24,10 @@
 //! sections with frequencies `mπ a_j/l_j` and can only raise the spectrum
 //! (min-max principle), so at least `count` modes lie below; finding fewer is
 //! reported as [`AnalyticError::MissedModes`].
+//!
+//! The scan, the shapes and that guarantee are written over the wave field
+//! (`field.rs`; the argument holds for any end conditions), so the
+//! torsional model's modes come from the same lines.
 
 use crate::error::{check_model, AnalyticError};
 use crate::field::{Field, WaveSegment};
