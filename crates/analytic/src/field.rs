@@ -126,11 +126,13 @@ impl<S: WaveSegment> Field<'_, S> {
         self.bottom_residual(bottom, omega, Damping::Ignored).re
     }
 
-    /// The damped characteristic function at complex `omega` (rad/s), every
-    /// dashpot (segments and ends) scaled by `scale`: zero exactly at the
-    /// complex natural frequencies of free vibration `q = Re(Q e^{iωt})`.
-    /// With a rigid-body mode its trivial root ω = 0 is divided out.
-    pub fn damped_characteristic(&self, omega: Complex64, scale: f64) -> Complex64 {
+    /// The damped free solution carried from the top to the bottom at
+    /// complex `omega` (rad/s), every dashpot scaled by `scale`:
+    /// `(q(L), residual)`, the residual being what
+    /// [`Field::bottom_residual`] leaves, i.e. the generalised force an
+    /// outside agent must apply at the bottom to keep this motion. Both are
+    /// entire in ω; their ratio is the bottom's dynamic stiffness.
+    pub fn damped_bottom(&self, omega: Complex64, scale: f64) -> (Complex64, Complex64) {
         let i = Complex64::i();
         let (mut u, mut n) = match &self.top {
             End::Held => (Complex64::new(0.0, 0.0), Complex64::new(1.0, 0.0)),
@@ -149,6 +151,15 @@ impl<S: WaveSegment> Field<'_, S> {
             End::Held => u,
             End::Lumped(end) => n + end.impedance_complex(omega, scale) * u,
         };
+        (u, residual)
+    }
+
+    /// The damped characteristic function at complex `omega` (rad/s), every
+    /// dashpot (segments and ends) scaled by `scale`: zero exactly at the
+    /// complex natural frequencies of free vibration `q = Re(Q e^{iωt})`.
+    /// With a rigid-body mode its trivial root ω = 0 is divided out.
+    pub fn damped_characteristic(&self, omega: Complex64, scale: f64) -> Complex64 {
+        let (_, residual) = self.damped_bottom(omega, scale);
         if self.has_rigid_body_mode() {
             // f(ω)/ω; at ω = 0 its limit f'(0), taken at a tiny ω (the
             // next terms are O(ω) relative, far below rounding).

@@ -1,0 +1,220 @@
+//! The law and its steady state against hand closed forms and Detournay's
+//! drilling response line; the rigid string's stability boundary against
+//! its closed form on the imaginary axis; the distributed characteristic
+//! function against the rigid one in the stiff limit.
+
+use super::stability::{distributed_characteristic, FREE_END};
+use super::*;
+use crate::field::{End, Field, Lumped};
+use crate::test_models::section;
+use crate::torsion::TorsionalSection;
+use num_complex::Complex64;
+use std::f64::consts::{PI, TAU};
+
+/// Illustrative drag-bit values of the order used in the RGD literature
+/// (ε = σ = 60 MPa, ζ = 0.6, μγ = 0.6, l = 1.2 mm, a = 0.1 m, 4 blades);
+/// not checked against the 2007 paper's table.
+fn bit() -> RgdBit {
+    RgdBit {
+        blades: 4,
+        radius: 0.1,
+        intrinsic_specific_energy: 60e6,
+        cutting_ratio: 0.6,
+        contact_strength: 60e6,
+        wear_flat_length: 1.2e-3,
+        friction: 0.6,
+        geometry: 1.0,
+    }
+}
+
+/// Rounding only: every quantity is a few products (1e-14 relative).
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-14 * b.abs().max(1e-300)
+}
+
+#[test]
+fn law_equations_match_hand_values() {
+    let b = bit();
+    // W_c = ζεa d = 0.6·60e6·0.1·1e-3 = 3600 N; T_c = ½εa²d = 300 N·m.
+    assert!(close(b.cutting_force(1e-3), 3600.0));
+    assert!(close(b.cutting_torque(1e-3), 300.0));
+    // W_f = σal = 60e6·0.1·1.2e-3 = 7200 N; T_f = ½μγa W_f = 216 N·m.
+    assert!(close(b.contact_force(), 7200.0));
+    assert!(close(b.contact_torque(7200.0), 216.0));
+    // t_n = 2π/(4·10) s.
+    assert!(close(b.delay(10.0), TAU / 40.0));
+}
+
+#[test]
+fn steady_drilling_matches_its_closed_form() {
+    let b = bit();
+    let s = steady_drilling(&b, 50e3, 10.0).unwrap();
+    // d₀ = (50000 − 7200)/(0.6·60e6·0.1) m per revolution.
+    let d0 = 42_800.0 / 3.6e6;
+    assert!(close(s.depth_of_cut, d0));
+    assert!(close(s.rop, d0 * 10.0 / TAU));
+    assert!(close(s.tob, 3e5 * d0 + 216.0));
+    assert!(close(s.contact_force, 7200.0));
+    // The kinematics the doc derives: over one delay the bit turns 2π/n
+    // and advances d_n = V₀ t_n, and n d_n is the depth per revolution.
+    assert!(close(s.angular_velocity * s.delay, TAU / 4.0));
+    assert!(close(4.0 * s.rop * s.delay, d0));
+}
+
+/// Detournay's drilling response line, an identity of the law written in
+/// other variables: the specific energy `E = 2T/(a²d)` and drilling
+/// strength `S = W/(ad)` satisfy `E = ε(1 − μγζ) + μγ S` at every WOB
+/// above the contact threshold.
+#[test]
+fn steady_states_lie_on_the_drilling_response_line() {
+    let b = bit();
+    for wob in [8e3, 20e3, 80e3, 200e3] {
+        let s = steady_drilling(&b, wob, 7.0).unwrap();
+        let energy = 2.0 * s.tob / (b.radius * b.radius * s.depth_of_cut);
+        let strength = s.wob / (b.radius * s.depth_of_cut);
+        let line = b.intrinsic_specific_energy * (1.0 - b.friction * b.geometry * b.cutting_ratio)
+            + b.friction * b.geometry * strength;
+        // Cancellation in d₀ = (W₀ − σal)/(ζεa) near the threshold (8 kN vs
+        // 7.2 kN loses a decade): 1e-12.
+        assert!((energy - line).abs() <= 1e-12 * line, "wob {wob}: {energy} vs {line}");
+    }
+}
+
+#[test]
+fn below_the_contact_threshold_the_bit_does_not_penetrate() {
+    let b = bit();
+    let s = steady_drilling(&b, 5e3, 10.0).unwrap();
+    assert_eq!(s.depth_of_cut, 0.0);
+    assert_eq!(s.rop, 0.0);
+    assert!(close(s.contact_force, 5e3));
+    assert!(close(s.tob, 0.5 * 0.6 * 0.1 * 5e3));
+}
+
+#[test]
+fn bad_parameters_name_the_key() {
+    let mut b = bit();
+    b.cutting_ratio = f64::NAN;
+    let e = steady_drilling(&b, 1e4, 1.0).unwrap_err().to_string();
+    assert!(e.contains("bit.cutting_ratio"), "{e}");
+    let e = steady_drilling(&bit(), 1e4, 0.0).unwrap_err().to_string();
+    assert!(e.contains("angular velocity"), "{e}");
+    b = bit();
+    b.blades = 0;
+    assert!(steady_drilling(&b, 1e4, 1.0).unwrap_err().to_string().contains("bit.blades"));
+}
+
+/// A rigid BHA of the RGD kind: 30 t, 1 000 kg·m²... small inertia to keep
+/// the torsional frequency near the axial one: I = 500 kg·m², C = 500 N·m/rad.
+fn rigid() -> RigidString {
+    RigidString { mass: 3.0e4, inertia: 500.0, torsional_stiffness: 500.0 }
+}
+
+/// On the imaginary axis `s = iw` the rigid characteristic function is zero
+/// only where `E(iw)` is real: `wτ = (2m+1)π` (E = 2) with
+/// `MI w⁴ − (MC + 2k_W I − 2r k_T M) w² + 2k_W C = 0`, a quadratic in w²;
+/// `τ = (2m+1)π/w` fixes ω₀ = 2π/(nτ) (r = d₀/2π does not depend on ω₀).
+fn crossings(string: &RigidString, law: &Linearised, blades: f64, harmonics: u32) -> Vec<(f64, f64)> {
+    let (m, i, c) = (string.mass, string.inertia, string.torsional_stiffness);
+    let (kw, kt, r) = (law.force_gain, law.torque_gain, law.advance_per_radian);
+    let (qa, qb, qc) = (m * i, -(m * c + 2.0 * kw * i - 2.0 * r * kt * m), 2.0 * kw * c);
+    let disc = qb * qb - 4.0 * qa * qc;
+    let mut out = Vec::new();
+    if disc < 0.0 {
+        return out;
+    }
+    for w2 in [(-qb + disc.sqrt()) / (2.0 * qa), (-qb - disc.sqrt()) / (2.0 * qa)] {
+        if w2 > 0.0 {
+            let w = w2.sqrt();
+            for k in 0..harmonics {
+                let tau = f64::from(2 * k + 1) * PI / w;
+                out.push((TAU / (blades * tau), w));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn rigid_string_roots_cross_where_the_closed_form_says() {
+    let b = bit();
+    let string = rigid();
+    let steady = steady_drilling(&b, 50e3, 10.0).unwrap();
+    let law = Linearised::new(&b, &steady);
+    let found = crossings(&string, &law, 4.0, 2);
+    assert!(!found.is_empty());
+    for (omega0, w) in found {
+        let steady = steady_drilling(&b, 50e3, omega0).unwrap();
+        let law = Linearised::new(&b, &steady);
+        // The closed-form point is a root of the function under test …
+        let value = string.characteristic(&law, Complex64::new(0.0, w));
+        let size = string.mass * w * string.torsional_stiffness;
+        assert!(value.norm() <= 1e-9 * size, "ω₀ {omega0}: |Δ| = {}", value.norm());
+        // … and the search finds it: on the axis to 1e-8 of w.
+        let roots = string.roots(&law, 3.0 * w).unwrap();
+        let near = roots
+            .iter()
+            .min_by(|a, b| (a.angular_frequency - w).abs().total_cmp(&(b.angular_frequency - w).abs()))
+            .unwrap();
+        assert!(near.growth_rate.abs() <= 1e-8 * w, "ω₀ {omega0}: {near:?}");
+        assert!((near.angular_frequency - w).abs() <= 1e-8 * w, "ω₀ {omega0}: {near:?} vs {w}");
+    }
+}
+
+/// The regenerative effect destabilises slow rotation: below the highest
+/// closed-form crossing (the longest delays) a root lies in the right
+/// half-plane.
+#[test]
+fn rigid_string_is_unstable_at_low_rotation_speed() {
+    let b = bit();
+    let string = rigid();
+    let law0 = Linearised::new(&b, &steady_drilling(&b, 50e3, 10.0).unwrap());
+    let highest = crossings(&string, &law0, 4.0, 1).into_iter().map(|(o, _)| o).fold(0.0, f64::max);
+    for omega0 in [0.5 * highest, 0.9 * highest] {
+        let law = Linearised::new(&b, &steady_drilling(&b, 50e3, omega0).unwrap());
+        let roots = string.roots(&law, 20.0 / law.delay).unwrap();
+        assert!(roots[0].growth_rate > 0.0, "ω₀ {omega0}: rightmost {:?}", roots[0]);
+    }
+}
+
+/// The distributed characteristic function in the stiff limit: one section
+/// a million times stiffer than steel, axial top free (constant hook
+/// load), torsional top on the spring C, both bits free. Its rightmost
+/// roots are the rigid string's to the order (w/w_elastic)² ≈ 1e-9; 1e-6.
+#[test]
+fn distributed_string_tends_to_the_rigid_one() {
+    let b = bit();
+    let length = 100.0;
+    let axial = [section("stiff", length, 0.01, 2.07e17, 7850.0, 0.0)];
+    let rho_j = rigid().inertia / length;
+    let torsion = [TorsionalSection {
+        name: "stiff".into(),
+        length,
+        shear_modulus: 8e16,
+        density: 7850.0,
+        polar_moment: rho_j / 7850.0,
+        damping: 0.0,
+    }];
+    let string = RigidString { mass: 7850.0 * 0.01 * length, ..rigid() };
+    let axial_field = Field { segments: &axial, top: FREE_END, bottom: FREE_END };
+    let top = End::Lumped(Lumped { mass: 0.0, damping: 0.0, stiffness: string.torsional_stiffness });
+    let torsional_field = Field { segments: &torsion, top, bottom: FREE_END };
+    for omega0 in [2.0, 10.0] {
+        let law = Linearised::new(&b, &steady_drilling(&b, 50e3, omega0).unwrap());
+        let w_max = 10.0 / law.delay;
+        let rigid_roots = string.roots(&law, w_max).unwrap();
+        let scale = (string.torsional_stiffness / string.inertia).sqrt().min(1.0 / law.delay);
+        let distributed = laplace_roots(
+            |s| distributed_characteristic(&axial_field, &torsional_field, &law, s),
+            scale,
+            w_max,
+        );
+        for r in rigid_roots.iter().take(3) {
+            let near = distributed
+                .iter()
+                .map(|d| Complex64::new(d.growth_rate - r.growth_rate, d.angular_frequency - r.angular_frequency).norm())
+                .fold(f64::INFINITY, f64::min);
+            let size = r.growth_rate.hypot(r.angular_frequency);
+            assert!(near <= 1e-6 * size, "ω₀ {omega0}: rigid {r:?} not among the distributed roots ({near})");
+        }
+    }
+}
