@@ -160,19 +160,56 @@ fn rigid_string_roots_cross_where_the_closed_form_says() {
     }
 }
 
-/// The regenerative effect destabilises slow rotation: below the highest
-/// closed-form crossing (the longest delays) a root lies in the right
-/// half-plane.
+/// The regenerative effect destabilises slow rotation: across the highest
+/// closed-form crossing (ω₀ ≈ 15.4 rad/s here, the axial branch at
+/// w ≈ 30.8 rad/s) the root near w has a positive growth rate 2 % below
+/// and a negative one 2 % above.
 #[test]
-fn rigid_string_is_unstable_at_low_rotation_speed() {
+fn rigid_string_axial_branch_is_unstable_below_the_crossing() {
     let b = bit();
     let string = rigid();
     let law0 = Linearised::new(&b, &steady_drilling(&b, 50e3, 10.0).unwrap());
-    let highest = crossings(&string, &law0, 4.0, 1).into_iter().map(|(o, _)| o).fold(0.0, f64::max);
-    for omega0 in [0.5 * highest, 0.9 * highest] {
+    let (critical, w) = crossings(&string, &law0, 4.0, 1)
+        .into_iter()
+        .fold((0.0, 0.0), |best, c| if c.0 > best.0 { c } else { best });
+    for (factor, unstable) in [(0.98, true), (1.02, false)] {
+        let law = Linearised::new(&b, &steady_drilling(&b, 50e3, factor * critical).unwrap());
+        let roots = string.roots(&law, 3.0 * w).unwrap();
+        let near = roots
+            .iter()
+            .min_by(|a, b| (a.angular_frequency - w).abs().total_cmp(&(b.angular_frequency - w).abs()))
+            .unwrap();
+        assert!((near.angular_frequency - w).abs() < 0.1 * w, "{factor}: {near:?}");
+        assert_eq!(near.growth_rate > 0.0, unstable, "{factor}·ω₀c: {near:?}");
+    }
+}
+
+/// The torsional mode, neutral on its own (no torsional damping in the
+/// rigid model), is pushed into the right half-plane by the coupling r:
+/// with r = 0, Δ = (Is² + C)(Ms² + k_W E) has the root i w_t, w_t = √(C/I);
+/// to first order in r the root moves by
+/// `δ = E r k_T Y / (2I s₀ (Y + k_W E))`, `Y = −M w_t²`, `s₀ = i w_t`. The
+/// search agrees to O(δ/w_t) ≈ 1e-4 relative: 1e-2 allowed.
+#[test]
+fn coupling_destabilises_the_torsional_mode_as_first_order_theory_says() {
+    let b = bit();
+    let string = rigid();
+    let w_t = (string.torsional_stiffness / string.inertia).sqrt();
+    for omega0 in [5.0, 20.0, 50.0] {
         let law = Linearised::new(&b, &steady_drilling(&b, 50e3, omega0).unwrap());
-        let roots = string.roots(&law, 20.0 / law.delay).unwrap();
-        assert!(roots[0].growth_rate > 0.0, "ω₀ {omega0}: rightmost {:?}", roots[0]);
+        let s0 = Complex64::new(0.0, w_t);
+        let e = law.regeneration(s0);
+        let y = -string.mass * w_t * w_t;
+        let delta = e * law.advance_per_radian * law.torque_gain * y
+            / (2.0 * string.inertia * s0 * (y + law.force_gain * e));
+        let roots = string.roots(&law, 3.0 * w_t.max(1.0 / law.delay)).unwrap();
+        let near = roots
+            .iter()
+            .min_by(|a, b| (a.angular_frequency - w_t).abs().total_cmp(&(b.angular_frequency - w_t).abs()))
+            .unwrap();
+        assert!(delta.re > 0.0, "ω₀ {omega0}: first-order growth {delta}");
+        assert!((near.growth_rate - delta.re).abs() <= 1e-2 * delta.norm(), "ω₀ {omega0}: {near:?} vs {delta}");
+        assert!((near.angular_frequency - w_t - delta.im).abs() <= 1e-2 * delta.norm(), "ω₀ {omega0}: {near:?}");
     }
 }
 
@@ -218,3 +255,4 @@ fn distributed_string_tends_to_the_rigid_one() {
         }
     }
 }
+
