@@ -28,7 +28,9 @@
 use super::law::{RgdBit, SteadyDrilling};
 use super::roots::{laplace_roots, LaplaceRoot};
 use crate::field::{End, Field, Lumped, WaveSegment};
+use crate::torsion::TorsionalModel;
 use crate::AnalyticError;
+use bitbounce_model::{Model, Section};
 use num_complex::Complex64;
 
 /// The law's linearisation about a steady drilling state.
@@ -152,4 +154,38 @@ pub(crate) fn distributed_characteristic<A: WaveSegment, T: WaveSegment>(
 ) -> Complex64 {
     let omega = -Complex64::i() * s;
     law.coupled(s, axial.damped_bottom(omega, 1.0), torsional.damped_bottom(omega, 1.0))
+}
+
+/// The axial field with the bit free at the collar bottom: the model's
+/// sections under the rig (M, c_r, k as in every axial solution). The bit
+/// below a shock sub (a second body) is not modelled here.
+fn axial_field_on_the_rock(model: &Model) -> Result<Field<'_, Section>, AnalyticError> {
+    crate::check_model(model)?;
+    if model.shock_sub.is_some() {
+        return Err(AnalyticError::InvalidModel {
+            reason: "shock_sub with the RGD bit: the linearised model has the bit at the collar bottom only".into(),
+        });
+    }
+    let axial = crate::transfer::axial_field(model);
+    Ok(Field { bottom: FREE_END, ..axial })
+}
+
+/// Roots of the distributed axial–torsional characteristic function
+/// `Δ(s)` (module doc) for the axial string of `model` (rig on top, bit
+/// free at the collar bottom) and the torsional string `torsion` (top drive
+/// on top, bit inertia at the bottom), coupled at the bit by `law`; those
+/// with `0 ≤ Im s ≤ max_frequency` (rad/s) that the search finds,
+/// rightmost first. The search starts are spaced a quarter of the smaller
+/// of the lowest torsional natural frequency and 1/τ.
+pub fn distributed_roots(
+    model: &Model,
+    torsion: &TorsionalModel,
+    law: &Linearised,
+    max_frequency: f64,
+) -> Result<Vec<LaplaceRoot>, AnalyticError> {
+    let axial = axial_field_on_the_rock(model)?;
+    let lowest = torsion.natural_frequencies(1)?[0].angular_frequency;
+    let torsional = torsion.field(0.0);
+    let scale = lowest.min(1.0 / law.delay);
+    Ok(laplace_roots(|s| distributed_characteristic(&axial, &torsional, law, s), scale, max_frequency))
 }

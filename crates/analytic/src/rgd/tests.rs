@@ -256,3 +256,51 @@ fn distributed_string_tends_to_the_rigid_one() {
     }
 }
 
+
+/// Decoupled limit of the distributed function on a realistic string
+/// (3 000 m of 5" pipe, PI top drive, bit inertia, damped): with r = 0,
+/// `Δ = R_t (R_a + k_W E q_a)`, so every damped torsional mode the
+/// torsional model finds by continuation (`ω = ω_d + iσ`, i.e.
+/// `s = −σ + iω_d`) is a root; Newton to 1e-12, so 1e-8 relative.
+#[test]
+fn distributed_roots_contain_the_torsional_modes_when_decoupled() {
+    use crate::test_models::{model, rig, steel};
+    use crate::torsion::{polar_moment, TopDrive, TopDriveControl, TorsionalModel};
+    let b = bit();
+    let pipe = TorsionalSection {
+        name: "pipe".into(),
+        length: 3000.0,
+        shear_modulus: 7.96e10,
+        density: 7850.0,
+        polar_moment: polar_moment(0.127, 0.1086),
+        damping: 2.0,
+    };
+    let torsion = TorsionalModel {
+        sections: vec![pipe],
+        top_drive: TopDrive { inertia: 2000.0, control: TopDriveControl::Pi { gain_p: 500.0, gain_i: 50.0 } },
+        bit_inertia: 50.0,
+        lobes: 3,
+    };
+    let axial = model(vec![steel("pipe", 3000.0, 3.8e-3, 60.0)], rig(6.8e3, 1.14e7, 2.0e3), None);
+    let mut law = Linearised::new(&b, &steady_drilling(&b, 50e3, 10.0).unwrap());
+    law.advance_per_radian = 0.0;
+    let modes = torsion.damped_modes(3).unwrap();
+    let w_max = 1.2 * modes.last().unwrap().undamped;
+    let roots = distributed_roots(&axial, &torsion, &law, w_max).unwrap();
+    for mode in &modes {
+        let s = Complex64::new(-mode.decay_rate, mode.angular_frequency);
+        let near = roots
+            .iter()
+            .map(|r| Complex64::new(r.growth_rate - s.re, r.angular_frequency - s.im).norm())
+            .fold(f64::INFINITY, f64::min);
+        assert!(near <= 1e-8 * s.norm(), "torsional mode {mode:?} not among the roots ({near})");
+    }
+    // A shock sub is refused by name.
+    let with_sub = model(
+        vec![steel("pipe", 3000.0, 3.8e-3, 60.0)],
+        rig(6.8e3, 1.14e7, 2.0e3),
+        Some(bitbounce_model::ShockSub { stiffness: 1e6, damping: 1e3 }),
+    );
+    let e = distributed_roots(&with_sub, &torsion, &law, w_max).unwrap_err().to_string();
+    assert!(e.contains("shock_sub"), "{e}");
+}
