@@ -39,7 +39,9 @@ pub use error::{check_model, AnalyticError};
 pub use modes::{characteristic_function, critical_rpm, natural_frequencies, natural_frequencies_below, NaturalMode};
 pub use num_complex::Complex64;
 pub use response::{frequency_response, resonance_peak, response_at_rpm, ResponsePoint};
-pub use rgd::{distributed_roots, laplace_roots, steady_drilling, LaplaceRoot, Linearised, RgdBit, RigidString, SteadyDrilling};
+pub use rgd::{
+    distributed_roots, laplace_roots, steady_drilling, LaplaceRoot, Linearised, RgdBit, RigidString, SteadyDrilling,
+};
 pub use steady::{steady_state, Phasor, SteadyState};
 pub use torsion::{
     default_shear_modulus, linear_stability, polar_moment, section_bore, torsional_model, torsional_steady_state,

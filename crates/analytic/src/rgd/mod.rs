@@ -17,6 +17,6 @@ mod tests;
 
 pub use law::{steady_drilling, RgdBit, SteadyDrilling};
 pub use roots::{laplace_roots, LaplaceRoot};
-pub use stability::{distributed_roots, Linearised, RigidString};
 #[allow(unused_imports)]
 pub(crate) use stability::{distributed_characteristic, FREE_END};
+pub use stability::{distributed_roots, Linearised, RigidString};

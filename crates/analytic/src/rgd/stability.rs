@@ -113,11 +113,7 @@ impl RigidString {
     /// The frequencies the search needs: `√(C/I)`, `√(k_W/M)` and `1/τ`
     /// (rad/s); the smallest sets the start spacing.
     fn scales(&self, law: &Linearised) -> [f64; 3] {
-        [
-            (self.torsional_stiffness / self.inertia).sqrt(),
-            (law.force_gain / self.mass).sqrt(),
-            1.0 / law.delay,
-        ]
+        [(self.torsional_stiffness / self.inertia).sqrt(), (law.force_gain / self.mass).sqrt(), 1.0 / law.delay]
     }
 
     /// The roots of [`RigidString::characteristic`] with

@@ -169,9 +169,8 @@ fn rigid_string_axial_branch_is_unstable_below_the_crossing() {
     let b = bit();
     let string = rigid();
     let law0 = Linearised::new(&b, &steady_drilling(&b, 50e3, 10.0).unwrap());
-    let (critical, w) = crossings(&string, &law0, 4.0, 1)
-        .into_iter()
-        .fold((0.0, 0.0), |best, c| if c.0 > best.0 { c } else { best });
+    let (critical, w) =
+        crossings(&string, &law0, 4.0, 1).into_iter().fold((0.0, 0.0), |best, c| if c.0 > best.0 { c } else { best });
     for (factor, unstable) in [(0.98, true), (1.02, false)] {
         let law = Linearised::new(&b, &steady_drilling(&b, 50e3, factor * critical).unwrap());
         let roots = string.roots(&law, 3.0 * w).unwrap();
@@ -200,8 +199,8 @@ fn coupling_destabilises_the_torsional_mode_as_first_order_theory_says() {
         let s0 = Complex64::new(0.0, w_t);
         let e = law.regeneration(s0);
         let y = -string.mass * w_t * w_t;
-        let delta = e * law.advance_per_radian * law.torque_gain * y
-            / (2.0 * string.inertia * s0 * (y + law.force_gain * e));
+        let delta =
+            e * law.advance_per_radian * law.torque_gain * y / (2.0 * string.inertia * s0 * (y + law.force_gain * e));
         let roots = string.roots(&law, 3.0 * w_t.max(1.0 / law.delay)).unwrap();
         let near = roots
             .iter()
@@ -240,22 +239,20 @@ fn distributed_string_tends_to_the_rigid_one() {
         let w_max = 10.0 / law.delay;
         let rigid_roots = string.roots(&law, w_max).unwrap();
         let scale = (string.torsional_stiffness / string.inertia).sqrt().min(1.0 / law.delay);
-        let distributed = laplace_roots(
-            |s| distributed_characteristic(&axial_field, &torsional_field, &law, s),
-            scale,
-            w_max,
-        );
+        let distributed =
+            laplace_roots(|s| distributed_characteristic(&axial_field, &torsional_field, &law, s), scale, w_max);
         for r in rigid_roots.iter().take(3) {
             let near = distributed
                 .iter()
-                .map(|d| Complex64::new(d.growth_rate - r.growth_rate, d.angular_frequency - r.angular_frequency).norm())
+                .map(|d| {
+                    Complex64::new(d.growth_rate - r.growth_rate, d.angular_frequency - r.angular_frequency).norm()
+                })
                 .fold(f64::INFINITY, f64::min);
             let size = r.growth_rate.hypot(r.angular_frequency);
             assert!(near <= 1e-6 * size, "ω₀ {omega0}: rigid {r:?} not among the distributed roots ({near})");
         }
     }
 }
-
 
 /// Decoupled limit of the distributed function on a realistic string
 /// (3 000 m of 5" pipe, PI top drive, bit inertia, damped): with r = 0,
