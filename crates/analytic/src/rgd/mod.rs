@@ -4,9 +4,10 @@
 //! linearisation about it with the regenerative delay, the characteristic
 //! function of the rigid string (the 2007 paper's model, closed form) and
 //! of the distributed axial–torsional string through the wave fields'
-//! transfer matrices (`stability.rs`), and a search for their rightmost
-//! roots in the Laplace plane (`roots.rs`). No time-domain code: the
-//! integrator's RGD bit (issue 19 items 1–2) is not here.
+//! transfer matrices (`stability.rs`), a search for their rightmost roots
+//! in the Laplace plane and an argument-principle count to check it
+//! (`roots.rs`). No time-domain code: the integrator's RGD bit (issue 19
+//! items 1–2) is not here.
 
 mod law;
 mod roots;
@@ -16,7 +17,5 @@ mod stability;
 mod tests;
 
 pub use law::{steady_drilling, RgdBit, SteadyDrilling};
-pub use roots::{laplace_roots, LaplaceRoot};
-#[allow(unused_imports)]
-pub(crate) use stability::{distributed_characteristic, FREE_END};
+pub use roots::{laplace_roots, zeros_in_box, LaplaceRoot};
 pub use stability::{distributed_roots, Linearised, RigidString};

@@ -2,9 +2,9 @@
 //! rightmost first. Newton's method (derivative by a complex central
 //! difference) is started from a grid on the imaginary axis and on a line
 //! to its right; converged roots are merged and conjugates folded onto
-//! Im s ≥ 0 (the functions have real coefficients). This finds the roots
-//! near the band searched, not a certified count: a root far from every
-//! start can be missed (an argument-principle count is left to do).
+//! Im s ≥ 0 (the functions have real coefficients). The search alone can
+//! miss a root far from every start; [`zeros_in_box`] counts the zeros in a
+//! rectangle by the argument principle, so a caller can check the list.
 
 use num_complex::Complex64;
 
@@ -68,4 +68,61 @@ pub fn laplace_roots(f: impl Fn(Complex64) -> Complex64, scale: f64, max_frequen
     }
     roots.sort_by(|a, b| b.re.total_cmp(&a.re).then(a.im.total_cmp(&b.im)));
     roots.into_iter().map(|s| LaplaceRoot { growth_rate: s.re, angular_frequency: s.im }).collect()
+}
+
+/// The number of zeros of `f` (analytic) inside the rectangle
+/// `re_lo < Re s < re_hi`, `|Im s| < im_hi`, by the argument principle: the
+/// change of `arg f` around the boundary over 2π. Each boundary piece is
+/// halved until `arg f` turns by less than π/8 across it (at most 2⁻³⁰ of
+/// an edge). `None` when `f` is zero or not finite on the boundary, a piece
+/// cannot be resolved, or the winding is not within 0.1 of an integer.
+pub fn zeros_in_box(f: impl Fn(Complex64) -> Complex64, re_lo: f64, re_hi: f64, im_hi: f64) -> Option<usize> {
+    let corners = [
+        Complex64::new(re_lo, -im_hi),
+        Complex64::new(re_hi, -im_hi),
+        Complex64::new(re_hi, im_hi),
+        Complex64::new(re_lo, im_hi),
+    ];
+    let mut winding = 0.0;
+    for k in 0..4 {
+        let (a, b) = (corners[k], corners[(k + 1) % 4]);
+        // 256 pieces per edge to start; refined where arg f turns fast.
+        let pieces = 256;
+        let mut fa = f(a);
+        for j in 0..pieces {
+            let s0 = a + (b - a) * (j as f64 / pieces as f64);
+            let s1 = a + (b - a) * ((j + 1) as f64 / pieces as f64);
+            let fb = f(s1);
+            winding += turn(&f, s0, s1, fa, fb, 0)?;
+            fa = fb;
+        }
+    }
+    let count = winding / std::f64::consts::TAU;
+    let rounded = count.round();
+    ((count - rounded).abs() < 0.1 && rounded >= 0.0).then_some(rounded as usize)
+}
+
+/// The change of `arg f` from `a` to `b` (values `fa`, `fb`), halving the
+/// piece until each turn is below π/8.
+fn turn(
+    f: &impl Fn(Complex64) -> Complex64,
+    a: Complex64,
+    b: Complex64,
+    fa: Complex64,
+    fb: Complex64,
+    depth: u32,
+) -> Option<f64> {
+    if !(fa.norm().is_finite() && fb.norm().is_finite()) || fa.norm() == 0.0 || fb.norm() == 0.0 {
+        return None;
+    }
+    let step = (fb / fa).arg();
+    if step.abs() < std::f64::consts::PI / 8.0 {
+        return Some(step);
+    }
+    if depth >= 30 {
+        return None;
+    }
+    let mid = 0.5 * (a + b);
+    let fm = f(mid);
+    Some(turn(f, a, mid, fa, fm, depth + 1)? + turn(f, mid, b, fm, fb, depth + 1)?)
 }

@@ -301,3 +301,34 @@ fn distributed_roots_contain_the_torsional_modes_when_decoupled() {
     let e = distributed_roots(&with_sub, &torsion, &law, w_max).unwrap_err().to_string();
     assert!(e.contains("shock_sub"), "{e}");
 }
+
+/// The argument principle on a box around the imaginary axis counts as
+/// many zeros as the Newton search lists there (each complex root with its
+/// conjugate), for the rigid string at three speeds; and a box around one
+/// listed root alone counts exactly one.
+#[test]
+fn root_search_is_complete_in_a_box_by_the_argument_principle() {
+    let b = bit();
+    let string = rigid();
+    for omega0 in [5.0, 10.0, 20.0] {
+        let law = Linearised::new(&b, &steady_drilling(&b, 50e3, omega0).unwrap());
+        let w_max = 10.0 / law.delay;
+        let roots = string.roots(&law, w_max).unwrap();
+        let (re_lo, re_hi, im_hi) = (-2.0, 10.0, 0.8 * w_max);
+        let listed: usize = roots
+            .iter()
+            .filter(|r| r.growth_rate > re_lo && r.growth_rate < re_hi && r.angular_frequency < im_hi)
+            .map(|r| if r.angular_frequency == 0.0 { 1 } else { 2 })
+            .sum();
+        let counted = zeros_in_box(|s| string.characteristic(&law, s), re_lo, re_hi, im_hi);
+        assert_eq!(counted, Some(listed), "ω₀ {omega0}: roots {roots:?}");
+        let r = roots[0];
+        let single = zeros_in_box(
+            |s| string.characteristic(&law, s - Complex64::new(0.0, r.angular_frequency)),
+            r.growth_rate - 0.1,
+            r.growth_rate + 0.1,
+            0.1,
+        );
+        assert_eq!(single, Some(1), "ω₀ {omega0}: {r:?}");
+    }
+}
