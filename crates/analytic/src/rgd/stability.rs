@@ -172,7 +172,7 @@ fn axial_field_on_the_rock(model: &Model) -> Result<Field<'_, Section>, Analytic
 /// on top, bit inertia at the bottom), coupled at the bit by `law`; those
 /// with `0 ≤ Im s ≤ max_frequency` (rad/s) that the search finds,
 /// rightmost first. The search starts are spaced a quarter of the smaller
-/// of the lowest torsional natural frequency and 1/τ.
+/// of the lowest undamped torsional natural frequency and 1/τ.
 pub fn distributed_roots(
     model: &Model,
     torsion: &TorsionalModel,
@@ -180,8 +180,9 @@ pub fn distributed_roots(
     max_frequency: f64,
 ) -> Result<Vec<LaplaceRoot>, AnalyticError> {
     let axial = axial_field_on_the_rock(model)?;
-    let lowest = torsion.natural_frequencies(1)?[0].angular_frequency;
+    torsion.check()?;
     let torsional = torsion.field(0.0);
+    let lowest = crate::modes::field_natural_frequencies(&torsional, 1)?[0];
     let scale = lowest.min(1.0 / law.delay);
     Ok(laplace_roots(|s| distributed_characteristic(&axial, &torsional, law, s), scale, max_frequency))
 }
