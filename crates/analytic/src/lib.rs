@@ -4,7 +4,11 @@
 //! solution) for any number of sections, its frequency response over RPM,
 //! the natural frequencies, critical RPMs and mode shapes of the undamped,
 //! bit-held system, and the same frequencies of the discretised mesh for
-//! cross-checks.
+//! cross-checks. The transfer matrices, root search, mode shapes, damped
+//! modes and steady state are written once over a wave field
+//! (`field.rs`): the axial model is one instance, the torsional
+//! model ([`TorsionalModel`]: top drive, bit inertia, stability of steady
+//! rotation under a velocity-weakening bit torque) the other.
 //!
 //! Conventions: SI throughout; x downward from the top of the pipe, u
 //! downward from static equilibrium, N = EA u_x tension positive; the rock
@@ -16,10 +20,13 @@ mod contact;
 mod decay;
 mod discrete;
 mod error;
+mod field;
 mod modes;
 mod response;
+mod rgd;
 mod roots;
 mod steady;
+mod torsion;
 mod transfer;
 
 #[cfg(test)]
@@ -32,5 +39,14 @@ pub use error::{check_model, AnalyticError};
 pub use modes::{characteristic_function, critical_rpm, natural_frequencies, natural_frequencies_below, NaturalMode};
 pub use num_complex::Complex64;
 pub use response::{frequency_response, resonance_peak, response_at_rpm, ResponsePoint};
+pub use rgd::{
+    distributed_roots, laplace_roots, steady_drilling, zeros_in_box, LaplaceRoot, Linearised, RgdBit, RigidString,
+    SteadyDrilling,
+};
 pub use steady::{steady_state, Phasor, SteadyState};
+pub use torsion::{
+    default_shear_modulus, linear_stability, polar_moment, section_bore, torsional_model, torsional_steady_state,
+    SectionBore, StabilityCheck, StribeckLaw, TopDrive, TopDriveControl, TorsionInputs, TorsionalModel,
+    TorsionalSection, TorsionalSteadyState, DEFAULT_POISSON_RATIO, STABILITY_MODES,
+};
 pub use transfer::WaveState;

@@ -212,6 +212,7 @@ fn read_parts(root: &toml::Table, base: &std::path::Path, problems: &Problems) -
         (Some(None), None) => Some(crate::output::Output::default()),
         _ => None,
     };
+    let torsion = problems.keep(crate::torsion::read_torsion(&mut top));
     problems.keep(top.finish());
     let (rop, rop_feed_rate) = match rop? {
         Some((rop, feed_rate)) => (Some(rop), feed_rate),
@@ -231,6 +232,7 @@ fn read_parts(root: &toml::Table, base: &std::path::Path, problems: &Problems) -
         schedule: schedule?,
         autodriller: autodriller?,
         output: output?,
+        torsion: torsion?,
     })
 }
 
@@ -351,6 +353,7 @@ fn read_bit(t: &mut TableReader, schedule: Option<&crate::schedule::Schedule>, p
     let rock_stiffness =
         problems.keep(t.non_negative_quantity("rock_stiffness", D::STIFFNESS, Bit::DEFAULT_ROCK_STIFFNESS));
     let rock_damping = problems.keep(t.non_negative_quantity("rock_damping", D::DAMPING, 0.0));
+    let inertia = problems.keep(t.non_negative_quantity("inertia", D::ROTARY_INERTIA, 0.0));
     Some(Bit {
         rpm: rpm?,
         lobes: lobes?,
@@ -361,6 +364,7 @@ fn read_bit(t: &mut TableReader, schedule: Option<&crate::schedule::Schedule>, p
         mass: mass?,
         rock_stiffness: rock_stiffness?,
         rock_damping: rock_damping?,
+        inertia: inertia?,
     })
 }
 

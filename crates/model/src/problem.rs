@@ -193,6 +193,8 @@ pub struct Bit {
     pub rock_stiffness: f64,
     /// Unilateral contact: rock damping c_r under the bit, N·s/m.
     pub rock_damping: f64,
+    /// Rotary inertia of the bit, kg·m² (`bit.inertia`; torsional model).
+    pub inertia: f64,
 }
 
 impl Bit {
@@ -400,6 +402,8 @@ pub struct Model {
     pub autodriller: Option<Autodriller>,
     /// `[output]`: extra probes, profiles, precision.
     pub output: crate::output::Output,
+    /// `[torsion]` (and `[top_drive]`), when given.
+    pub torsion: Option<crate::torsion::Torsion>,
 }
 
 impl Model {
