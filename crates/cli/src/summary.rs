@@ -349,7 +349,9 @@ pub fn summary_units(name: &str) -> Option<&'static str> {
         | "steady_period_change"
         | "steady_periods"
         | "lift_off_fraction"
-        | "lift_offs" => "1",
+        | "lift_offs"
+        | "off_bottom_events"
+        | "on_bottom_events" => "1",
         "steady_verdict" | "failure" => "text",
         "steady_decay_rate" | "bounces_per_second" => "1/s",
         "rop_mean" | "rop_static" | "rop_feed_rate" => "m/s",

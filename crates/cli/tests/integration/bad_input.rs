@@ -146,7 +146,7 @@ fn five_mistakes_are_reported_in_one_go() {
         .replacen("mass = \"38.9 lbf*s^2/in\"", "masss = \"38.9 lbf*s^2/in\"", 1)
         .replacen("wob = \"150 kN\"", "", 1)
         .replacen("\"9400 in\"", "\"-9400 in\"", 1)
-        .replacen("duration = \"20 s\"", "duration = \"20 kg\"", 1)
+        .replacen("duration = \"30 s\"", "duration = \"20 kg\"", 1)
         .replacen("courant = 1.0", "courant = 1.0\ncuorant = 0.5", 1);
     let dir = tempfile::tempdir().unwrap();
     let cfg = dir.path().join("cfg.toml");
