@@ -3,15 +3,27 @@
 //! one sample of every series of the HDF5 layout (docs/contract.md).
 
 use crate::probes::{probes, push_probe, BitReading, NodalForces, ProbeSampler, PROBE_QUANTITIES};
-use bitbounce_coupling::bounce::{BounceTracker, ContactSample, SubstepContact};
+use crate::summary::event_row;
+use bitbounce_coupling::bounce::{is_off_bottom, off_bottom_threshold, BounceTracker, ContactSample, SubstepContact};
 use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{CoupledForces, ForceInputs, RunStatistics, StaticState, SteadyStateTracker};
-use bitbounce_integrator::{BitContact, DiscreteEnergy, EnergyBudget, Observer, ObserverError, RockSurface, StateView};
+use bitbounce_integrator::{
+    BitContact, DiscreteEnergy, EnergyBudget, Observer, ObserverError, Operation, RockSurface, StateView,
+};
 use bitbounce_mesh::Mesh;
 use bitbounce_model::Model;
 use bitbounce_state::{scoped, Persist, StateError, StateVisitor, VisitorExt};
 use bitbounce_store::{AttrValue, BackgroundWriter, RunWriter, SeriesSpec, SeriesType, StoreError};
 use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Flights appended to `/events` at a time, and its chunk length: a block
+/// is a chunk, so a chunk is never written partly and then rewritten.
+pub const EVENT_BLOCK: usize = 4096;
+
+/// Whether a run of `model` tracks bounces (and so writes `/events`).
+pub fn tracks_bounces(model: &Model) -> bool {
+    model.bit.contact == bitbounce_model::Contact::Unilateral && BitContact::from_model(model).is_some()
+}
 
 /// Samples handed to the writer thread at a time (one HDF5 chunk's worth).
 const HANDOVER_ROWS: usize = 8192;
@@ -100,6 +112,10 @@ pub struct Recorder<'a> {
     periods_checked: usize,
     /// Unilateral contact: the bit's law and its bounces.
     pub bounce: Option<BounceTracker>,
+    /// The RPM schedule and lobes behind the off-bottom threshold of a
+    /// flight streamed out ([`bitbounce_coupling::bounce::off_bottom_threshold`]).
+    spell_operation: Operation,
+    lobes: u32,
     contact: Option<BitContact>,
     /// `[rop]`: ROP from the bit force each step, drilled depth.
     pub rop: Option<RopTracker>,
@@ -148,6 +164,8 @@ impl<'a> Recorder<'a> {
             settled_flag: None,
             periods_checked: 0,
             bounce: None,
+            spell_operation: Operation::from_model(model),
+            lobes: model.bit.lobes,
             contact: None,
             rop: None,
             operation: false,
@@ -211,6 +229,26 @@ impl<'a> Recorder<'a> {
         Ok(())
     }
 
+    /// Hands a block of finished flights to `/events` once one is waiting
+    /// (with a writer): memory holds at most a block of them.
+    fn stream_events(&mut self) -> Result<(), StoreError> {
+        let (Some(tracker), Some(writer)) = (self.bounce.as_mut(), self.writer.as_mut()) else {
+            return Ok(());
+        };
+        let (operation, lobes) = (&self.spell_operation, self.lobes);
+        // Taken flights have landed, so the run's end does not matter.
+        let is_spell = |b: &bitbounce_coupling::bounce::Bounce| {
+            is_off_bottom(b, off_bottom_threshold(lobes, operation.rpm(b.lift_off_time)), f64::INFINITY)
+        };
+        match tracker.take_finished(EVENT_BLOCK, is_spell) {
+            Some(block) => {
+                let rows: Vec<f64> = block.iter().flat_map(event_row).collect();
+                writer.push_events(&rows)
+            }
+            None => Ok(()),
+        }
+    }
+
     /// The writer back, every sample written, with the first error its
     /// thread met.
     pub fn take_writer(&mut self) -> (Option<RunWriter>, Result<(), StoreError>) {
@@ -246,6 +284,7 @@ impl Observer for Recorder<'_> {
             });
             (rock, rock_velocity, rock_acceleration) = (bit.displacement, bit.velocity, bit.acceleration);
         }
+        self.stream_events()?;
         let (accel_top, accel_bottom) = (view.acceleration(0), view.acceleration(last));
 
         if let Some(rop) = self.rop.as_mut() {

@@ -2,7 +2,7 @@
 //! printed as one screen. Both come from the same list.
 
 use crate::recorder::STEADY_SERIES;
-use bitbounce_coupling::bounce::BounceTracker;
+use bitbounce_coupling::bounce::{Bounce, BounceTracker};
 use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{RunStatistics, SeriesStatistics, StaticState, SteadyState, Verdict};
 use bitbounce_integrator::StepPlan;
@@ -197,7 +197,7 @@ pub fn bounce_attributes(bounce: &BounceTracker, contact_residual: Option<f64>) 
     let mut attributes = vec![
         ("lift_off_fraction".into(), AttrValue::F64(bounce.lift_off_fraction())),
         ("bounces_per_second".into(), AttrValue::F64(bounce.bounces_per_second())),
-        ("lift_offs".into(), AttrValue::U64(bounce.bounces.len() as u64)),
+        ("lift_offs".into(), AttrValue::U64(bounce.lift_offs())),
         ("steady_contact_wob_min".into(), AttrValue::F64(wob.min)),
         ("steady_contact_wob_max".into(), AttrValue::F64(wob.max)),
         ("steady_contact_wob_mean".into(), AttrValue::F64(wob.mean())),
@@ -210,15 +210,28 @@ pub fn bounce_attributes(bounce: &BounceTracker, contact_residual: Option<f64>) 
 /// The `/events` table of a unilateral run: one entry per lift-off, as 1-D
 /// datasets `lift_off_time`, `landing_time`, `flight_duration` (s),
 /// `max_gap` (m), `landing_velocity` (m/s, closing), `peak_impact_force`
-/// (N); NaN for a flight still going on at the end.
+/// (N); NaN for a flight still going on at the end. Streamed: the
+/// recorder appends finished flights a block at a time while running.
+pub const EVENT_COLUMNS: [(&str, &str); 6] = [
+    ("lift_off_time", "s"),
+    ("landing_time", "s"),
+    ("flight_duration", "s"),
+    ("max_gap", "m"),
+    ("landing_velocity", "m/s"),
+    ("peak_impact_force", "N"),
+];
+
+/// One `/events` row of a flight, in [`EVENT_COLUMNS`] order.
+pub fn event_row(b: &Bounce) -> [f64; 6] {
+    [b.lift_off_time, b.landing_time, b.flight_duration(), b.max_gap, b.landing_velocity, b.peak_impact_force]
+}
+
+/// Appends the flights the tracker still holds (those the recorder has not
+/// streamed, the last one possibly in flight) to `/events`; the tracker is
+/// left as it is (its state is the run's end state).
 pub fn write_events(writer: &mut RunWriter, bounce: &BounceTracker) -> Result<(), StoreError> {
-    let column = |f: fn(&bitbounce_coupling::bounce::Bounce) -> f64| bounce.bounces.iter().map(f).collect::<Vec<f64>>();
-    writer.write_array("/events/lift_off_time", "s", &column(|b| b.lift_off_time))?;
-    writer.write_array("/events/landing_time", "s", &column(|b| b.landing_time))?;
-    writer.write_array("/events/flight_duration", "s", &column(|b| b.flight_duration()))?;
-    writer.write_array("/events/max_gap", "m", &column(|b| b.max_gap))?;
-    writer.write_array("/events/landing_velocity", "m/s", &column(|b| b.landing_velocity))?;
-    writer.write_array("/events/peak_impact_force", "N", &column(|b| b.peak_impact_force))
+    let rows: Vec<f64> = bounce.bounces().flat_map(event_row).collect();
+    writer.push_events(&rows)
 }
 
 /// `/events/off_bottom_time` and `/events/on_bottom_time` (s): the
@@ -232,11 +245,11 @@ pub fn write_bottom_events(
     threshold: impl Fn(f64) -> f64,
     end: f64,
 ) -> Result<(usize, usize), StoreError> {
-    let off: Vec<&bitbounce_coupling::bounce::Bounce> = bounce
-        .bounces
-        .iter()
-        .filter(|b| bitbounce_coupling::bounce::is_off_bottom(b, threshold(b.lift_off_time), end))
-        .collect();
+    // The spells among the flights streamed out were kept when they were
+    // taken; the rest are classified here.
+    let held =
+        bounce.bounces().filter(|b| bitbounce_coupling::bounce::is_off_bottom(b, threshold(b.lift_off_time), end));
+    let off: Vec<&Bounce> = bounce.off_bottom_spells().iter().chain(held).collect();
     let off_times: Vec<f64> = off.iter().map(|b| b.lift_off_time).collect();
     let on_times: Vec<f64> = off.iter().map(|b| b.landing_time).filter(|t| t.is_finite()).collect();
     writer.write_array("/events/off_bottom_time", "s", &off_times)?;
@@ -260,7 +273,7 @@ pub fn print_bounce(bounce: &BounceTracker, contact_residual: Option<f64>, part:
         "bit bounce (unilateral contact, {part}): lift-off {:.2}% of the time, {:.3} bounces/s, {} lift-offs in all",
         100.0 * bounce.lift_off_fraction(),
         bounce.bounces_per_second(),
-        bounce.bounces.len()
+        bounce.lift_offs()
     );
     outln!(
         "  contact WOB kN: min {:.2}, max {:.2}, mean {:.2}, RMS fluctuation {:.2}",

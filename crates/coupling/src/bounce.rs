@@ -78,12 +78,25 @@ pub struct SubstepContact {
     pub force_max: f64,
 }
 
-/// Follows the contact step by step, recording every bounce and the
-/// statistics of the steady part (`time ≥ steady_from`).
+/// Follows the contact step by step, holding the flights not yet handed
+/// on and the statistics of the steady part (`time ≥ steady_from`).
+///
+/// Memory stays flat when the caller streams the flights out: a flight is
+/// *finished* once the next lift-off ends its impact (its peak force is
+/// final), and [`Self::take_finished`] hands finished flights over a block
+/// at a time. Without a caller (a sweep cell, a test) they all stay here.
 #[derive(Debug, Clone)]
 pub struct BounceTracker {
     steady_from: f64,
-    pub bounces: Vec<Bounce>,
+    /// Finished flights not yet taken, oldest first.
+    finished: Vec<Bounce>,
+    /// The latest flight, whose impact may still be going on.
+    current: Option<Bounce>,
+    /// Flights handed over by [`Self::take_finished`].
+    taken: u64,
+    /// Off-bottom spells among the flights taken (few: each outlasts an
+    /// excitation period), for `/events/off_bottom_time`.
+    off_bottom: Vec<Bounce>,
     in_contact: bool,
     /// Steps in the steady part, the steps' worth in flight there, and the
     /// lift-offs there (at a sub-cycled bit's own steps where given).
@@ -100,7 +113,10 @@ impl BounceTracker {
     pub fn new(steady_from: f64) -> Self {
         BounceTracker {
             steady_from,
-            bounces: Vec::new(),
+            finished: Vec::new(),
+            current: None,
+            taken: 0,
+            off_bottom: Vec::new(),
             in_contact: true,
             steady_steps: 0,
             steady_flight_steps: 0.0,
@@ -113,15 +129,18 @@ impl BounceTracker {
 
     pub fn push(&mut self, sample: ContactSample) {
         if self.in_contact && !sample.in_contact {
-            self.bounces.push(Bounce {
+            let flight = Bounce {
                 lift_off_time: sample.time,
                 landing_time: f64::NAN,
                 max_gap: sample.gap,
                 landing_velocity: f64::NAN,
                 peak_impact_force: f64::NAN,
-            });
+            };
+            if let Some(done) = self.current.replace(flight) {
+                self.finished.push(done);
+            }
         }
-        if let Some(flight) = self.bounces.last_mut() {
+        if let Some(flight) = self.current.as_mut() {
             if !sample.in_contact {
                 flight.max_gap = flight.max_gap.max(sample.gap);
             } else if !self.in_contact {
@@ -160,6 +179,40 @@ impl BounceTracker {
         }
     }
 
+    /// The oldest `block` finished flights, once that many are waiting
+    /// (`None` before), handed over for good; the off-bottom spells among
+    /// them (`is_spell`) are kept for [`Self::off_bottom_spells`].
+    pub fn take_finished(&mut self, block: usize, is_spell: impl Fn(&Bounce) -> bool) -> Option<Vec<Bounce>> {
+        let block = block.max(1);
+        if self.finished.len() < block {
+            return None;
+        }
+        let taken: Vec<Bounce> = self.finished.drain(..block).collect();
+        self.off_bottom.extend(taken.iter().filter(|b| is_spell(b)).copied());
+        self.taken += block as u64;
+        Some(taken)
+    }
+
+    /// Flights handed over by [`Self::take_finished`] so far.
+    pub fn taken(&self) -> u64 {
+        self.taken
+    }
+
+    /// The flights not handed over: the finished ones, then the latest.
+    pub fn bounces(&self) -> impl Iterator<Item = &Bounce> {
+        self.finished.iter().chain(self.current.as_ref())
+    }
+
+    /// Off-bottom spells among the flights handed over.
+    pub fn off_bottom_spells(&self) -> &[Bounce] {
+        &self.off_bottom
+    }
+
+    /// Every lift-off of the run (handed over or not).
+    pub fn lift_offs(&self) -> u64 {
+        self.taken + self.bounces().count() as u64
+    }
+
     /// Fraction of the steady part's steps spent off bottom.
     pub fn lift_off_fraction(&self) -> f64 {
         if self.steady_steps == 0 {
@@ -178,14 +231,15 @@ impl BounceTracker {
         self.steady_lift_offs as f64 / span
     }
 
-    /// Bounces that lifted off in the steady part.
+    /// Bounces not handed over that lifted off in the steady part (all of
+    /// them when nothing streams them out).
     pub fn steady_bounces(&self) -> impl Iterator<Item = &Bounce> {
         let from = self.first_steady_time.unwrap_or(f64::INFINITY);
-        self.bounces.iter().filter(move |b| b.lift_off_time >= from)
+        self.bounces().filter(move |b| b.lift_off_time >= from)
     }
 }
 
-// ---- state persistence (checkpoints): every bounce so far and the steady counts ----
+// ---- state persistence (checkpoints): the flights not handed over and the steady counts ----
 
 impl BounceTracker {
     /// Moves the start of the steady part to `steady_from` (s) when no
@@ -209,22 +263,12 @@ impl BounceTracker {
 
 impl Persist for BounceTracker {
     fn persist(&mut self, state: &mut dyn StateVisitor) -> Result<(), StateError> {
-        let mut flat: Vec<f64> = self
-            .bounces
-            .iter()
-            .flat_map(|b| [b.lift_off_time, b.landing_time, b.max_gap, b.landing_velocity, b.peak_impact_force])
-            .collect();
-        state.f64_vec("bounces", &mut flat)?;
-        self.bounces = flat
-            .chunks_exact(5)
-            .map(|b| Bounce {
-                lift_off_time: b[0],
-                landing_time: b[1],
-                max_gap: b[2],
-                landing_velocity: b[3],
-                peak_impact_force: b[4],
-            })
-            .collect();
+        persist_flights(state, "bounces", &mut self.finished)?;
+        let mut current: Vec<Bounce> = self.current.into_iter().collect();
+        persist_flights(state, "current", &mut current)?;
+        self.current = current.first().copied();
+        persist_flights(state, "off_bottom", &mut self.off_bottom)?;
+        state.u64("taken", &mut self.taken)?;
         state.f64("steady_from", &mut self.steady_from)?;
         state.bool("in_contact", &mut self.in_contact)?;
         state.u64("steady_steps", &mut self.steady_steps)?;
@@ -234,6 +278,26 @@ impl Persist for BounceTracker {
         state.f64("last_time", &mut self.last_time)?;
         scoped(state, "steady_wob", &mut self.steady_wob)
     }
+}
+
+/// Saves or restores a list of flights as one flat `f64` array, five values each.
+fn persist_flights(state: &mut dyn StateVisitor, name: &str, flights: &mut Vec<Bounce>) -> Result<(), StateError> {
+    let mut flat: Vec<f64> = flights
+        .iter()
+        .flat_map(|b| [b.lift_off_time, b.landing_time, b.max_gap, b.landing_velocity, b.peak_impact_force])
+        .collect();
+    state.f64_vec(name, &mut flat)?;
+    *flights = flat
+        .chunks_exact(5)
+        .map(|b| Bounce {
+            lift_off_time: b[0],
+            landing_time: b[1],
+            max_gap: b[2],
+            landing_velocity: b[3],
+            peak_impact_force: b[4],
+        })
+        .collect();
+    Ok(())
 }
 
 #[cfg(test)]
@@ -285,8 +349,8 @@ mod tests {
         for s in history {
             tracker.push(s);
         }
-        assert_eq!(tracker.bounces.len(), 2);
-        let first = tracker.bounces[0];
+        assert_eq!(tracker.lift_offs(), 2);
+        let first = *tracker.bounces().next().expect("a flight");
         assert_eq!((first.lift_off_time, first.landing_time, first.max_gap), (0.1, 0.4, 0.004));
         assert_eq!((first.landing_velocity, first.peak_impact_force), (0.3, 500.0));
         assert!((first.flight_duration() - 0.3).abs() < 1e-15);

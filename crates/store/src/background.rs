@@ -24,6 +24,7 @@ enum Message {
     Block(Vec<f64>),
     /// One `/profiles` snapshot ([`RunWriter::push_profile`]).
     Profile(Vec<f64>),
+    Events(Vec<f64>),
     /// [`RunWriter::sync`], answered with the samples written so far.
     Sync(SyncSender<Result<(usize, Vec<f64>), StoreError>>),
 }
@@ -70,6 +71,12 @@ impl BackgroundWriter {
                     Message::Profile(snapshot) => {
                         // The rows before it first: the file's order is the run's.
                         if let Err(error) = writer.push_profile(&snapshot) {
+                            return Some((writer, Err(error)));
+                        }
+                        continue;
+                    }
+                    Message::Events(rows) => {
+                        if let Err(error) = writer.push_events(&rows) {
                             return Some((writer, Err(error)));
                         }
                         continue;
@@ -210,6 +217,30 @@ impl BackgroundWriter {
                     return Err(StoreError::WriterStopped { path: self.path.clone() });
                 };
                 if sender.send(Message::Profile(snapshot.to_vec())).is_ok() {
+                    Ok(())
+                } else {
+                    self.stopped_thread()
+                }
+            }
+        }
+    }
+
+    /// Hands over the last rows, waits for the thread and gives the writer
+    /// back, every row pushed, with the first error met on the way (`None`
+    /// if the thread panicked).
+    /// Appends event rows (row-major) in the run's order, after the rows before them.
+    pub fn push_events(&mut self, rows: &[f64]) -> Result<(), StoreError> {
+        match &mut self.mode {
+            Mode::Inline(writer) => writer.push_events(rows),
+            Mode::Failed(_) => Err(StoreError::WriterStopped { path: self.path.clone() }),
+            Mode::Threaded { .. } => {
+                if !self.block.is_empty() {
+                    self.hand_over()?;
+                }
+                let Mode::Threaded { sender, .. } = &self.mode else {
+                    return Err(StoreError::WriterStopped { path: self.path.clone() });
+                };
+                if sender.send(Message::Events(rows.to_vec())).is_ok() {
                     Ok(())
                 } else {
                     self.stopped_thread()

@@ -19,6 +19,7 @@
 mod attrs;
 mod background;
 mod error;
+mod events;
 pub mod files;
 mod profiles;
 mod reader;

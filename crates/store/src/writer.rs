@@ -13,6 +13,7 @@ use hdf5::filters::deflate_available;
 use hdf5::{Dataset, Extent, File, Group, H5Type};
 
 use crate::attrs::{components, ensure_group, h5err, invalid, write_attr};
+use crate::events::EventTable;
 use crate::files::{rename_into_place, unlocked_access, LockedFile};
 use crate::profiles::ProfileSet;
 use crate::{partial_path, AttrValue, StoreError};
@@ -109,6 +110,8 @@ pub struct RunWriter {
     flushed: usize,
     /// `/profiles`, when declared.
     profiles: Option<ProfileSet>,
+    /// An event table (`/events`), when declared.
+    events: Option<EventTable>,
 }
 
 impl RunWriter {
@@ -161,6 +164,7 @@ impl RunWriter {
                 buffered: 0,
                 flushed: 0,
                 profiles: None,
+                events: None,
             }),
             Err(e) => {
                 drop(file);
@@ -223,6 +227,7 @@ impl RunWriter {
             buffered: 0,
             flushed: samples,
             profiles: None,
+            events: None,
         })
     }
 
@@ -248,6 +253,37 @@ impl RunWriter {
     /// Snapshots in `/profiles` (0 without).
     pub fn profiles(&self) -> usize {
         self.profiles.as_ref().map_or(0, ProfileSet::len)
+    }
+
+    /// Declares the event table `group` (e.g. `/events`) with one
+    /// extendable f64 dataset per `(name, units)` column, chunks of
+    /// `chunk_len` rows (a new file), or opens it cut to `resumed` rows (a
+    /// resumed one). Hand it whole chunks while running ([`Self::push_events`]).
+    pub fn with_events(
+        &mut self,
+        group: &str,
+        columns: &[(&str, &str)],
+        chunk_len: usize,
+        resumed: Option<usize>,
+    ) -> Result<(), StoreError> {
+        self.events = Some(match resumed {
+            None => EventTable::create(&self.file, &self.partial_path, group, columns, chunk_len)?,
+            Some(count) => EventTable::reopen(&self.file, &self.partial_path, group, columns, count)?,
+        });
+        Ok(())
+    }
+
+    /// Appends event rows (row-major, one value per declared column), written at once.
+    pub fn push_events(&mut self, rows: &[f64]) -> Result<(), StoreError> {
+        match self.events.as_mut() {
+            Some(events) => events.push(&self.partial_path, rows),
+            None => Err(invalid(&self.partial_path, "/events", "no event table was declared")),
+        }
+    }
+
+    /// Event rows written (0 without a table).
+    pub fn events(&self) -> usize {
+        self.events.as_ref().map_or(0, EventTable::len)
     }
 
     /// Whether [`Self::finish`] may replace an existing final file
@@ -411,8 +447,8 @@ impl RunWriter {
     pub fn finish(mut self, status: RunStatus) -> Result<PathBuf, StoreError> {
         self.write_buffers()?;
         write_attr(&self.partial_path, "/", &self.file, "status", &AttrValue::Str(status.as_str().to_owned()))?;
-        let RunWriter { file, lock, replace, final_path, partial_path, series, profiles, .. } = self;
-        drop((series, profiles));
+        let RunWriter { file, lock, replace, final_path, partial_path, series, profiles, events, .. } = self;
+        drop((series, profiles, events));
         file.flush().and_then(|()| file.close()).map_err(|e| h5err(&partial_path, "closing the file".into(), e))?;
         // Durable before it takes the final name: a closed-looking file is never short.
         lock.sync()?;
@@ -423,8 +459,8 @@ impl RunWriter {
 
     /// Closes the file and removes it (used when building a file failed half-way).
     pub(crate) fn abandon(self) {
-        let RunWriter { file, lock, partial_path, series, profiles, .. } = self;
-        drop((series, profiles));
+        let RunWriter { file, lock, partial_path, series, profiles, events, .. } = self;
+        drop((series, profiles, events));
         drop(file);
         // Ours (created exclusively), so ours to remove.
         let _ = std::fs::remove_file(partial_path);
@@ -540,7 +576,7 @@ fn init_file(
 /// Creates an empty, unlimited, chunked (and if possible byte-shuffled and
 /// deflated: shuffling the bytes of the floats makes them compress about 20 %
 /// smaller at no measurable cost) 1-D dataset.
-fn extendable<T: H5Type>(group: &Group, name: &str, chunk_len: usize) -> hdf5::Result<Dataset> {
+pub(crate) fn extendable<T: H5Type>(group: &Group, name: &str, chunk_len: usize) -> hdf5::Result<Dataset> {
     let builder = group.new_dataset::<T>().chunk((chunk_len,)).shape(Extent::resizable(0));
     let builder = if deflate_available() { builder.shuffle().deflate(DEFLATE_LEVEL) } else { builder };
     builder.create(name)

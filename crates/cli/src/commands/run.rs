@@ -8,7 +8,9 @@ use crate::failure::{Classify, Failure};
 use crate::output_file::{check_no_partial, check_resume_target, check_run_output, config_inputs, store_failure};
 use crate::prepare::{prepare_with, PrepareOptions, Prepared};
 use crate::recorder::run_series;
+use crate::recorder::{tracks_bounces, EVENT_BLOCK};
 use crate::simulation::{simulate_persisted, Persistence, Simulated, Until};
+use crate::summary::EVENT_COLUMNS;
 use crate::summary::{
     bounce_attributes, print_bounce, print_rop, print_steady_state, print_summary, print_tensile_wob, rop_attributes,
     steady_attributes, steady_part, summary_attributes, write_bottom_events, write_events,
@@ -262,6 +264,9 @@ fn open_writer(prepared: &Prepared, output: &Path, start: &StartFrom, overwrite:
         if model.output.profile_interval.is_some() {
             writer.with_profiles(mesh.nodes(), None).runtime()?;
         }
+        if tracks_bounces(model) {
+            writer.with_events("/events", &EVENT_COLUMNS, EVENT_BLOCK, None).runtime()?;
+        }
         writer.write_group_attributes("/", &[("kind".into(), AttrValue::Str("run".into()))]).runtime()?;
         Ok(writer.replacing(overwrite))
     };
@@ -271,6 +276,7 @@ fn open_writer(prepared: &Prepared, output: &Path, start: &StartFrom, overwrite:
             let mut writer = RunWriter::reopen(output, &series, CHUNK_SAMPLES, saved_samples(&saved.record))
                 .map_err(|e| resume_failure(e, output))?;
             reopen_profiles(&mut writer, prepared, &saved.record).map_err(|e| resume_failure(e, output))?;
+            reopen_events(&mut writer, prepared, &saved.record).map_err(|e| resume_failure(e, output))?;
             Ok(writer.replacing(true))
         }
         StartFrom::Resume(Resumed { saved, from_checkpoint: false }) => {
@@ -279,7 +285,10 @@ fn open_writer(prepared: &Prepared, output: &Path, start: &StartFrom, overwrite:
             let mut writer = RunWriter::reopen(output, &series, CHUNK_SAMPLES, saved_samples(&saved.record))
                 .map_err(|e| resume_failure(e, output))?;
             reopen_profiles(&mut writer, prepared, &saved.record).map_err(|e| resume_failure(e, output))?;
-            for object in ["/summary", "/events", "/restart"] {
+            // The flights streamed before the end state stay; those it still
+            // held (the rest of /events) are written again.
+            reopen_events(&mut writer, prepared, &saved.record).map_err(|e| resume_failure(e, output))?;
+            for object in ["/summary", "/events/off_bottom_time", "/events/on_bottom_time", "/restart"] {
                 writer.remove_object(object).runtime()?;
             }
             // The resumed run's config (its new duration) is the file's.
@@ -304,6 +313,22 @@ fn reopen_profiles(
         _ => 0,
     };
     writer.with_profiles(prepared.mesh.nodes(), Some(taken))
+}
+
+/// A resumed run's `/events`, cut to the flights its saved state had streamed out.
+fn reopen_events(
+    writer: &mut RunWriter,
+    prepared: &Prepared,
+    record: &StateRecord,
+) -> Result<(), bitbounce_store::StoreError> {
+    if !tracks_bounces(prepared.model()) {
+        return Ok(());
+    }
+    let taken = match record.entries.get("recorder/bounce/taken") {
+        Some(StateArray::U64(v)) => v.first().copied().unwrap_or(0) as usize,
+        _ => 0,
+    };
+    writer.with_events("/events", &EVENT_COLUMNS, EVENT_BLOCK, Some(taken))
 }
 
 fn resume_failure(error: bitbounce_store::StoreError, output: &Path) -> Failure {

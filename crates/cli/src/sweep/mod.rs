@@ -269,7 +269,7 @@ pub fn run_case(prepared: &Prepared, settings: &SweepSettings, interrupt: &Atomi
         // The largest force of any landing (unilateral), NaN when bonded or without one.
         match &simulated.bounce {
             Some(bounce) if failure.is_none() => {
-                bounce.bounces.iter().map(|b| b.peak_impact_force).filter(|f| f.is_finite()).fold(f64::NAN, f64::max)
+                bounce.bounces().map(|b| b.peak_impact_force).filter(|f| f.is_finite()).fold(f64::NAN, f64::max)
             }
             _ => f64::NAN,
         },

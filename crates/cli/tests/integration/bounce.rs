@@ -77,7 +77,7 @@ fn in_contact_unilateral_matches_bonded() {
     let amplitude = "bit.amplitude=0.5 in".to_string();
     let rpm = "bit.rpm=100".to_string();
     let uni = run(&unilateral(&[amplitude.clone(), rpm.clone()]));
-    assert_eq!(uni.bounce.as_ref().expect("tracked").bounces.len(), 0);
+    assert_eq!(uni.bounce.as_ref().expect("tracked").lift_offs(), 0);
     let bonded = run(&unilateral(&[amplitude, rpm, "bit.contact=bonded".into()]));
     assert!(bonded.bounce.is_none());
     let (u, b) = (&uni.statistics.wob, &bonded.statistics.wob);
@@ -161,9 +161,9 @@ fn bouncing_run_is_deterministic() {
     let prepared = unilateral(&["bit.rpm=100".into(), "bit.amplitude=1 in".into()]);
     let (a, b) = (run(&prepared), run(&prepared));
     let (ba, bb) = (a.bounce.expect("tracked"), b.bounce.expect("tracked"));
-    assert!(!ba.bounces.is_empty());
-    assert_eq!(ba.bounces.len(), bb.bounces.len());
-    for (x, y) in ba.bounces.iter().zip(&bb.bounces) {
+    assert!(ba.lift_offs() > 0);
+    assert_eq!(ba.lift_offs(), bb.lift_offs());
+    for (x, y) in ba.bounces().zip(bb.bounces()) {
         assert_eq!(x.lift_off_time.to_bits(), y.lift_off_time.to_bits());
         assert_eq!(x.max_gap.to_bits(), y.max_gap.to_bits());
         assert_eq!(x.peak_impact_force.to_bits(), y.peak_impact_force.to_bits());
