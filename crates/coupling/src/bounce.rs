@@ -359,4 +359,42 @@ mod tests {
         assert!((tracker.bounces_per_second() - 2.5).abs() < 1e-12);
         assert_eq!(tracker.steady_wob.max, 500.0);
     }
+
+    /// Streaming a block at a time hands over exactly the flights a tracker
+    /// keeping them all holds, in order, each with its final impact peak
+    /// (a flight is finished only at the next lift-off); the off-bottom
+    /// spells are kept from the flights taken.
+    #[test]
+    fn flights_streamed_in_blocks_are_the_flights_kept() {
+        let (mut kept, mut streamed) = (BounceTracker::new(0.0), BounceTracker::new(0.0));
+        let mut taken = Vec::new();
+        // 10 flights: lift-off at 1.0·i s, in flight 0.1 s (0.5 s for every
+        // fourth: an off-bottom spell over a 0.3 s threshold), an impact
+        // peak of 100·i N one step after landing.
+        for i in 0..10 {
+            let t = f64::from(i);
+            let flight = if i % 4 == 3 { 0.5 } else { 0.1 };
+            let history = [
+                sample(t, true, 10.0, 0.0, 0.0),
+                sample(t + 0.01, false, 0.0, 0.001 * t, -0.1),
+                sample(t + flight, true, 50.0, 0.0, 0.2 + t),
+                sample(t + flight + 0.01, true, 100.0 * t, 0.0, 0.0),
+            ];
+            for s in history {
+                kept.push(s);
+                streamed.push(s);
+                if let Some(block) = streamed.take_finished(3, |b| b.flight_duration() > 0.3) {
+                    taken.extend(block);
+                }
+            }
+        }
+        assert_eq!(streamed.taken(), 9, "three blocks of 3: the 10th flight is the current one");
+        assert_eq!((kept.lift_offs(), streamed.lift_offs()), (10, 10));
+        let all: Vec<Bounce> = kept.bounces().copied().collect();
+        let joined: Vec<Bounce> = taken.iter().chain(streamed.bounces()).copied().collect();
+        assert_eq!(all, joined);
+        assert_eq!(all[5].peak_impact_force, 500.0);
+        let spells: Vec<f64> = streamed.off_bottom_spells().iter().map(|b| b.lift_off_time).collect();
+        assert_eq!(spells, [3.01, 7.01]);
+    }
 }
