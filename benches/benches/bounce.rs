@@ -151,10 +151,10 @@ fn pipeline(c: &mut Criterion) {
     eprintln!(
         "bouncing pipeline, {} steps: {} lift-offs, {:.1} % of the steady part in flight",
         bouncing.plan.steps,
-        bounce.bounces.len(),
+        bounce.lift_offs(),
         100.0 * bounce.lift_off_fraction()
     );
-    assert!(bounce.bounces.len() >= 10 && bounce.lift_off_fraction() > 0.1, "the bit must really bounce");
+    assert!(bounce.lift_offs() >= 10 && bounce.lift_off_fraction() > 0.1, "the bit must really bounce");
     let dir = tempfile::tempdir().expect("temp dir");
     let stop = AtomicBool::new(false);
     let rounds = 15;

@@ -288,7 +288,13 @@ fn open_writer(prepared: &Prepared, output: &Path, start: &StartFrom, overwrite:
             // The flights streamed before the end state stay; those it still
             // held (the rest of /events) are written again.
             reopen_events(&mut writer, prepared, &saved.record).map_err(|e| resume_failure(e, output))?;
-            for object in ["/summary", "/events/off_bottom_time", "/events/on_bottom_time", "/restart"] {
+            // Only when there are events: removing a member creates its group.
+            let bottom_events: &[&str] = if tracks_bounces(prepared.model()) {
+                &["/events/off_bottom_time", "/events/on_bottom_time"]
+            } else {
+                &[]
+            };
+            for object in ["/summary", "/restart"].iter().chain(bottom_events) {
                 writer.remove_object(object).runtime()?;
             }
             // The resumed run's config (its new duration) is the file's.
