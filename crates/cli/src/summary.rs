@@ -2,10 +2,12 @@
 //! printed as one screen. Both come from the same list.
 
 use crate::recorder::STEADY_SERIES;
+use crate::units;
 use bitbounce_coupling::bounce::BounceTracker;
 use bitbounce_coupling::rop::RopTracker;
 use bitbounce_coupling::{RunStatistics, SeriesStatistics, StaticState, SteadyState, Verdict};
 use bitbounce_integrator::StepPlan;
+use bitbounce_model::display::LengthScale;
 use bitbounce_model::STANDARD_GRAVITY;
 use bitbounce_store::{AttrValue, RunWriter, StoreError};
 
@@ -70,35 +72,37 @@ fn acceleration_rows(stats: &RunStatistics) -> [(&'static str, &SeriesStatistics
     ]
 }
 
-/// The one-screen summary.
+/// The one-screen summary, in the output's units (`--units`).
 pub fn print_summary(stats: &RunStatistics, statics: &StaticState, simulated: f64) {
+    let force = units::unit("N", LengthScale::Geometry);
     outln!(
-        "static: buoyed weight {:.1} kN, WOB0 {:.1} kN, hook load HL0 {:.1} kN",
-        statics.buoyed_weight / 1e3,
-        statics.wob / 1e3,
-        statics.hook_load / 1e3
+        "static: buoyed weight {}, WOB0 {}, hook load HL0 {}",
+        force.format(statics.buoyed_weight, 1),
+        force.format(statics.wob, 1),
+        force.format(statics.hook_load, 1)
     );
     outln!("over {simulated:.3} s, every step:");
-    outln!("  {:<22} {:>10} {:>10} {:>10} {:>12} {:>9}", "kN", "min", "max", "mean", "fluctuation", "% static");
+    outln!("  {:<22} {:>10} {:>10} {:>10} {:>12} {:>9}", force.label, "min", "max", "mean", "fluctuation", "% static");
     let labels = ["WOB", "hook load (deadline)", "hook load scenario 1", "hook load scenario 2"];
     for (label, (_, series, reference)) in labels.iter().zip(force_rows(stats, statics)) {
         outln!(
             "  {:<22} {:>10.2} {:>10.2} {:>10.2} {:>12} {:>8.1}%",
             label,
-            series.min / 1e3,
-            series.max / 1e3,
-            series.mean() / 1e3,
-            format!("±{:.2}", series.half_range() / 1e3),
+            force.show(series.min),
+            force.show(series.max),
+            force.show(series.mean()),
+            format!("±{:.2}", force.show(series.half_range())),
             percent(series.half_range(), reference)
         );
     }
+    let acceleration = units::unit("m/s^2", LengthScale::Geometry);
     let accelerations: Vec<String> = acceleration_rows(stats)
         .iter()
         .map(|(probe, s)| {
             format!(
-                "{} {:.2} m/s² ({:.2} g)",
+                "{} {} ({:.2} g)",
                 probe.replace('_', " "),
-                s.peak_magnitude(),
+                acceleration.format(s.peak_magnitude(), 2),
                 s.peak_magnitude() / STANDARD_GRAVITY
             )
         })
@@ -173,15 +177,16 @@ pub fn print_steady_state(steady: &SteadyState, window: usize, from: f64) {
         );
         return;
     }
+    let (vibration, force) = (units::unit("m", LengthScale::Vibration), units::unit("N", LengthScale::Geometry));
     outln!(
-        "steady state over the last {} of {window} periods{stretch} (change {:.1e} per period): amplitude top {:.3} mm, \
-         collar bottom {:.3} mm, WOB ±{:.2} kN, hook load ±{:.2} kN — {}",
+        "steady state over the last {} of {window} periods{stretch} (change {:.1e} per period): amplitude top {}, \
+         collar bottom {}, WOB ±{}, hook load ±{} — {}",
         steady.periods,
         steady.period_change,
-        amplitude("displacement_top") * 1e3,
-        amplitude("displacement_collar_bottom") * 1e3,
-        amplitude("wob") / 1e3,
-        amplitude("hook_load") / 1e3,
+        vibration.format(amplitude("displacement_top"), 3),
+        vibration.format(amplitude("displacement_collar_bottom"), 3),
+        force.format(amplitude("wob"), 2),
+        force.format(amplitude("hook_load"), 2),
         steady.verdict
     );
 }
@@ -262,12 +267,14 @@ pub fn print_bounce(bounce: &BounceTracker, contact_residual: Option<f64>, part:
         bounce.bounces_per_second(),
         bounce.bounces.len()
     );
+    let force = units::unit("N", LengthScale::Geometry);
     outln!(
-        "  contact WOB kN: min {:.2}, max {:.2}, mean {:.2}, RMS fluctuation {:.2}",
-        wob.min / 1e3,
-        wob.max / 1e3,
-        wob.mean() / 1e3,
-        wob.rms_fluctuation() / 1e3
+        "  contact WOB {}: min {:.2}, max {:.2}, mean {:.2}, RMS fluctuation {:.2}",
+        force.label,
+        force.show(wob.min),
+        force.show(wob.max),
+        force.show(wob.mean()),
+        force.show(wob.rms_fluctuation())
     );
     if let Some(residual) = contact_residual {
         outln!("  contact solved exactly each step (implicit): largest residual of the contact law {residual:.2e} N");
@@ -293,18 +300,19 @@ pub fn rop_attributes(rop: &RopTracker, static_wob: f64, feed: Option<f64>) -> V
     attributes
 }
 
-/// The ROP line of the printed summary (m/h), with the block's feed when
-/// the drilled depth advances the rock surface (unilateral contact).
+/// The ROP line of the printed summary (m/h or ft/h), with the block's feed
+/// when the drilled depth advances the rock surface (unilateral contact).
 pub fn print_rop(rop: &RopTracker, static_wob: f64, feed: Option<f64>, part: &str) {
+    let speed = units::unit("m/s", LengthScale::Penetration);
     let feed = feed.map_or(String::new(), |f| {
-        format!("; the rock surface advanced with it, the block fed at {:.3} m/h", f * 3600.0)
+        format!("; the rock surface advanced with it, the block fed at {}", speed.format(f, 3))
     });
     outln!(
-        "ROP ({part}): mean {:.3} m/h against {:.3} m/h at WOB0 ({:+.2}% reduction); drilled {:.4} m in all{feed}",
-        rop.steady.mean_rop() * 3600.0,
-        rop.rop_at(static_wob) * 3600.0,
+        "ROP ({part}): mean {} against {} at WOB0 ({:+.2}% reduction); drilled {} in all{feed}",
+        speed.format(rop.steady.mean_rop(), 3),
+        speed.format(rop.rop_at(static_wob), 3),
         rop.reduction_percent(static_wob),
-        rop.total.depth
+        units::geometry(rop.total.depth, "m", 4)
     );
 }
 
@@ -349,7 +357,9 @@ pub fn summary_units(name: &str) -> Option<&'static str> {
         | "steady_period_change"
         | "steady_periods"
         | "lift_off_fraction"
-        | "lift_offs" => "1",
+        | "lift_offs"
+        | "off_bottom_events"
+        | "on_bottom_events" => "1",
         "steady_verdict" | "failure" => "text",
         "steady_decay_rate" | "bounces_per_second" => "1/s",
         "rop_mean" | "rop_static" | "rop_feed_rate" => "m/s",

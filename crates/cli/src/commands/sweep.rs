@@ -605,16 +605,20 @@ fn write_sweep(output: &Path, config: &str, table: &SweepTable<'_>, overwrite: b
     Ok(())
 }
 
+/// The sweep's table on stdout, amplitudes and forces in the output's units (`--units`).
 fn print_table(varied: &[Varied], first: usize, results: &[CaseResult], onset: Option<&Onset>) {
+    use bitbounce_model::display::LengthScale;
+    let (vibration, force) =
+        (crate::units::unit("m", LengthScale::Vibration), crate::units::unit("N", LengthScale::Geometry));
     let keys: Vec<&str> = varied.iter().map(|v| v.key.as_str()).collect();
     outln!(
         "{}  {:>12} {:>12} {:>12} {:>10} {:>12} {:>8} {:>8}{}",
         keys.iter().map(|k| format!("{k:>16}")).collect::<Vec<_>>().join(" "),
-        "top mm",
-        "collar mm",
-        "WOB ±kN",
+        format!("top {}", vibration.label),
+        format!("collar {}", vibration.label),
+        format!("WOB ±{}", force.label),
         "WOB %",
-        "hook ±kN",
+        format!("hook ±{}", force.label),
         "lift-off",
         "settled",
         if onset.is_some() { format!(" {:>18}", "linear |ΔF|/WOB0") } else { String::new() }
@@ -627,11 +631,11 @@ fn print_table(varied: &[Varied], first: usize, results: &[CaseResult], onset: O
         outln!(
             "{}  {:>12.4} {:>12.4} {:>12.3} {:>10.1} {:>12.3} {:>8.3} {:>8}{ratio}",
             values.join(" "),
-            t[0] * 1e3,
-            t[1] * 1e3,
-            t[3] / 1e3,
+            vibration.show(t[0]),
+            vibration.show(t[1]),
+            force.show(t[3]),
             t[4],
-            t[5] / 1e3,
+            force.show(t[5]),
             t[10],
             if t[11] == 1.0 { "yes" } else { "NO" }
         );
