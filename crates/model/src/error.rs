@@ -81,6 +81,13 @@ impl Problems {
         self.0.borrow().len()
     }
 
+    /// `value` when nothing was found, else every problem (a value left
+    /// out with no problem kept would be the reader's slip, named by `key`).
+    pub fn finish<T>(self, value: Option<T>, key: &str) -> Result<T, ConfigError> {
+        self.into_result()?;
+        value.ok_or_else(|| ConfigError::Invalid { key: key.into(), reason: "could not be read".into() })
+    }
+
     /// `Ok` when nothing was found, else every problem.
     pub fn into_result(self) -> Result<(), ConfigError> {
         let all = self.0.into_inner();

@@ -308,14 +308,17 @@ fn inherited(t: &mut TableReader, key: &'static str, dimension: D, default: Opti
     Ok(value)
 }
 
+/// `[shock_sub]`: every bad key reported, not the first only.
 fn read_shock_sub(t: &mut TableReader) -> Result<Option<ShockSub>, ConfigError> {
     let rigid = matches!(t.raw("stiffness"), Some(Value::String(s)) if s.trim() == "rigid");
-    let damping = t.non_negative_quantity("damping", D::DAMPING, 0.0)?;
+    let found = Problems::default();
+    let damping = found.keep(t.non_negative_quantity("damping", D::DAMPING, 0.0));
     if rigid {
-        return Ok(None);
+        return found.into_result().map(|()| None);
     }
-    let stiffness = t.positive_quantity("stiffness", D::STIFFNESS)?;
-    Ok(Some(ShockSub { stiffness, damping }))
+    let stiffness = found.keep(t.positive_quantity("stiffness", D::STIFFNESS));
+    let shock_sub = stiffness.zip(damping).map(|(stiffness, damping)| ShockSub { stiffness, damping });
+    found.finish(shock_sub, &t.key_path("stiffness")).map(Some)
 }
 
 fn read_bit(t: &mut TableReader, schedule: Option<&crate::schedule::Schedule>, problems: &Problems) -> Option<Bit> {
@@ -373,46 +376,73 @@ fn read_bit(t: &mut TableReader, schedule: Option<&crate::schedule::Schedule>, p
 /// (`intrinsic_specific_energy`, `cutting_ratio`, `friction_wob`,
 /// `bit_diameter`).
 fn read_rop(t: &mut TableReader) -> Result<RopModel, ConfigError> {
-    let law = t
-        .optional_choice("law", &["bingham", "detournay"])?
-        .ok_or_else(|| ConfigError::Missing { key: "rop.law".into(), hint: "\"bingham\" or \"detournay\"".into() })?;
-    let bit_diameter = t.positive_quantity("bit_diameter", D::LENGTH)?;
-    if law == "bingham" {
-        // Every key read before any is found missing, so the error names the missing one.
-        let coefficient = t.optional_number("coefficient")?;
-        let wob_exponent = t.optional_number("wob_exponent")?;
-        let rpm_exponent = t.optional_number("rpm_exponent")?;
-        let threshold_wob = t.non_negative_quantity("threshold_wob", D::FORCE, 0.0)?;
-        let required = |key: &str, value: Option<f64>, hint: &str| {
-            value.ok_or_else(|| ConfigError::Missing { key: format!("rop.{key}"), hint: hint.into() })
-        };
+    // Every key is read and every problem kept, so that all are reported at once.
+    let found = Problems::default();
+    let law = found.keep(t.optional_choice("law", &["bingham", "detournay"]).and_then(|law| {
+        law.ok_or_else(|| ConfigError::Missing { key: "rop.law".into(), hint: "\"bingham\" or \"detournay\"".into() })
+    }));
+    let bit_diameter = found.keep(t.positive_quantity("bit_diameter", D::LENGTH));
+    let required = |key: &str, value: Option<Option<f64>>, hint: &str| match value {
+        Some(None) => found.keep(Err(ConfigError::Missing { key: format!("rop.{key}"), hint: hint.into() })),
+        Some(value) => value,
+        None => None,
+    };
+    let law = match law {
+        Some(law) => law,
+        None => return found.finish(None, "rop.law"),
+    };
+    let model = if law == "bingham" {
         let coefficient = required(
             "coefficient",
-            coefficient,
+            found.keep(t.optional_number("coefficient")),
             "K of ROP = K·((W − W_t)/d_b)^a·RPM^b in SI (m/s per (N/m)^a per rpm^b)",
-        )?;
-        t.require("coefficient", coefficient >= 0.0, "must not be negative")?;
-        let wob_exponent =
-            required("wob_exponent", wob_exponent, "the WOB exponent a of the Bingham law, e.g. wob_exponent = 1")?;
-        let rpm_exponent =
-            required("rpm_exponent", rpm_exponent, "the RPM exponent b of the Bingham law, e.g. rpm_exponent = 0.5")?;
-        Ok(RopModel::Bingham { coefficient, wob_exponent, rpm_exponent, threshold_wob, bit_diameter })
+        );
+        if let Some(coefficient) = coefficient {
+            found.keep(t.require("coefficient", coefficient >= 0.0, "must not be negative"));
+        }
+        let wob_exponent = required(
+            "wob_exponent",
+            found.keep(t.optional_number("wob_exponent")),
+            "the WOB exponent a of the Bingham law, e.g. wob_exponent = 1",
+        );
+        let rpm_exponent = required(
+            "rpm_exponent",
+            found.keep(t.optional_number("rpm_exponent")),
+            "the RPM exponent b of the Bingham law, e.g. rpm_exponent = 0.5",
+        );
+        let threshold_wob = found.keep(t.non_negative_quantity("threshold_wob", D::FORCE, 0.0));
+        match (coefficient, wob_exponent, rpm_exponent, threshold_wob, bit_diameter) {
+            (Some(coefficient), Some(wob_exponent), Some(rpm_exponent), Some(threshold_wob), Some(bit_diameter)) => {
+                Some(RopModel::Bingham { coefficient, wob_exponent, rpm_exponent, threshold_wob, bit_diameter })
+            }
+            _ => None,
+        }
     } else {
-        let intrinsic_specific_energy = t.optional_quantity("intrinsic_specific_energy", D::PRESSURE)?;
-        let cutting_ratio = t.optional_number("cutting_ratio")?;
-        let friction_wob = t.non_negative_quantity("friction_wob", D::FORCE, 0.0)?;
-        let intrinsic_specific_energy = intrinsic_specific_energy.ok_or_else(|| ConfigError::Missing {
-            key: "rop.intrinsic_specific_energy".into(),
-            hint: "ε of the rock, a pressure, e.g. intrinsic_specific_energy = \"100 MPa\"".into(),
-        })?;
-        t.require("intrinsic_specific_energy", intrinsic_specific_energy > 0.0, "must be positive")?;
-        let cutting_ratio = cutting_ratio.ok_or_else(|| ConfigError::Missing {
-            key: "rop.cutting_ratio".into(),
-            hint: "ζ, vertical over horizontal cutting force, e.g. cutting_ratio = 0.6".into(),
-        })?;
-        t.require("cutting_ratio", cutting_ratio > 0.0, "must be positive")?;
-        Ok(RopModel::Detournay { intrinsic_specific_energy, cutting_ratio, friction_wob, bit_diameter })
-    }
+        let intrinsic_specific_energy = required(
+            "intrinsic_specific_energy",
+            found.keep(t.optional_quantity("intrinsic_specific_energy", D::PRESSURE)),
+            "ε of the rock, a pressure, e.g. intrinsic_specific_energy = \"100 MPa\"",
+        );
+        if let Some(energy) = intrinsic_specific_energy {
+            found.keep(t.require("intrinsic_specific_energy", energy > 0.0, "must be positive"));
+        }
+        let cutting_ratio = required(
+            "cutting_ratio",
+            found.keep(t.optional_number("cutting_ratio")),
+            "ζ, vertical over horizontal cutting force, e.g. cutting_ratio = 0.6",
+        );
+        if let Some(ratio) = cutting_ratio {
+            found.keep(t.require("cutting_ratio", ratio > 0.0, "must be positive"));
+        }
+        let friction_wob = found.keep(t.non_negative_quantity("friction_wob", D::FORCE, 0.0));
+        match (intrinsic_specific_energy, cutting_ratio, friction_wob, bit_diameter) {
+            (Some(intrinsic_specific_energy), Some(cutting_ratio), Some(friction_wob), Some(bit_diameter)) => {
+                Some(RopModel::Detournay { intrinsic_specific_energy, cutting_ratio, friction_wob, bit_diameter })
+            }
+            _ => None,
+        }
+    };
+    found.finish(model, "rop.law")
 }
 
 /// Fastest drilling accepted, m/s (3600 m/h; record rates are ~ 0.1 m/s):

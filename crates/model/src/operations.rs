@@ -27,16 +27,26 @@ pub(crate) fn read_top(t: &mut TableReader) -> Result<TopBoundary, ConfigError> 
 /// `[autodriller]`: `gain_p` ("m/s/kN" etc.), `gain_i` ("m/s/kN/s"),
 /// `max_velocity`, optional `wob` (the target without a scheduled one).
 pub(crate) fn read_autodriller(t: &mut TableReader, static_wob: f64) -> Result<Autodriller, ConfigError> {
-    let gain_p = t.non_negative_quantity("gain_p", GAIN_P, 0.0)?;
-    let gain_i = t.non_negative_quantity("gain_i", GAIN_I, 0.0)?;
-    t.require(
-        "gain_p",
-        gain_p > 0.0 || gain_i > 0.0,
-        "give gain_p (e.g. \"2e-7 m/s/N\") or gain_i (e.g. \"1e-7 m/s/N/s\"), at least one positive",
-    )?;
-    let max_velocity = t.positive_quantity("max_velocity", D::VELOCITY)?;
-    let wob = t.non_negative_quantity("wob", D::FORCE, static_wob)?;
-    Ok(Autodriller { gain_p, gain_i, max_velocity, wob })
+    // Every key read and every problem kept, so that all are reported at once.
+    let found = crate::Problems::default();
+    let gain_p = found.keep(t.non_negative_quantity("gain_p", GAIN_P, 0.0));
+    let gain_i = found.keep(t.non_negative_quantity("gain_i", GAIN_I, 0.0));
+    if let (Some(gain_p), Some(gain_i)) = (gain_p, gain_i) {
+        found.keep(t.require(
+            "gain_p",
+            gain_p > 0.0 || gain_i > 0.0,
+            "give gain_p (e.g. \"2e-7 m/s/N\") or gain_i (e.g. \"1e-7 m/s/N/s\"), at least one positive",
+        ));
+    }
+    let max_velocity = found.keep(t.positive_quantity("max_velocity", D::VELOCITY));
+    let wob = found.keep(t.non_negative_quantity("wob", D::FORCE, static_wob));
+    let autodriller = match (gain_p, gain_i, max_velocity, wob) {
+        (Some(gain_p), Some(gain_i), Some(max_velocity), Some(wob)) => {
+            Some(Autodriller { gain_p, gain_i, max_velocity, wob })
+        }
+        _ => None,
+    };
+    found.finish(autodriller, &t.key_path("max_velocity"))
 }
 
 /// A `[bit]` constant or the schedule's value of the same key: one of them,

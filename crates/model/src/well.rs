@@ -190,48 +190,63 @@ fn pressure_gradient(key: &str, text: &str) -> Result<f64, ConfigError> {
 /// Reads the `[well]` table; `base` is the directory survey paths are
 /// relative to and `string_length` (m) the bit depth the survey must reach.
 pub(crate) fn read_well(t: &mut TableReader, base: &Path, string_length: f64) -> Result<Well, ConfigError> {
-    let survey = match t.raw("survey") {
-        None => None,
-        Some(Value::String(path)) => Some(read_survey_file(base, path)?),
-        Some(Value::Table(_)) => match t.optional_table("survey")? {
-            Some(mut inline) => {
-                let survey = read_inline_survey(&mut inline)?;
-                inline.finish()?;
-                Some(survey)
-            }
+    // The survey, the friction and the bit torque each read, every problem kept.
+    let found = crate::Problems::default();
+    let survey = found.keep((|| {
+        let survey = match t.raw("survey") {
             None => None,
-        },
-        Some(other) => {
-            return Err(ConfigError::Invalid {
-                key: t.key_path("survey"),
-                reason: format!("expected a CSV path or a table with columns and stations, found {}", other.type_str()),
-            })
+            Some(Value::String(path)) => Some(read_survey_file(base, path)?),
+            Some(Value::Table(_)) => match t.optional_table("survey")? {
+                Some(mut inline) => {
+                    let survey = read_inline_survey(&mut inline)?;
+                    inline.finish()?;
+                    Some(survey)
+                }
+                None => None,
+            },
+            Some(other) => {
+                return Err(ConfigError::Invalid {
+                    key: t.key_path("survey"),
+                    reason: format!(
+                        "expected a CSV path or a table with columns and stations, found {}",
+                        other.type_str()
+                    ),
+                })
+            }
+        };
+        if let Some(survey) = &survey {
+            check_survey_span(survey, string_length)
+                .map_err(|reason| ConfigError::Invalid { key: t.key_path("survey"), reason })?;
         }
+        Ok(survey)
+    })());
+    let surveyed = matches!(survey, Some(Some(_)));
+    let friction = found.keep((|| {
+        Ok(match t.raw("friction") {
+            None if surveyed => {
+                // Absent: the reader's error (which also spots a misspelt key).
+                t.number(
+                    "friction",
+                    "a friction coefficient (e.g. friction = 0.25) or a list by depth interval, with a survey",
+                )?;
+                Friction::uniform(0.0)
+            }
+            None => Friction::uniform(0.0),
+            Some(Value::Array(_)) => read_friction_intervals(t, string_length)?,
+            Some(_) => {
+                let mu = t.number("friction", "a friction coefficient")?;
+                t.require("friction", mu >= 0.0, &format!("must not be negative (found {mu})"))?;
+                t.require("friction", mu <= MAX_FRICTION, &above_max_friction(mu))?;
+                Friction::uniform(mu)
+            }
+        })
+    })());
+    let bit_torque = found.keep(t.non_negative_quantity("bit_torque", D::TORQUE, 0.0));
+    let well = match (survey, friction, bit_torque) {
+        (Some(survey), Some(friction), Some(bit_torque)) => Some(Well { survey, friction, bit_torque }),
+        _ => None,
     };
-    if let Some(survey) = &survey {
-        check_survey_span(survey, string_length)
-            .map_err(|reason| ConfigError::Invalid { key: t.key_path("survey"), reason })?;
-    }
-    let friction = match t.raw("friction") {
-        None if survey.is_some() => {
-            // Absent: the reader's error (which also spots a misspelt key).
-            t.number(
-                "friction",
-                "a friction coefficient (e.g. friction = 0.25) or a list by depth interval, with a survey",
-            )?;
-            Friction::uniform(0.0)
-        }
-        None => Friction::uniform(0.0),
-        Some(Value::Array(_)) => read_friction_intervals(t, string_length)?,
-        Some(_) => {
-            let mu = t.number("friction", "a friction coefficient")?;
-            t.require("friction", mu >= 0.0, &format!("must not be negative (found {mu})"))?;
-            t.require("friction", mu <= MAX_FRICTION, &above_max_friction(mu))?;
-            Friction::uniform(mu)
-        }
-    };
-    let bit_torque = t.non_negative_quantity("bit_torque", D::TORQUE, 0.0)?;
-    Ok(Well { survey, friction, bit_torque })
+    found.finish(well, &t.key_path("survey"))
 }
 
 /// `[[well.friction]]` intervals: `name`, `to` (MD of the lower end; may be

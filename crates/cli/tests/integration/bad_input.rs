@@ -146,7 +146,7 @@ fn five_mistakes_are_reported_in_one_go() {
         .replacen("mass = \"38.9 lbf*s^2/in\"", "masss = \"38.9 lbf*s^2/in\"", 1)
         .replacen("wob = \"150 kN\"", "", 1)
         .replacen("\"9400 in\"", "\"-9400 in\"", 1)
-        .replacen("duration = \"20 s\"", "duration = \"20 kg\"", 1)
+        .replacen("duration = \"30 s\"", "duration = \"30 kg\"", 1)
         .replacen("courant = 1.0", "courant = 1.0\ncuorant = 0.5", 1);
     let dir = tempfile::tempdir().unwrap();
     let cfg = dir.path().join("cfg.toml");
@@ -166,7 +166,7 @@ fn five_mistakes_are_reported_in_one_go() {
             "unknown key `rig.masss` (did you mean `rig.mass`?)",
             "missing key `bit.wob`",
             "`string.sections.0.length`: must be positive",
-            "`simulation.duration` = \"20 kg\" is a mass, expected a time",
+            "`simulation.duration` = \"30 kg\" is a mass, expected a time",
             "unknown key `simulation.cuorant` (did you mean `simulation.courant`?)",
         ] {
             assert!(stderr.contains(needle), "{command}: no {needle:?} in {stderr}");
@@ -184,4 +184,43 @@ fn a_missing_config_file_is_one_clean_line() {
     let assert = bitbounce().args(["run", "/no/such/config.toml"]).assert().code(2);
     let stderr = String::from_utf8_lossy(&assert.get_output().stderr).to_string();
     assert_eq!(stderr.trim_end(), "error: cannot read config file /no/such/config.toml: no such file", "{stderr}");
+}
+
+/// Two mistakes in each of `[shock_sub]`, `[rop]`, `[autodriller]`,
+/// `[well]` and `[schedule]` (a bad value and a wrong dimension or a missing
+/// key): all ten reported by one `check`, each naming its key, exit 2 —
+/// these tables used to stop at their first problem.
+#[test]
+fn every_problem_of_the_operation_tables_is_reported() {
+    let text = config_text("autodriller.toml")
+        .replacen("stiffness = \"40000 lbf/in\"", "stiffness = \"-40000 lbf/in\"\ndamping = \"5 kg\"", 1)
+        .replacen("wob_exponent = 1\n", "", 1)
+        .replacen("bit_diameter = \"8.5 in\"", "bit_diameter = \"8.5 s\"", 1)
+        .replacen("gain_i = \"5e-8 m/s/N/s\"", "gain_i = \"-5e-8 m/s/N/s\"", 1)
+        .replacen("max_velocity = \"60 m/h\"", "max_velocity = \"60 N\"", 1)
+        .replacen("time = \"150 s\"", "time = \"150 kg\"", 1)
+        .replacen("rpm = 140", "rpm = \"140 N\"", 1)
+        .replacen("[fluid]", "[well]\nfriction = -0.2\nbit_torque = \"5 kg\"\n\n[fluid]", 1);
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("cfg.toml");
+    std::fs::write(&cfg, text).unwrap();
+    let output = bitbounce().arg("check").arg(&cfg).output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    for key in [
+        "`shock_sub.stiffness`",
+        "`shock_sub.damping`",
+        "`rop.wob_exponent`",
+        "`rop.bit_diameter`",
+        "`autodriller.gain_i`",
+        "`autodriller.max_velocity`",
+        "`well.friction`",
+        "`well.bit_torque`",
+        "`schedule.points.1.time`",
+        "`schedule.points.2.rpm`",
+    ] {
+        assert!(stderr.contains(key), "no {key} in {stderr}");
+    }
+    assert!(stderr.contains("10 problems in the config"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
 }

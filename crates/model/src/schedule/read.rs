@@ -52,13 +52,19 @@ fn dimension(key: ScheduleKey) -> D {
 /// Reads the `[schedule]` table; `base` is the directory a `file` is
 /// relative to.
 pub fn read_schedule(t: &mut TableReader, base: &Path) -> Result<Schedule, ConfigError> {
-    let interpolation = match t.optional_choice("interpolation", &["linear", "step"])? {
-        None | Some("linear") => Interpolation::Linear,
-        Some(_) => Interpolation::Step,
+    // A bad interpolation is kept and reported with the points' problems.
+    let found = crate::Problems::default();
+    let interpolation = match found.keep(t.optional_choice("interpolation", &["linear", "step"])) {
+        Some(None | Some("linear")) | None => Interpolation::Linear,
+        Some(Some(_)) => Interpolation::Step,
     };
-    let inline = t.optional_table_array("points")?;
-    let file = t.optional_string("file")?;
-    let (points, source) = match (inline, file) {
+    let inline = found.keep(t.optional_table_array("points")).flatten();
+    let file = found.keep(t.optional_string("file")).flatten();
+    if inline.is_none() && file.is_none() && found.count() > 0 {
+        // `points` or `file` is there but unreadable: not missing as well.
+        return found.finish(None, &t.key_path("points"));
+    }
+    let read = (|| match (inline, file) {
         (Some(_), Some(_)) => {
             return Err(ConfigError::Invalid {
                 key: t.key_path("file"),
@@ -71,44 +77,54 @@ pub fn read_schedule(t: &mut TableReader, base: &Path) -> Result<Schedule, Confi
                 hint: "points = [{ time = \"0 s\", rpm = 60 }, ...] or file = \"ops.csv\"".into(),
             })
         }
-        (Some(tables), None) => (read_inline(tables)?, "[schedule] points".to_string()),
+        (Some(tables), None) => Ok((read_inline(tables)?, "[schedule] points".to_string())),
         (None, Some(written)) => {
             let path = base.join(written);
             let text = read_limited(&path)?;
             let source = path.display().to_string();
-            (read_csv(&source, &text)?, source)
+            Ok((read_csv(&source, &text)?, source))
         }
-    };
-    build(points, interpolation, source)
+    })();
+    let read = found.keep(read);
+    found.into_result()?;
+    match read {
+        Some((points, source)) => build(points, interpolation, source),
+        None => Err(ConfigError::Invalid { key: t.key_path("points"), reason: "could not be read".into() }),
+    }
 }
 
+/// The inline points, every problem of every point kept (not the first only).
 fn read_inline(tables: Vec<TableReader>) -> Result<Vec<Point>, ConfigError> {
+    let found = crate::Problems::default();
     let mut points = Vec::with_capacity(tables.len());
     for mut p in tables {
         let at = p.key_path("").trim_end_matches('.').to_string();
-        let time = p.quantity("time", D::TIME)?;
+        let time = found.keep(p.quantity("time", D::TIME));
         let mut values = Vec::new();
         for key in ScheduleKey::ALL {
-            let value =
-                if key == ScheduleKey::Rpm { rpm(&mut p)? } else { p.optional_quantity(key.name(), dimension(key))? };
-            if let Some(value) = value {
+            let value = if key == ScheduleKey::Rpm {
+                found.keep(rpm(&mut p))
+            } else {
+                found.keep(p.optional_quantity(key.name(), dimension(key)))
+            };
+            if let Some(Some(value)) = value {
                 values.push((key, value));
             }
         }
         let hold = match p.raw("hold") {
-            None => false,
-            Some(Value::Boolean(b)) => *b,
-            Some(other) => {
-                return Err(ConfigError::Invalid {
-                    key: p.key_path("hold"),
-                    reason: format!("expected true or false, found {}", other.type_str()),
-                })
-            }
+            None => Some(false),
+            Some(Value::Boolean(b)) => Some(*b),
+            Some(other) => found.keep(Err(ConfigError::Invalid {
+                key: p.key_path("hold"),
+                reason: format!("expected true or false, found {}", other.type_str()),
+            })),
         };
-        p.finish()?;
-        points.push(Point { at, time, values, hold });
+        found.keep(p.finish());
+        if let (Some(time), Some(hold)) = (time, hold) {
+            points.push(Point { at, time, values, hold });
+        }
     }
-    Ok(points)
+    found.into_result().map(|()| points)
 }
 
 /// `rpm = 120` or `rpm = "120 rpm"` (any rotary-speed unit).
