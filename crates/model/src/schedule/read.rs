@@ -65,18 +65,14 @@ pub fn read_schedule(t: &mut TableReader, base: &Path) -> Result<Schedule, Confi
         return found.finish(None, &t.key_path("points"));
     }
     let read = (|| match (inline, file) {
-        (Some(_), Some(_)) => {
-            return Err(ConfigError::Invalid {
-                key: t.key_path("file"),
-                reason: "give the points either inline (points = [...]) or in a file, not both".into(),
-            })
-        }
-        (None, None) => {
-            return Err(ConfigError::Missing {
-                key: t.key_path("points"),
-                hint: "points = [{ time = \"0 s\", rpm = 60 }, ...] or file = \"ops.csv\"".into(),
-            })
-        }
+        (Some(_), Some(_)) => Err(ConfigError::Invalid {
+            key: t.key_path("file"),
+            reason: "give the points either inline (points = [...]) or in a file, not both".into(),
+        }),
+        (None, None) => Err(ConfigError::Missing {
+            key: t.key_path("points"),
+            hint: "points = [{ time = \"0 s\", rpm = 60 }, ...] or file = \"ops.csv\"".into(),
+        }),
         (Some(tables), None) => Ok((read_inline(tables)?, "[schedule] points".to_string())),
         (None, Some(written)) => {
             let path = base.join(written);
