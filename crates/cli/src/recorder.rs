@@ -13,8 +13,12 @@ use bitbounce_state::{scoped, Persist, StateError, StateVisitor, VisitorExt};
 use bitbounce_store::{AttrValue, BackgroundWriter, RunWriter, SeriesSpec, SeriesType, StoreError};
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// Samples handed to the writer thread at a time (one HDF5 chunk's worth).
-const HANDOVER_ROWS: usize = 8192;
+/// Samples handed to the writer thread at a time: a sixteenth of an HDF5
+/// chunk, so the rows queued for the writer stay far below a chunk and a
+/// Ctrl-C waits for at most the chunk being deflated and the last, short
+/// one (with whole-chunk blocks and two in flight it waited for up to four
+/// chunks' deflate: 0.7 s at 1 ms samples). The file is the same.
+const HANDOVER_ROWS: usize = 512;
 
 /// The series of a run, in the order [`Recorder`] pushes them: `/time`,
 /// each probe's [`PROBE_QUANTITIES`] (the three default probes, then

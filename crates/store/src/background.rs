@@ -12,7 +12,9 @@ use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
 use std::thread::JoinHandle;
 
 /// Blocks in flight between the simulation and the writer thread (the
-/// simulation waits when the writer falls this far behind).
+/// simulation waits when the writer falls this far behind). Keep blocks
+/// small against the file's chunk: what is queued when the run stops is
+/// deflated before the file closes.
 const BLOCKS_IN_FLIGHT: usize = 2;
 
 /// What the writer thread returns: the writer, and the first error it met

@@ -141,7 +141,7 @@ impl RunWriter {
         // Exclusively, never through a link: an existing `.partial` is another
         // run's (live or crashed) and is neither truncated nor deleted.
         let lock = LockedFile::create_new(&partial)?;
-        let file = match unlocked_access(&mut File::with_options()).create(&partial) {
+        let file = match series_access(&mut File::with_options()).create(&partial) {
             Ok(file) => file,
             Err(e) => {
                 drop(lock);
@@ -186,7 +186,7 @@ impl RunWriter {
         let partial = partial_path(final_path);
         validate_specs(&partial, series)?;
         let lock = LockedFile::open_existing(&partial)?;
-        let file = unlocked_access(&mut File::with_options())
+        let file = series_access(&mut File::with_options())
             .open_rw(&partial)
             .map_err(|e| h5err(&partial, "opening the HDF5 file to resume it".into(), e))?;
         let mut opened = Vec::with_capacity(series.len());
@@ -471,6 +471,16 @@ impl RunWriter {
         self.buffered = 0;
         Ok(())
     }
+}
+
+/// The file-access settings of a run file being written: ours to lock, and
+/// without HDF5's raw-data chunk cache. We always write whole chunks (a
+/// short one only when closing), so the cache saved no I/O; it only put off
+/// each chunk's deflate until the cache (1 MiB a dataset, 16 of our chunks)
+/// overflowed or the file was flushed, so a checkpoint or a Ctrl-C had ~15
+/// chunks of every series left to compress (0.6 s at 1 ms samples).
+fn series_access(builder: &mut hdf5::FileBuilder) -> &mut hdf5::FileBuilder {
+    unlocked_access(builder).with_fapl(|p| p.chunk_cache(0, 0, 1.0))
 }
 
 /// Refuses bad paths, duplicate series and duplicate or reserved attribute names.
