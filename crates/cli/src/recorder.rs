@@ -14,10 +14,10 @@ use bitbounce_store::{AttrValue, BackgroundWriter, RunWriter, SeriesSpec, Series
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Samples handed to the writer thread at a time: a sixteenth of an HDF5
-/// chunk, so the rows queued for the writer stay far below a chunk and a
-/// Ctrl-C waits for at most the chunk being deflated and the last, short
-/// one (with whole-chunk blocks and two in flight it waited for up to four
-/// chunks' deflate: 0.7 s at 1 ms samples). The file is the same.
+/// chunk, so the rows queued for the writer stay well below a chunk and a
+/// Ctrl-C does not wait for whole queued chunks to be deflated. (The
+/// larger wait was HDF5's chunk cache, see the store's `series_access`.)
+/// The file is the same.
 const HANDOVER_ROWS: usize = 512;
 
 /// The series of a run, in the order [`Recorder`] pushes them: `/time`,
