@@ -25,8 +25,12 @@ pub fn tracks_bounces(model: &Model) -> bool {
     model.bit.contact == bitbounce_model::Contact::Unilateral && BitContact::from_model(model).is_some()
 }
 
-/// Samples handed to the writer thread at a time (one HDF5 chunk's worth).
-const HANDOVER_ROWS: usize = 8192;
+/// Samples handed to the writer thread at a time: a sixteenth of an HDF5
+/// chunk, so the rows queued for the writer stay well below a chunk and a
+/// Ctrl-C does not wait for whole queued chunks to be deflated. (The
+/// larger wait was HDF5's chunk cache, see the store's `series_access`.)
+/// The file is the same.
+const HANDOVER_ROWS: usize = 512;
 
 /// The series of a run, in the order [`Recorder`] pushes them: `/time`,
 /// each probe's [`PROBE_QUANTITIES`] (the three default probes, then
