@@ -447,7 +447,7 @@ def _rpm_range(text: str) -> np.ndarray:
 def modes(config: Union[Config, PathLike], n: int = 6) -> Any:
     """Natural frequencies and critical RPMs (bit held, undamped): ``bitbounce modes --json``.
 
-    A DataFrame (dict of arrays without pandas) with mode, frequency_hz,
+    A DataFrame (dict of arrays without pandas) with kind, mode, frequency_hz,
     angular_frequency_rad_s, critical_rpm and mesh_frequency_hz (the
     configured mesh's); ``attrs`` has ``lobes`` and ``elements``.
     """
@@ -457,6 +457,9 @@ def modes(config: Union[Config, PathLike], n: int = 6) -> Any:
     units = dict(zip(names, ["1", "Hz", "rad/s", "rpm", "Hz"]))
     columns = {name: np.array([m[name] for m in doc["modes"]], dtype=np.float64) for name in names}
     columns["mode"] = columns["mode"].astype(np.int64)
+    # Each mode says its kind ("axial" here; the CLI's --kind adds "torsional").
+    columns = {"kind": np.array([m["kind"] for m in doc["modes"]]), **columns}
+    units["kind"] = "text"
     return _frame(columns, units, {"lobes": doc["lobes"], "elements": doc["elements"]})
 
 

@@ -65,7 +65,8 @@ def test_modes_equal_the_cli_json():
     reference = json.loads(cli("modes", SEED, "-n", "6", "--json").stdout)
     frame = bitbounce.modes(bitbounce.load(SEED), n=6)
     assert frame.attrs["lobes"] == reference["lobes"] and frame.attrs["elements"] == reference["elements"]
-    ours = [{name: frame[name][i].item() for name in frame.columns} for i in range(len(frame))]
+    plain = lambda v: v.item() if hasattr(v, "item") else v  # numpy scalars; "kind" is text
+    ours = [{name: plain(frame[name][i]) for name in frame.columns} for i in range(len(frame))]
     assert equal_json(ours, reference["modes"]) == []
 
 

@@ -82,12 +82,15 @@ def test_existing_output_is_refused_and_left_alone(tmp_path):
 
 
 UNSTABLE = {
-    # The README's unresolved implicit contact: the bouncing bit gains energy each impact.
+    # An implicit step (5 ms, trapezoidal) far too long for the bit-rock contact: the
+    # bouncing bit gains energy each impact until the run blows up (check warns so).
     "bit.contact": "unilateral",
     "simulation.scheme": "implicit",
-    "simulation.time_step": "1 ms",
-    "simulation.duration": "15 s",
-    "bit.amplitude": "1.15 in",
+    "simulation.time_step": "5 ms",
+    "simulation.output_interval": "5 ms",
+    "simulation.rho_infinity": 1,
+    "simulation.duration": "30 s",
+    "bit.amplitude": "3 in",
     "bit.rpm": 100,
 }
 
@@ -104,8 +107,8 @@ def test_blow_up_raises_simulation_error_with_step_and_time(tmp_path):
             bitbounce.run(bitbounce.load(feet, set=UNSTABLE), progress=False)
     error = caught.value
     assert (error.step, error.time) == (int(step), float(time))
-    # dt = 1 ms exactly: the step and the time are the same instant.
-    assert error.time == pytest.approx(error.step * 1e-3, abs=1e-9)
+    # dt = 5 ms exactly: the step and the time are the same instant.
+    assert error.time == pytest.approx(error.step * 5e-3, abs=1e-9)
     assert "unstable" in str(error) and "in the Run" in str(error)
     # The samples before it, as the CLI's interrupted file holds them.
     run = error.run

@@ -64,7 +64,9 @@ logs=$(ls "$work"/run/sweep.logs/ | sort | tr '\n' ' ')
 echo "logs: $logs"
 [ "$(ls "$work"/run/sweep.logs/shard-*.log | wc -l)" -eq 4 ] && ls "$work"/run/sweep.logs/merge-"$merge".log >/dev/null
 [ -f "$work/run/sweep.h5" ] || { echo "the merge job wrote no $work/run/sweep.h5" >&2; exit 1; }
-python3 "$here/../compare.py" "$work/single.h5" "$work/run/sweep.h5"
+# `threads` records how each was run (the single sweep on both cores, each
+# array task on one), not what it computed.
+python3 "$here/../compare.py" "$work/single.h5" "$work/run/sweep.h5" --ignore threads
 # All shards present: --missing lists none.
 [ -z "$("$bin" merge --missing "${shards[@]}" 2>/dev/null)" ]
 echo "slurm sweep test passed"
