@@ -284,6 +284,21 @@ pub struct BitSubsteps {
     pub lift_offs: u32,
 }
 
+impl BitSubsteps {
+    /// Before the first of `count` sub-steps: no force, no flight, extremes
+    /// empty (each sub-step widens them).
+    pub fn starting(count: u32) -> Self {
+        BitSubsteps {
+            count,
+            force_max: f64::NEG_INFINITY,
+            acceleration_min: f64::INFINITY,
+            acceleration_max: f64::NEG_INFINITY,
+            flight_time: 0.0,
+            lift_offs: 0,
+        }
+    }
+}
+
 impl Top {
     pub fn from_model(model: &Model) -> Self {
         Top { mass: model.rig.mass, stiffness: model.rig.stiffness, damping: model.rig.damping }

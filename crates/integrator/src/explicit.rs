@@ -636,14 +636,7 @@ impl ExplicitStepper {
         let d = region.bit_denominator;
         let f1 = 0.5 * c.rock_stiffness + c.rock_damping * half_inv_h;
         let inv_count = 1.0 / f64::from(m_sub);
-        let mut interval = BitSubsteps {
-            count: m_sub,
-            force_max: f64::NEG_INFINITY,
-            acceleration_min: f64::INFINITY,
-            acceleration_max: f64::NEG_INFINITY,
-            flight_time: 0.0,
-            lift_offs: 0,
-        };
+        let mut interval = BitSubsteps::starting(m_sub);
         let mut in_contact = bit.sub_in_contact;
         for j in 0..m_sub {
             let tau = f64::from(j) * inv_count;

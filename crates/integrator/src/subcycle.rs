@@ -107,14 +107,7 @@ pub(crate) fn subcycle_bit(
     let rock_weight = 0.5 * c.rock_stiffness - c.rock_damping * half_inv_h;
     let (mut y_prev, mut y) = (start.sub_prev, start.now);
     let inv_count = 1.0 / f64::from(m_sub);
-    let mut interval = BitSubsteps {
-        count: m_sub,
-        force_max: f64::NEG_INFINITY,
-        acceleration_min: f64::INFINITY,
-        acceleration_max: f64::NEG_INFINITY,
-        flight_time: 0.0,
-        lift_offs: 0,
-    };
+    let mut interval = BitSubsteps::starting(m_sub);
     let mut in_contact = start.in_contact;
     let mut first = (0.0, false, 0.0, 0.0);
     let mut before = start.sub_prev;

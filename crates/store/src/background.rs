@@ -205,25 +205,29 @@ impl BackgroundWriter {
         }
     }
 
+    /// Sends `message` to the writer thread after the rows pushed before it
+    /// (handed over first, so the file keeps the run's order).
+    fn send_after_rows(&mut self, message: Message) -> Result<(), StoreError> {
+        if !self.block.is_empty() {
+            self.hand_over()?;
+        }
+        let Mode::Threaded { sender, .. } = &self.mode else {
+            return Err(StoreError::WriterStopped { path: self.path.clone() });
+        };
+        if sender.send(message).is_ok() {
+            Ok(())
+        } else {
+            self.stopped_thread()
+        }
+    }
+
     /// Appends one `/profiles` snapshot (as [`RunWriter::push_profile`]),
     /// after the rows pushed before it.
     pub fn push_profile(&mut self, snapshot: &[f64]) -> Result<(), StoreError> {
         match &mut self.mode {
             Mode::Inline(writer) => writer.push_profile(snapshot),
             Mode::Failed(_) => Err(StoreError::WriterStopped { path: self.path.clone() }),
-            Mode::Threaded { .. } => {
-                if !self.block.is_empty() {
-                    self.hand_over()?;
-                }
-                let Mode::Threaded { sender, .. } = &self.mode else {
-                    return Err(StoreError::WriterStopped { path: self.path.clone() });
-                };
-                if sender.send(Message::Profile(snapshot.to_vec())).is_ok() {
-                    Ok(())
-                } else {
-                    self.stopped_thread()
-                }
-            }
+            Mode::Threaded { .. } => self.send_after_rows(Message::Profile(snapshot.to_vec())),
         }
     }
 
@@ -235,19 +239,7 @@ impl BackgroundWriter {
         match &mut self.mode {
             Mode::Inline(writer) => writer.push_events(rows),
             Mode::Failed(_) => Err(StoreError::WriterStopped { path: self.path.clone() }),
-            Mode::Threaded { .. } => {
-                if !self.block.is_empty() {
-                    self.hand_over()?;
-                }
-                let Mode::Threaded { sender, .. } = &self.mode else {
-                    return Err(StoreError::WriterStopped { path: self.path.clone() });
-                };
-                if sender.send(Message::Events(rows.to_vec())).is_ok() {
-                    Ok(())
-                } else {
-                    self.stopped_thread()
-                }
-            }
+            Mode::Threaded { .. } => self.send_after_rows(Message::Events(rows.to_vec())),
         }
     }
 
