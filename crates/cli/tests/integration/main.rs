@@ -12,6 +12,7 @@ mod figures;
 mod help;
 mod implicit;
 mod interrupt;
+mod lumped_bounce;
 mod operations;
 mod output_files;
 mod plot;
