@@ -2,10 +2,11 @@
 //! default step (Courant 1) against their dt → 0 limit. Each case runs at
 //! Courant 1, 0.5, 0.25 and 0.125; the limit is Richardson's from the three
 //! finer steps where they converge monotonically (`q∞ = q₃ + (q₃ − q₂)/(r − 1)`,
-//! `r = (q₁ − q₂)/(q₂ − q₃)` between 1.5 and 16), else — a chaotic bouncing orbit, whose
-//! statistics over a finite window move by a few % with any change of the
-//! step — the mean of the three, with their spread. The default step must be
-//! within 2 % of the limit, or, for a chaotic case, within its spread.
+//! `r = (q₁ − q₂)/(q₂ − q₃)` between 1.5 and 16), else — statistics that no
+//! longer move monotonically: a chaotic orbit, or a window that does not hold
+//! a whole number of repeats of a periodic one — the mean of the three, with
+//! their spread. The default step must be within 2 % of the limit, or,
+//! where they no longer move monotonically, within their spread.
 //! Statistics a case cannot be expected to converge in are shown, not
 //! counted, with the reason.
 
@@ -31,11 +32,11 @@ pub const STATISTICS: [(&str, &str); 4] = [
 ];
 
 /// Why the implicit lumped bit's rate is shown, not counted (measured
-/// with `bitbounce run` at steps of 0.57–0.61 ms and 0.148–0.30 ms).
-const LUMPED_IMPLICIT_RATE: &str = "not counted: at this step it is 4.767, but at steps within ±3 % of it the rate scatters 4.73–5.13 a second (−0.7 … +7.7 %), while every step from dt/2 down gives 4.767; the bit stays in the implicit system (contact solved exactly each step), and the collar-bottom node's contact oscillation 2√((m_node + m_b)/(k_r + EA/dx)) = 0.755 ms spans 1.3 steps. Sub-cycling the last 4 elements outside the system (the explicit scheme's route, interface coupled strongly) was measured worse: 5.73 a second, and unstable at 4 × this step";
+/// with `python3 validation/lumped/convergence.py`, 300 s runs).
+const LUMPED_IMPLICIT_RATE: &str = "not counted: not chaotic — a start perturbed by 1e-7 of WOB0 returns to the same orbit, 6 lift-offs every 8 excitation periods (4.725 a second), on both schemes — but at steps 3–6 % either side of this one the implicit scheme adds micro-bounces of 1–8 steps: the collar-bottom node's contact oscillation 2√((m_node + m_b)/(k_r + EA/dx)) = 0.755 ms spans 1.3 steps and rebounds, 4.85–5.11 a second over a 150 s window (+2.6 … +8.2 %); every step from dt/2 down gives 4.733. Converged at all those steps: the lift-off fraction and the mean and RMS contact force (validation/lumped/README.md)";
 
 /// Why the implicit lumped bit's peaks are shown, not counted.
-const LUMPED_IMPLICIT_PEAKS: &str = "not counted: the extreme of a chaotic train, ±2–4 % between steps a few per cent apart (the fine steps too); see the rate's note";
+const LUMPED_IMPLICIT_PEAKS: &str = "not counted: at steps 3–6 % either side of this one the peaks sit 1.4–3.4 % above the fine steps' (the same unresolved contact oscillation); see the rate's note";
 
 const ISSUE_CASE: &str = include_str!("../../../../validation/bounce-issue11.toml");
 
@@ -54,7 +55,7 @@ pub struct ContactCase {
 }
 
 /// The cases: the issue's (300 lbm bit below a shock sub), the shipped feet
-/// config bouncing (chaotic), a bit lumped with the collar bottom (no
+/// config bouncing (its statistics scatter), a bit lumped with the collar bottom (no
 /// shock sub: sub-cycled with the string's last elements), the issue's
 /// case on the implicit scheme (the bit sub-cycled outside the system),
 /// and the lumped bit on the implicit scheme (in the system).
@@ -146,7 +147,7 @@ pub fn bounce_statistics(case: &ContactCase, courant: f64) -> Result<[f64; 4], F
 }
 
 /// The dt → 0 limit of `q` at the Courant numbers [`COURANTS`], and whether
-/// it is Richardson's (else the chaotic mean), with the spread of the three
+/// it is Richardson's (else the mean), with the spread of the three
 /// finer values.
 pub fn limit(q: &[f64; 4]) -> (f64, bool, f64) {
     let (q1, q2, q3) = (q[1], q[2], q[3]);
@@ -210,7 +211,7 @@ pub fn validate_contact_convergence(quick: bool) -> Result<(Table, usize, usize)
             let kind = if richardson {
                 "Richardson".to_owned()
             } else {
-                format!("chaotic: mean, spread ±{:.1} %", 50.0 * spread / lim)
+                format!("not monotone: mean, spread ±{:.1} %", 50.0 * spread / lim)
             };
             let unit = Unit::vibration(stored);
             let shown = |value: f64| quantity(value, unit, Format::Fixed(5));
@@ -242,7 +243,7 @@ mod tests {
         let q = [2.0, 1.25, 1.0625, 1.015625];
         let (lim, richardson, _) = limit(&q);
         assert!(richardson && (lim - 1.0).abs() < 1e-12, "{lim}");
-        // Non-monotone (chaotic) data: the mean.
+        // Non-monotone data: the mean.
         let (lim, richardson, spread) = limit(&[1.0, 1.1, 0.9, 1.0]);
         assert!(!richardson && (lim - 1.0).abs() < 1e-12 && (spread - 0.2).abs() < 1e-12);
         // A steady drift (r ≈ 1) is not extrapolated either.
