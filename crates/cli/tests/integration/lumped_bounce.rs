@@ -58,29 +58,39 @@ fn statistics(run: &Simulated) -> [f64; 6] {
     ]
 }
 
-const NAMES: [&str; 6] =
-    ["bounces/s", "lift-off fraction", "mean flight s", "mean contact WOB N", "RMS contact WOB N", "peak contact force N"];
+const NAMES: [&str; 6] = [
+    "bounces/s",
+    "lift-off fraction",
+    "mean flight s",
+    "mean contact WOB N",
+    "RMS contact WOB N",
+    "peak contact force N",
+];
 
 /// Not chaotic: the start perturbed by 1e-7 of WOB0 (at the same step, on
-/// each scheme) moves every steady statistic by less than 1e-4 of itself
-/// and not one lift-off. On a chaotic orbit (a positive largest Lyapunov
-/// exponent λ) the perturbation would grow as e^{λt}: 60 s is 10 s of
-/// ramp and 50 s of bouncing, so λ above ~0.15 /s would bring it to O(1)
-/// and the statistics would move by their scatter across steps (a few %).
+/// each scheme) moves not one lift-off, the contact force's mean, RMS and
+/// peak by less than 1e-4 of themselves, and the lift-off fraction and
+/// mean flight (counted in whole steps: one step of flight is 3.7e-5 of
+/// them) by less than 2e-4. On a chaotic orbit (a positive largest
+/// Lyapunov exponent λ) the perturbation would grow as e^{λt}: 60 s is 10 s
+/// of ramp and 50 s of bouncing, so λ above ~0.3 /s would bring it to O(1)
+/// and the statistics would move by their scatter across steps (0.3–8 %).
 /// Measured: the bit's displacement difference grows ×3000–5000 during the
-/// start-up and then decays (a stable orbit): the statistics move by
-/// ≤ 1e-5 of themselves (a 1e-4 bound: ten times that).
+/// start-up and then decays (a stable orbit); the force statistics move by
+/// ≤ 1.3e-5, the lift-off fraction and mean flight by one step's worth.
 #[test]
 fn lumped_bouncing_is_not_chaotic() {
     for scheme in [vec![], implicit(1.0, 0.9)] {
-        let perturbed: Vec<String> = scheme.iter().cloned().chain([format!("bit.wob={} kN", 150.0 * (1.0 + 1e-7))]).collect();
+        let perturbed: Vec<String> =
+            scheme.iter().cloned().chain([format!("bit.wob={} kN", 150.0 * (1.0 + 1e-7))]).collect();
         let (a, b) = (lumped(&scheme), lumped(&perturbed));
         let (ba, bb) = (a.bounce.as_ref().expect("tracked"), b.bounce.as_ref().expect("tracked"));
         assert_eq!(ba.lift_offs(), bb.lift_offs(), "{scheme:?}: lift-offs");
         let (sa, sb) = (statistics(&a), statistics(&b));
         for k in 0..NAMES.len() {
             let change = (sb[k] / sa[k] - 1.0).abs();
-            assert!(change < 1e-4, "{scheme:?}: {} {} → {} ({change:.1e})", NAMES[k], sa[k], sb[k]);
+            let bound = if k == 1 || k == 2 { 2e-4 } else { 1e-4 };
+            assert!(change < bound, "{scheme:?}: {} {} → {} ({change:.1e})", NAMES[k], sa[k], sb[k]);
         }
     }
 }
@@ -129,7 +139,14 @@ fn lumped_bounce_statistics_converge_at_the_default_step() {
         let s = converging(run);
         for &k in which {
             let error = s[k] / limit[k] - 1.0;
-            assert!(error.abs() <= 0.02, "{what}: {} {} against {} ({:+.2} %)", NAMES[k], s[k], limit[k], 100.0 * error);
+            assert!(
+                error.abs() <= 0.02,
+                "{what}: {} {} against {} ({:+.2} %)",
+                NAMES[k],
+                s[k],
+                limit[k],
+                100.0 * error
+            );
         }
     };
     check("explicit, Courant 1", &lumped(&[]), &[0, 1, 2, 3, 4, 5]);
