@@ -212,10 +212,14 @@ pub fn prepare_loaded_with(mut config: LoadedConfig, options: PrepareOptions) ->
     let decay_rate = if options.skip_decay_rate { None } else { decay_rate(model) };
     let prepared = Prepared { config, mesh, plan, statics, decay_rate, soft_speed };
     let model = prepared.model();
-    if model.output.energy && model.shock_sub.is_none() && prepared.bit_substeps() > 1 {
-        // The end region's sub-stepped nodes have no energy account yet.
+    if model.output.energy
+        && model.simulation.scheme == Scheme::Implicit
+        && model.shock_sub.is_some()
+        && prepared.bit_substeps() > 1
+    {
+        // The implicit scheme's sub-cycled bit is outside its system: no account yet.
         return Err(Failure::BadInput(anyhow!(
-            "`output.energy`: the unilateral bit lumped with the collar bottom is sub-cycled with the string's end at this step ({} sub-steps of simulation.time_step = {:.4e} s), which the energy account does not cover; use a time step that resolves the contact (≤ {:.4e} s) or a [shock_sub], or leave output.energy out",
+            "`output.energy`: on the implicit scheme the unilateral bit below the shock sub is sub-cycled outside the system at this step ({} sub-steps of simulation.time_step = {:.4e} s), which the energy account does not cover; use simulation.time_step ≤ {:.4e} s (the bit then stays in the system), the explicit scheme, or leave output.energy out",
             prepared.bit_substeps(),
             prepared.plan.dt,
             prepared.plan.dt / f64::from(prepared.bit_substeps())

@@ -21,13 +21,17 @@
 //! (u₀ − z)ⁿ⁺¹²)`, its dashpot takes `c_r (u̇₀ − ż)²` and the block puts in
 //! `−k (ū₀ − z̄) (zⁿ⁺¹ − zⁿ⁻¹)/2 − c_r (u̇₀ − ż) ż dt`. A schedule's RPM and
 //! amplitude move the rock as the stepper's [`Operation`] does. Implicit
-//! (generalized-α): the energy at the levels, see [`Level`].
+//! (generalized-α): the energy at the levels, see [`implicit`](self::implicit).
 
 use crate::boundary::{BitContact, Bottom, RockSurface};
 use crate::operation::{FluidFlowLoad, Operation};
 use crate::state::{Rates, StateView};
 
+mod end_region;
+mod implicit;
 mod unilateral;
+pub(crate) use end_region::RegionEnergy;
+pub use implicit::Level;
 use bitbounce_state::{Persist, StateError, StateVisitor, VisitorExt};
 
 /// The scheme's discrete energy between two levels, J.
@@ -56,13 +60,29 @@ impl EnergyParts {
 /// displacements, m; the far end of the shock sub, m: the rock when
 /// bonded, the bit body when not; the bit body's mass, kg, 0 when bonded).
 pub fn energy_parts(view: &StateView<'_>, lower: (&[f64], f64), upper: (&[f64], f64), bit_mass: f64) -> EnergyParts {
+    parts_upto(view, lower, upper, bit_mass, view.u.len())
+}
+
+/// [`energy_parts`] of the string's first `nodes` nodes and the elements
+/// between them (the rest sub-cycled: [`end_region`]).
+fn parts_upto(
+    view: &StateView<'_>,
+    lower: (&[f64], f64),
+    upper: (&[f64], f64),
+    bit_mass: f64,
+    nodes: usize,
+) -> EnergyParts {
     let ((l, end_l), (h, end_h)) = (lower, upper);
     let (dt, last) = (view.dt, view.collar_bottom());
     let v = |i: usize| (h[i] - l[i]) / dt;
-    let nodes: f64 = (0..l.len()).map(|i| 0.5 * view.node_mass[i] * v(i).powi(2)).sum();
-    let kinetic = nodes + 0.5 * view.top.mass * v(0).powi(2) + 0.5 * bit_mass * ((end_h - end_l) / dt).powi(2);
-    let strain =
-        view.element_stiffness.iter().enumerate().map(|(e, k)| 0.5 * k * (h[e + 1] - h[e]) * (l[e + 1] - l[e])).sum();
+    let kinetic_nodes: f64 = (0..nodes).map(|i| 0.5 * view.node_mass[i] * v(i).powi(2)).sum();
+    let kinetic =
+        kinetic_nodes + 0.5 * view.top.mass * v(0).powi(2) + 0.5 * bit_mass * ((end_h - end_l) / dt).powi(2);
+    let strain = view.element_stiffness[..nodes - 1]
+        .iter()
+        .enumerate()
+        .map(|(e, k)| 0.5 * k * (h[e + 1] - h[e]) * (l[e + 1] - l[e]))
+        .sum();
     let shock_sub = match view.bottom {
         Bottom::ShockSub { stiffness, .. } => {
             0.25 * stiffness * ((h[last] - end_h).powi(2) + (l[last] - end_l).powi(2))
@@ -167,7 +187,7 @@ pub fn contact_terms(law: &BitContact, force: f64, lower: f64, upper: f64) -> (f
 }
 
 /// Why a run has no discrete account (yet): what the account needs.
-pub const ENERGY_SCOPE: &str = "the rig on the drawworks, no autodriller, and a bonded bit or the explicit scheme's unilateral one (below a shock sub, or lumped with the collar bottom unsplit)";
+pub const ENERGY_SCOPE: &str = "the rig on the drawworks, no autodriller, and a bonded bit or a unilateral one (the implicit scheme's within its system, not sub-cycled outside it)";
 
 /// The running account of a bonded explicit run, fed every level.
 #[derive(Debug, Clone)]
@@ -175,8 +195,10 @@ pub struct DiscreteEnergy {
     rock: RockSurface,
     /// The schedule: the rock's RPM and amplitude, the block.
     operation: Operation,
-    /// The implicit scheme's account ([`Self::implicit`]): level n−1.
+    /// The implicit scheme's account ([`Self::implicit`]): level n−1, and
+    /// the scheme's αf (the loads' weight of level n).
     previous: Option<Level>,
+    alpha_f: f64,
     /// E(−½), J (set at the first level seen).
     initial: Option<f64>,
     budget: EnergyBudget,
@@ -197,6 +219,7 @@ impl DiscreteEnergy {
             rock,
             operation: Operation::default(),
             previous: None,
+            alpha_f: 0.5,
             initial: None,
             budget: EnergyBudget::default(),
             contact: None,
@@ -206,7 +229,7 @@ impl DiscreteEnergy {
     }
 
     /// The account of a run under a scheduled pressure gradient's nodal
-    /// load (the stepper's own, [`FluidFlowLoad::from_model`]; explicit only).
+    /// load (the stepper's own, [`FluidFlowLoad::from_model`]; either scheme).
     pub fn with_fluid_flow(mut self, load: Option<FluidFlowLoad>) -> Self {
         self.fluid_flow = load;
         self
@@ -230,9 +253,11 @@ impl DiscreteEnergy {
         self.budget
     }
 
-    /// The account of the implicit scheme's levels (see [`Level`]).
-    pub fn implicit(mut self) -> Self {
+    /// The account of the implicit scheme's levels (see [`Level`]), its
+    /// loads at `n+1−αf` as the scheme with `params` applies them.
+    pub fn implicit(mut self, params: crate::GeneralizedAlpha) -> Self {
         self.previous = Some(Level::default());
+        self.alpha_f = params.alpha_f;
         self
     }
 
@@ -255,7 +280,7 @@ impl DiscreteEnergy {
         let n = view.step as i64;
         let (s_prev, s_now, s_next) = (rock_at(n - 1), view.rock, rock_at(n + 1));
         let (end_prev, end_now, end_next) = (s_prev.displacement, s_now.displacement, s_next.displacement);
-        let (rig_lower, rig_upper) = self.string_and_rig(view, u_prev, u_next);
+        let (rig_lower, rig_upper) = self.string_and_rig(view, u_prev, u_next, view.u.len());
         if self.initial.is_none() {
             let mut parts = energy_parts(view, (u_prev, end_prev), (view.u, end_now), 0.0);
             parts.rig_spring = rig_lower;
@@ -299,10 +324,11 @@ impl DiscreteEnergy {
 }
 
 impl DiscreteEnergy {
-    /// Step n's string dashpots, rig dashpot and block work (added to the
-    /// budget); returns the rig spring's pair energies `(n−1, n)` and
-    /// `(n, n+1)`, J (its far end on the block, in the schedule's closed form).
-    fn string_and_rig(&mut self, view: &StateView<'_>, u_prev: &[f64], u_next: &[f64]) -> (f64, f64) {
+    /// Step n's string dashpots and eq. 2 load (on its first `nodes` nodes:
+    /// the rest sub-cycled, [`end_region`]), rig dashpot and block work
+    /// (added to the budget); returns the rig spring's pair energies `(n−1, n)`
+    /// and `(n, n+1)`, J (its far end on the block, in the schedule's closed form).
+    fn string_and_rig(&mut self, view: &StateView<'_>, u_prev: &[f64], u_next: &[f64], nodes: usize) -> (f64, f64) {
         let (dt, n) = (view.dt, view.step as i64);
         // The block at n±1 in the schedule's closed form, as the stepper takes it.
         let block_at = |step: i64| self.operation.scheduled_block(step as f64 * dt).position;
@@ -313,12 +339,12 @@ impl DiscreteEnergy {
         };
         let b = &mut self.budget;
         let v = |i: usize| (u_next[i] - u_prev[i]) / (2.0 * dt);
-        b.dissipated_string += dt * (0..view.u.len()).map(|i| view.node_damping[i] * v(i).powi(2)).sum::<f64>();
+        b.dissipated_string += dt * (0..nodes).map(|i| view.node_damping[i] * v(i).powi(2)).sum::<f64>();
         if let Some(load) = self.fluid_flow.as_ref().filter(|l| l.nodes() == view.u.len()) {
             // Seed eq. 2's load at tⁿ on every free node, `Σ fᵢ (uᵢⁿ⁺¹ − uᵢⁿ⁻¹)/2`: a
             // bonded rigid bottom's node rides the rock (its load is not applied).
             let gradient = load.gradient(view.time);
-            let free = if view.bit.is_none() && view.bottom == Bottom::Rigid { view.u.len() - 1 } else { view.u.len() };
+            let free = if view.bit.is_none() && view.bottom == Bottom::Rigid { view.u.len() - 1 } else { nodes };
             b.excitation_work +=
                 (0..free).map(|i| load.force(i, gradient) * 0.5 * (u_next[i] - u_prev[i])).sum::<f64>();
         }
@@ -328,90 +354,6 @@ impl DiscreteEnergy {
         b.excitation_work += -view.top.stiffness * rig_stretch * 0.5 * (z_next - z_prev)
             - view.top.damping * rig_rate * block_velocity * dt;
         (rig_spring((u_prev[0], z_prev), (view.u[0], z_now)), rig_spring((view.u[0], z_now), (u_next[0], z_next)))
-    }
-}
-
-/// One level of the implicit scheme, kept for the next: displacements,
-/// velocities (m, m/s) and the rock (m, m/s, m/s²).
-///
-/// The implicit account is the energy at the levels, J,
-/// `½ Σ m v² + ½ Σ k Δu² + ½ k u₀² + ½ K (u_L − s)²`, with the dashpots'
-/// loss and the rock's work between levels at the mean velocities,
-/// `c v̄² dt` (the shock sub's in the explicit account's form, with `s̄`
-/// and `ṡ̄`). Generalized-α at ρ∞ = 1 is the trapezoidal rule, which moves
-/// `Δu = dt v̄` and balances this account to rounding (measured 2e-15 of
-/// the work); below 1 the residual is its algorithmic dissipation.
-#[derive(Debug, Clone, Default)]
-pub struct Level {
-    u: Vec<f64>,
-    v: Vec<f64>,
-    rock: (f64, f64, f64),
-}
-
-impl DiscreteEnergy {
-    fn observe_implicit(&mut self, view: &StateView<'_>) -> Result<(), String> {
-        let scope = || format!("the energy account needs {ENERGY_SCOPE}");
-        let (Some(previous), Rates::Equilibrium { velocity }) = (self.previous.as_mut(), view.rates) else {
-            return Err(scope());
-        };
-        if view.bit.is_some() || self.operation.top_prescribed() || self.operation.autodriller.is_some() {
-            return Err(scope());
-        }
-        if self.fluid_flow.is_some() {
-            return Err(format!("{} (the implicit account has no scheduled pressure gradient)", scope()));
-        }
-        if self.operation.scheduled_block(view.time).position != 0.0 {
-            return Err(format!("{} (the block at rest)", scope()));
-        }
-        let (dt, last, u, v) = (view.dt, view.collar_bottom(), view.u, velocity);
-        let rock = (view.rock.displacement, view.rock.velocity, view.rock.acceleration);
-        let strain: f64 =
-            view.element_stiffness.iter().enumerate().map(|(e, k)| 0.5 * k * (u[e + 1] - u[e]).powi(2)).sum();
-        let kinetic: f64 = (0..u.len()).map(|i| 0.5 * view.node_mass[i] * v[i] * v[i]).sum::<f64>()
-            + 0.5 * view.top.mass * v[0] * v[0];
-        let shock_sub = match view.bottom {
-            Bottom::ShockSub { stiffness, .. } => 0.5 * stiffness * (u[last] - rock.0).powi(2),
-            Bottom::Rigid => 0.0,
-        };
-        let parts = EnergyParts { kinetic, strain, rig_spring: 0.5 * view.top.stiffness * u[0] * u[0], shock_sub };
-        let b = &mut self.budget;
-        if previous.u.is_empty() {
-            self.initial = Some(parts.total());
-        } else {
-            let (up, vp, (s0, ds0, _)) = (&previous.u, &previous.v, previous.rock);
-            let mean = |i: usize| 0.5 * (v[i] + vp[i]);
-            b.dissipated_string += dt * (0..u.len()).map(|i| view.node_damping[i] * mean(i).powi(2)).sum::<f64>();
-            b.dissipated_rig += dt * view.top.damping * mean(0).powi(2);
-            let (s_mean, ds_mean, travel) = (0.5 * (rock.0 + s0), 0.5 * (rock.1 + ds0), rock.0 - s0);
-            match view.bottom {
-                Bottom::ShockSub { stiffness, damping } => {
-                    let stretch = 0.5 * (u[last] + up[last]) - s_mean;
-                    let rate = mean(last) - ds_mean;
-                    b.dissipated_shock_sub += dt * damping * rate * rate;
-                    b.excitation_work += -stiffness * stretch * travel - damping * rate * ds_mean * dt;
-                }
-                // The rock's reaction on the prescribed collar bottom from
-                // its equation over the step, along the step it moves it.
-                Bottom::Rigid => {
-                    let k = if last > 0 { view.element_stiffness[last - 1] } else { 0.0 };
-                    let spring =
-                        if last > 0 { k * 0.5 * (u[last] - u[last - 1] + up[last] - up[last - 1]) } else { 0.0 };
-                    let reaction = view.node_mass[last] * (v[last] - vp[last]) / dt
-                        + view.node_damping[last] * mean(last)
-                        + spring;
-                    b.excitation_work += reaction * (u[last] - up[last]);
-                }
-            }
-        }
-        previous.u.clear();
-        previous.u.extend_from_slice(u);
-        previous.v.clear();
-        previous.v.extend_from_slice(v);
-        previous.rock = rock;
-        b.parts = parts;
-        let dissipated = b.dissipated_string + b.dissipated_rig + b.dissipated_shock_sub + b.dissipated_contact;
-        b.residual = b.parts.total() - self.initial.unwrap_or(0.0) + dissipated - b.excitation_work;
-        Ok(())
     }
 }
 
@@ -435,14 +377,7 @@ impl Persist for DiscreteEnergy {
             state.f64s("rock_levels", &mut rock)?;
             self.rock_levels = (!rock[0].is_nan()).then_some(rock);
         }
-        if let Some(level) = self.previous.as_mut() {
-            // The implicit account's level n−1 (the levels' lengths are the mesh's).
-            state.f64_vec("previous_u", &mut level.u)?;
-            state.f64_vec("previous_v", &mut level.v)?;
-            let mut rock = [level.rock.0, level.rock.1, level.rock.2];
-            state.f64s("previous_rock", &mut rock)?;
-            level.rock = (rock[0], rock[1], rock[2]);
-        }
+        self.persist_implicit(state)?;
         Ok(())
     }
 }

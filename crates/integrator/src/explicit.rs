@@ -75,6 +75,7 @@ use crate::boundary::{
     RockSurface, Top,
 };
 use crate::chain::{node_coefficients, ChainCoefficients};
+use crate::energy::{contact_terms, RegionEnergy};
 use crate::operation::{BlockMotion, FluidFlowLoad, Operation};
 use crate::rgd::{NodeUpdate, RgdDrilling, RgdLaw};
 use crate::run::Stepper;
@@ -165,9 +166,11 @@ struct EndRegion {
     coef_prev: Vec<f64>,
     /// The bit node's `m/h² + c/(2h)`.
     bit_denominator: f64,
-    /// Every node's `m/h² + c/(2h)`, and its scaled eq. 2 load of the step.
+    /// Every node's `m/h² + c/(2h)`, its scaled eq. 2 load of the step, and
+    /// the load itself (N, for the energy account).
     denominator: Vec<f64>,
     load: Vec<f64>,
+    force: Vec<f64>,
     /// The region at `tⁿ − h`, and at `tⁿ⁺¹ − h` (the next step's).
     sub_prev: Vec<f64>,
     sub_before_next: Vec<f64>,
@@ -443,6 +446,7 @@ impl ExplicitStepper {
             bit_denominator: 0.0,
             denominator: vec![1.0; nodes],
             load: vec![0.0; nodes],
+            force: vec![0.0; nodes],
             sub_prev: self.u_prev[first..].to_vec(),
             sub_before_next: self.u_prev[first..].to_vec(),
             y_prev: vec![0.0; nodes],
@@ -754,11 +758,22 @@ impl ExplicitStepper {
         let (x0, x1) = (self.u[first], self.u_next[first]);
         // Seed eq. 2's load at tⁿ, scaled for the sub-step's update.
         region.load.fill(0.0);
+        region.force.fill(0.0);
         if let Some((load, _)) = self.fluid_flow.as_ref() {
             let gradient = load.gradient(self.step as f64 * dt);
             for (j, scaled) in region.load.iter_mut().enumerate().skip(1) {
-                *scaled = load.force(first + j, gradient) / region.denominator[j];
+                region.force[j] = load.force(first + j, gradient);
+                *scaled = region.force[j] / region.denominator[j];
             }
+        }
+        let account = self.energy_account;
+        let mut energy = SubstepEnergy { region: Some(first), ..SubstepEnergy::default() };
+        let mut account_rock = bit.account_rock;
+        let (masses, stiffness) = (&self.node_mass[first..], &self.element_stiffness[first..]);
+        let region_energy = RegionEnergy { masses, damping: &self.node_damping[first..], stiffness, bit: bit.contact, h };
+        if account {
+            let x_minus = region.sub_prev[0];
+            energy.before = region_energy.pair(&region.y_prev, &region.y, (x_minus, x0), account_rock);
         }
         let c = bit.contact;
         let mut surface = bit.surface;
@@ -791,6 +806,24 @@ impl ExplicitStepper {
                 - c.rock_damping * (y_prev[k] * half_inv_h + rock_velocity);
             let (bit_next, force) = contact_step(d, d * free, c.static_wob, f0, f1);
             y_next[k] = bit_next;
+            if account {
+                // The sub-step's equations times (y⁺ − y⁻)/2 ([`SubstepEnergy`]).
+                let tau_next = f64::from(j + 1) * inv_count;
+                let x_plus = if j + 1 == m_sub { x1 } else { x0 + tau_next * (x1 - x0) };
+                for i in 1..=k {
+                    let travel = y_next[i] - y_prev[i];
+                    energy.dissipated_ground += h * region_energy.damping[i] * (travel * half_inv_h).powi(2);
+                    energy.load_work += region.force[i] * 0.5 * travel;
+                }
+                energy.interface_work += 0.5 * stiffness[0] * (y[1] - y[0]) * (x_plus - y_prev[0]);
+                // The rock at j+1 as this sub-step's contact sees it (the drilled offset of j).
+                let s_plus = rock_cubic.at(tau_next).0 + offset;
+                energy.rock_work += -(force - c.static_wob) * 0.5 * (s_plus - account_rock[0]);
+                let terms = contact_terms(&c, force, y_prev[k] - account_rock[0], bit_next - s_plus);
+                energy.dissipated_contact += terms.0;
+                energy.kink_bound += terms.1;
+                account_rock = [account_rock[1], s_plus];
+            }
             let acceleration = (bit_next - 2.0 * y[k] + y_prev[k]) * inv_h2;
             interval.force_max = interval.force_max.max(force);
             interval.acceleration_min = interval.acceleration_min.min(acceleration);
@@ -814,6 +847,15 @@ impl ExplicitStepper {
             }
             std::mem::swap(&mut region.y_prev, &mut region.y);
             std::mem::swap(&mut region.y, &mut region.y_next);
+        }
+        if account {
+            // The pair (tⁿ⁺¹ − h, tⁿ⁺¹), the interface at its last two sub-levels.
+            let [kinetic, strain, contact] =
+                region_energy.parts(&region.y_prev, &region.y, (region.y_prev[0], x1), account_rock);
+            (energy.kinetic, energy.strain, energy.contact) = (kinetic, strain, contact);
+            energy.string_force = stiffness[0] * (self.u[first + 1] - x0);
+            bit.energy = energy;
+            bit.account_rock = account_rock;
         }
         // The string's n+1 at the region's last sub-level (the interface is the string's own).
         self.u_next[first + 1..].copy_from_slice(&region.y[1..]);
@@ -908,7 +950,7 @@ impl ExplicitStepper {
                     drilled_depth: b.surface.map_or(0.0, |s| s.drilled),
                     substeps: (b.substeps > 1).then_some(b.interval),
                     levels: Some((b.prev, b.next)),
-                    energy: (self.energy_account && b.substeps > 1 && self.end.is_none()).then_some(b.energy),
+                    energy: (self.energy_account && b.substeps > 1).then_some(b.energy),
                 }
             }),
             operation: self.operation.view(self.time(), self.block_now, self.rpm_now),

@@ -99,6 +99,18 @@ pub struct SubstepEnergy {
     /// The force the string's end feels from the shock sub at level n,
     /// `K yⁿ + η (yⁿ − yⁿ⁻ʰ)/h` (N): the string's side of the interface.
     pub string_force: f64,
+    /// A bit lumped with the collar bottom, sub-cycled with the string's
+    /// end region (`None` below a shock sub): the region's first node (the
+    /// interface, the string's); then `kinetic` is the region's nodes' and
+    /// the bit's, `strain` its elements' `½ k Δʲ Δʲ⁺¹` (the interface at its
+    /// interpolated sub-levels), `dissipated_ground` its nodes' dashpots,
+    /// `load_work` a pressure gradient's eq. 2 load on its nodes, and
+    /// `interface_work` the last element's `½ k (y₁ − x)ʲ (xʲ⁺¹ − xʲ⁻¹)`.
+    pub region: Option<usize>,
+    /// The region's element strain at the sub-pair `(tⁿ⁺¹ − h, tⁿ⁺¹)`, J.
+    pub strain: f64,
+    /// Σ f (y⁺ − y⁻)/2 of the region's eq. 2 load, J.
+    pub load_work: f64,
 }
 
 /// What M sub-steps to level n+1 give: the first sub-step's force (N),

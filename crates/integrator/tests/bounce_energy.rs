@@ -729,3 +729,117 @@ fn subcycled_bouncing_account_closes_to_the_split_interface_error() {
     }
     assert!(residuals[0] / residuals[2] >= 4.0, "interface error at Courant 1, 0.5, 0.25: {residuals:?}");
 }
+
+/// The bit lumped with the collar bottom, sub-cycled with the string's end
+/// region (Courant 1 and 0.5), through `/energy`: the region's nodes at
+/// their own sub-steps, the string above at its levels, so the residual is
+/// the split's interface error (the last element's work on the interface
+/// as the string sees it, less the same as the region's sub-steps see it)
+/// and the sub-steps' midpoint errors: |residual − interface error| within
+/// their bound plus rounding (1e-10 of the work, as the unsplit account).
+/// The split has teeth: the interface error is far above rounding, and
+/// the contact's loss above both; the contact loss and the rock's work
+/// agree with the continuous account's (its own quadrature error on top of
+/// 5 %, as the shock sub's split). The whole residual stays within the
+/// continuous account's 1e-3 of the work, and the interface error falls
+/// with the string's step, by ≥ 4 from Courant 1 to 0.5 (measured 1.5e-4
+/// and 2.1e-5 of W_in; 2 would be first order).
+#[test]
+fn subcycled_lumped_bouncing_account_closes_to_the_split_interface_error() {
+    let amplitude = bouncing(Bottom::Rigid).amplitude;
+    let mut errors = vec![];
+    for courant in [1.0, 0.5] {
+        let (feed, continuous, substeps) = budget(Case { bottom: Bottom::Rigid, amplitude, courant, substeps: None });
+        assert!(substeps > 1, "Courant {courant}: sub-cycled with the end region");
+        let b = feed.energy.budget();
+        let work = b.excitation_work;
+        eprintln!(
+            "lumped sub-cycled, Courant {courant}, {substeps} sub-steps: W_in {work:.4e} J, residual {:.2e} W_in \
+             (worst {:.2e}), interface error {:.2e} W_in, beyond it {:.2e} W_in, bound {:.2e} W_in, \
+             contact loss {:.4e} J (continuous {:.4e}), W_in continuous {:.4e} J",
+            b.residual / work,
+            feed.worst / work,
+            b.interface_error / work,
+            feed.worst_beyond_interface / work,
+            b.kink_bound / work,
+            b.dissipated_contact,
+            continuous.work.contact,
+            continuous.work.input
+        );
+        assert!(continuous.lift_offs >= 10, "a bouncing run: {}", continuous.summary());
+        assert!(feed.worst_beyond_interface <= b.kink_bound + 1e-10 * work, "Courant {courant}: {b:?}");
+        assert!(b.interface_error.abs() > 1e-8 * work, "the split's exchange is not rounding: {b:?}");
+        assert!(b.dissipated_contact > feed.worst + b.kink_bound, "the contact's loss matters: {b:?}");
+        let tolerance = 0.05 * continuous.work.contact + continuous.worst_residual;
+        assert!((b.dissipated_contact - continuous.work.contact).abs() < tolerance, "{b:?}");
+        assert!((work / continuous.work.input - 1.0).abs() < 0.01, "{b:?}");
+        assert!(feed.worst <= TOLERANCE * work, "Courant {courant}: {b:?}");
+        errors.push(b.interface_error.abs() / work);
+    }
+    assert!(errors[0] / errors[1] >= 4.0, "interface error at Courant 1, 0.5: {errors:?}");
+}
+
+/// `case` on the implicit scheme at `rho` through `/energy`
+/// ([`DiscreteEnergy::implicit`]); the bit must be in the system.
+fn implicit_budget(case: Case, rho: f64) -> (Budget, EnergyAccount) {
+    let (explicit, steps) = case.stepper();
+    let mesh = Mesh::new(&seed_feet_sections(), 1000).unwrap();
+    let rock = RockSurface { amplitude: case.amplitude, angular_frequency: OMEGA, ramp: TAU / OMEGA, offset: 0.0 };
+    let mut stepper =
+        ImplicitStepper::with_bit(&mesh, TOP, case.bottom, rock, explicit.dt(), rho, Some(LAW)).expect("factorisable");
+    assert_eq!(stepper.bit_substeps(), 1, "the bit in the implicit system");
+    let energy = DiscreteEnergy::new(rock).with_contact(Some(LAW)).implicit(stepper.parameters());
+    let mut feed = Budget { energy, worst: 0.0, worst_beyond_interface: 0.0 };
+    let mut continuous = EnergyAccount::new(LAW, None);
+    run(
+        &mut stepper,
+        steps,
+        &mut [Scheduled { every: 1, observer: &mut feed }, Scheduled { every: 1, observer: &mut continuous }],
+        None,
+    )
+    .expect("a stable run");
+    (feed, continuous)
+}
+
+/// The implicit scheme's unilateral bit in its system (lumped with the
+/// collar bottom, and below the shock sub at a step that resolves the
+/// contact, Courant 0.1: no sub-cycling), through `/energy`: at ρ∞ = 1
+/// (the trapezoidal rule) the contact's work at `n+1−αf` splits into the
+/// rock's, the potential's change, the contact's loss and the trapezoid's
+/// error across the lift-off kink, so |residual| stays within that bound
+/// Σ k_r Δδ²/8 plus rounding (1e-10 of the work). The contact's loss is far
+/// above the bound (an account without it fails), and the loss and the
+/// rock's work agree with the continuous account's (5 %, 1 %). At ρ∞ = 0.9
+/// the residual is the scheme's algorithmic dissipation: above the bound,
+/// and small against the work (≤ 1e-3).
+#[test]
+fn implicit_bouncing_account_closes_to_the_contact_trapezoid_error() {
+    for (bottom, courant) in [(Bottom::Rigid, COURANT), (SHOCK_SUB, 0.1)] {
+        let case = Case { courant, ..bouncing(bottom) };
+        for rho in [1.0, 0.9] {
+            let (feed, continuous) = implicit_budget(case, rho);
+            let b = feed.energy.budget();
+            let work = b.excitation_work;
+            eprintln!(
+                "implicit {bottom:?}, Courant {courant}, ρ∞ = {rho}: W_in {work:.4e} J, residual {:.2e} W_in \
+                 (worst {:.2e}), bound {:.2e} W_in, contact loss {:.4e} J (continuous {:.4e}), W_in continuous {:.4e} J",
+                b.residual / work,
+                feed.worst / work,
+                b.kink_bound / work,
+                b.dissipated_contact,
+                continuous.work.contact,
+                continuous.work.input
+            );
+            assert!(continuous.lift_offs >= 10, "{bottom:?}: a bouncing run: {}", continuous.summary());
+            assert!((work / continuous.work.input - 1.0).abs() < 0.01, "{bottom:?}: {b:?}");
+            let tolerance = 0.05 * continuous.work.contact + continuous.worst_residual;
+            assert!((b.dissipated_contact - continuous.work.contact).abs() < tolerance, "{bottom:?}: {b:?}");
+            if rho == 1.0 {
+                assert!(feed.worst <= b.kink_bound + 1e-10 * work, "{bottom:?}: {b:?}");
+                assert!(b.dissipated_contact > feed.worst + b.kink_bound, "{bottom:?}: the loss matters: {b:?}");
+            } else {
+                assert!(feed.worst > b.kink_bound && feed.worst <= TOLERANCE * work, "{bottom:?}: {b:?}");
+            }
+        }
+    }
+}

@@ -138,32 +138,20 @@ pub fn read_output(t: Option<TableReader>, sections: &[Section]) -> Result<Outpu
     Ok(Output { probes, profile_interval, precision, energy })
 }
 
-/// `output.energy` needs a run the discrete account covers: a bonded bit
-/// (either scheme) or a unilateral one (the explicit scheme), the rig on
-/// the drawworks, no autodriller, and a scheduled pressure gradient only on
-/// the explicit scheme (a schedule's rpm, amplitude and block are followed). A unilateral bit
-/// lumped with the collar bottom and sub-cycled with the string's end is
-/// refused where the step is known (the CLI's prepare).
+/// `output.energy` needs a run the discrete account covers: the rig on
+/// the drawworks and no autodriller (a schedule's rpm, amplitude, block and
+/// pressure gradient are followed, on either scheme, bonded or unilateral).
+/// An implicit run's unilateral bit below a shock sub that the step
+/// sub-cycles outside the system is refused where the step is known (the
+/// CLI's prepare).
 pub fn check_energy(model: &crate::Model) -> Result<(), ConfigError> {
     if !model.output.energy {
         return Ok(());
-    }
-    let unilateral = model.bit.contact != crate::Contact::Bonded;
-    if unilateral && model.simulation.scheme == crate::Scheme::Implicit {
-        return Err(ConfigError::Invalid {
-            key: "output.energy".into(),
-            reason: "the energy budget of unilateral contact is the explicit scheme's account; this run has simulation.scheme = \"implicit\" (use \"explicit\", or leave output.energy out)".into(),
-        });
     }
     let blocker = if model.rig.top != crate::TopBoundary::Drawworks {
         Some("a prescribed top (rig.top)")
     } else if model.autodriller.is_some() {
         Some("an autodriller")
-    } else if model.simulation.scheme == crate::Scheme::Implicit
-        && model.schedule.as_ref().is_some_and(|s| s.track(crate::schedule::ScheduleKey::PressureGradient).is_some())
-    {
-        // Seed eq. 2's nodal load: the explicit account follows its work, the implicit one not yet.
-        Some("a scheduled pressure_gradient on the implicit scheme")
     } else {
         None
     };
@@ -172,7 +160,7 @@ pub fn check_energy(model: &crate::Model) -> Result<(), ConfigError> {
         Some(what) => Err(ConfigError::Invalid {
             key: "output.energy".into(),
             reason: format!(
-                "the energy budget is the scheme's own account, so far for bonded runs of either scheme and unilateral explicit ones (a schedule may set rpm, amplitude and the block); this run has {what}"
+                "the energy budget is the scheme's own account, for runs on the drawworks without an autodriller (a schedule may set rpm, amplitude, the block and the pressure gradient); this run has {what}"
             ),
         }),
     }

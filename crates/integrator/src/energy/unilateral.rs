@@ -16,7 +16,7 @@
 //! ([`SubstepEnergy`](crate::SubstepEnergy)): the residual is then the split's
 //! interface error ([`EnergyBudget::interface_error`]) less the sub-steps'
 //! midpoint errors, plus rounding. A bit lumped with the collar bottom and
-//! sub-cycled with the string's end region has no account yet.
+//! sub-cycled with the string's end region: [`super::end_region`].
 
 use super::{contact_potential, contact_terms, energy_parts, DiscreteEnergy, ENERGY_SCOPE};
 use crate::boundary::Bottom;
@@ -39,15 +39,17 @@ impl DiscreteEnergy {
             (true, Bottom::ShockSub { .. }, None) => {
                 return Err(format!("{} (the sub-cycled bit's stepper keeps no sub-step account)", scope()))
             }
-            (true, Bottom::Rigid, _) => {
-                return Err(format!(
-                    "{} (this bit, lumped with the collar bottom, is sub-cycled with the string's end)",
-                    scope()
-                ))
+            (true, Bottom::Rigid, Some(energy)) => {
+                let Some(first) = energy.region else { return Err(scope()) };
+                self.observe_end_region(view, (u_prev, u_next), first, energy);
+                return Ok(());
+            }
+            (true, Bottom::Rigid, None) => {
+                return Err(format!("{} (the sub-cycled end region's stepper keeps no sub-step account)", scope()))
             }
         };
         let (dt, last, n, y) = (view.dt, view.collar_bottom(), view.step as i64, bit.displacement);
-        let (rig_lower, rig_upper) = self.string_and_rig(view, u_prev, u_next);
+        let (rig_lower, rig_upper) = self.string_and_rig(view, u_prev, u_next, view.u.len());
         let v = |i: usize| (u_next[i] - u_prev[i]) / (2.0 * dt);
         let Some(energy) = split else {
             // Unsplit: the rock as the step's contact sees it, its drilled offset of level n.
