@@ -74,6 +74,11 @@ fn explicit(model: &Model, elements: usize, rock: RockSurface) -> ExplicitSteppe
 }
 
 fn implicit(model: &Model, elements: usize, dt: f64, rock: RockSurface) -> ImplicitStepper {
+    implicit_at(model, elements, dt, rock, 0.9)
+}
+
+/// [`implicit`] at ρ∞ = `rho`.
+fn implicit_at(model: &Model, elements: usize, dt: f64, rock: RockSurface, rho: f64) -> ImplicitStepper {
     let mesh = Mesh::new(&model.sections, elements).unwrap();
     ImplicitStepper::with_bit(
         &mesh,
@@ -81,7 +86,7 @@ fn implicit(model: &Model, elements: usize, dt: f64, rock: RockSurface) -> Impli
         Bottom::from_model(model),
         rock,
         dt,
-        0.9,
+        rho,
         BitContact::from_model(model),
     )
     .unwrap()
@@ -441,4 +446,52 @@ fn a_scheduled_pressure_gradient_works_in_the_energy_account() {
     let (residual, work, dissipated) = worst[0];
     assert!(work > 0.0 && residual <= 1e-9 * work, "residual {residual:e} J of the load's work {work:e} J");
     assert!(worst[1].0 > 0.5 * dissipated, "without the load's work the account cannot close: {worst:?}");
+}
+
+/// The same rise in the implicit scheme's account: its load at `n+1−αf`
+/// (the gradient interpolated across the step, as the stepper applies it)
+/// along `Δu`. At ρ∞ = 1 (the trapezoidal rule) the budget closes to
+/// rounding, ≤ 1e-9 of the work; without the load's work it cannot close
+/// (the load is all that drives the string); at ρ∞ = 0.9 what is left is
+/// the scheme's algorithmic dissipation, far above rounding (≥ 1e-9) and
+/// small against the work (≤ 1e-3).
+#[test]
+fn a_scheduled_pressure_gradient_works_in_the_implicit_energy_account() {
+    use bitbounce_integrator::{DiscreteEnergy, FluidFlowLoad};
+    let text = "[string]\nyoungs_modulus = \"200 GPa\"\ndensity = \"7850 kg/m^3\"\ndamping = \"400 N*s/m^2\"\n\
+         [[string.sections]]\nlength = \"800 m\"\narea = \"30 cm^2\"\nouter_diameter = \"5 in\"\n\
+         [[string.sections]]\nlength = \"200 m\"\narea = \"100 cm^2\"\nouter_diameter = \"6.5 in\"\n\
+         [rig]\nmass = \"5000 kg\"\nstiffness = \"1e7 N/m\"\ndamping = \"1e5 N*s/m\"\n\
+         [bit]\nrpm = 60\nlobes = 3\namplitude = \"0 m\"\nwob = \"100 kN\"\n\
+         [fluid]\npressure_gradient = \"500 Pa/m\"\n\
+         [schedule]\npoints = [{ time = \"0 s\", pressure_gradient = \"500 Pa/m\" }, { time = \"1 s\", pressure_gradient = \"3000 Pa/m\" }]\n\
+         [simulation]\nduration = \"1 s\"\n";
+    let model = load_str(text, "test.toml", &[]).unwrap_or_else(|e| panic!("{e}")).model;
+    let mesh = Mesh::new(&model.sections, 100).unwrap();
+    let still = RockSurface::from_model(&model);
+    let load = || FluidFlowLoad::from_model(&model, &mesh);
+    struct Feed(DiscreteEnergy, f64);
+    impl Observer for Feed {
+        fn observe(&mut self, view: &StateView<'_>) -> Result<(), ObserverError> {
+            self.0.observe(view)?;
+            self.1 = self.1.max(self.0.budget().residual.abs());
+            Ok(())
+        }
+    }
+    let mut results = vec![];
+    for (rho, with_load) in [(1.0, true), (1.0, false), (0.9, true)] {
+        let mut stepper = implicit_at(&model, 100, 1e-3, still, rho).with_fluid_flow(load());
+        let account = DiscreteEnergy::new(still).with_operation(Operation::from_model(&model));
+        let account = if with_load { account.with_fluid_flow(load()) } else { account };
+        let mut feed = Feed(account.implicit(stepper.parameters()), 0.0);
+        run(&mut stepper, 2000, &mut [Scheduled { every: 1, observer: &mut feed }], None).expect("stable");
+        let budget = feed.0.budget();
+        eprintln!("ρ∞ = {rho}, load accounted {with_load}: {budget:?}, worst residual {:.2e} J", feed.1);
+        results.push((feed.1, budget.excitation_work, budget.dissipated_string + budget.dissipated_rig));
+    }
+    let (residual, work, dissipated) = results[0];
+    assert!(work > 0.0 && residual <= 1e-9 * work, "ρ∞ = 1: residual {residual:e} J of the load's work {work:e} J");
+    assert!(results[1].0 > 0.5 * dissipated, "without the load's work the account cannot close: {results:?}");
+    let (damped, work, _) = results[2];
+    assert!(damped >= 1e-9 * work && damped <= 1e-3 * work, "ρ∞ = 0.9: residual {damped:e} J of {work:e} J");
 }
