@@ -434,3 +434,75 @@ fn an_interrupted_run_resumes_to_the_uninterrupted_file() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_same_files(&reference, &interrupted, "interrupted by SIGINT, resumed");
 }
+
+/// `/energy/<name>` of a run file, every dataset of the budget.
+fn energy_series(file: &Path) -> Vec<(String, Vec<f64>)> {
+    let reader = bitbounce_store::RunReader::open(file).expect("a run file");
+    bitbounce_integrator::EnergyBudget::NAMES
+        .iter()
+        .map(|name| (name.to_string(), reader.series_f64(&format!("/energy/{name}")).expect("an /energy dataset")))
+        .collect()
+}
+
+/// Unilateral runs with `output.energy = true`, killed (SIGKILL) at random
+/// moments after their first checkpoint and resumed: the budget's running
+/// integrals, its initial energy and the accounts' own levels (the
+/// sub-cycled bit's rock at its sub-levels; the implicit account's level
+/// n−1 with the bit) come back from the checkpoint, so every `/energy`
+/// dataset equals the uninterrupted run's bit for bit (and, with h5py, the
+/// whole file). Three accounts: the explicit bit below the shock sub
+/// (sub-cycled, drilling), the explicit bit lumped with the collar bottom
+/// (sub-cycled with the end region), and the implicit bit in its system.
+#[test]
+fn kill_9_with_the_energy_budget_then_resume_gives_the_same_budget_bit_for_bit() {
+    let seed = SystemTime::now().duration_since(SystemTime::UNIX_EPOCH).unwrap().as_nanos() as u64 | 1;
+    eprintln!("kill moments seeded with {seed}");
+    let mut random = Random(seed);
+    let dir = tempfile::tempdir().unwrap();
+    let energy = ["output.energy=true", "simulation.duration=200 s"];
+    let shock_sub: Vec<&str> = EXPLICIT.iter().chain(UNILATERAL_ROP).chain(&energy).copied().collect();
+    let lumped: Vec<&str> = EXPLICIT.iter().chain(&["bit.contact=unilateral"]).chain(&energy).copied().collect();
+    let implicit: Vec<&str> =
+        IMPLICIT.iter().chain(&["bit.contact=unilateral", "bit.amplitude=1.5 in", "bit.mass=1 g"]).chain(&energy).copied().collect();
+    let cases: [(&str, &str, &[&str]); 3] = [
+        (FEET, "energy-shock-sub", &shock_sub),
+        ("seed-table1-no-shock-sub.toml", "energy-lumped", &lumped),
+        (FEET, "energy-implicit", &implicit),
+    ];
+    let interval = ["--checkpoint-interval", "10 s"];
+    let mut mid_run = 0;
+    for (config, name, sets) in cases {
+        let reference = dir.path().join(format!("{name}-reference.h5"));
+        let started = Instant::now();
+        let out = finished(run_config(config, &reference, sets, &interval));
+        assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        let wall = started.elapsed();
+        let expected = energy_series(&reference);
+        assert!(expected.iter().any(|(name, v)| name == "contact" && v.iter().any(|&c| c != 0.0)), "{name}: contact");
+        for k in 0..2 {
+            let out = dir.path().join(format!("{name}-{k}.h5"));
+            let checkpoint = dir.path().join(format!("{name}-{k}.h5.checkpoint"));
+            let mut child = run_config(config, &out, sets, &interval).spawn().expect("spawn");
+            let since = Instant::now();
+            while !checkpoint.exists() && since.elapsed() < Duration::from_secs(60) {
+                std::thread::sleep(Duration::from_millis(2));
+            }
+            let delay = wall.mul_f64(0.8 * random.next());
+            std::thread::sleep(delay);
+            let _ = child.kill(); // SIGKILL
+            let status = child.wait().expect("wait");
+            mid_run += usize::from(status.code().is_none());
+            let resumed = finished(run_config(config, &out, sets, &[&interval[..], &["--resume"]].concat()));
+            let context = format!("{name} kill {k} after {delay:?} (exit {status:?}, seed {seed})");
+            assert!(resumed.status.success(), "{context}: {}", String::from_utf8_lossy(&resumed.stderr));
+            for ((dataset, want), (_, got)) in expected.iter().zip(energy_series(&out)) {
+                let same = want.len() == got.len() && want.iter().zip(&got).all(|(a, b)| a.to_bits() == b.to_bits());
+                assert!(same, "{context}: /energy/{dataset} differs from the uninterrupted run's");
+            }
+            if have_h5py() {
+                assert_same_files(&reference, &out, &context);
+            }
+        }
+    }
+    assert!(mid_run >= 3, "only {mid_run} of 6 kills hit a running process (seed {seed})");
+}

@@ -76,18 +76,22 @@ fn energy_budget_closes_and_matches_the_analytic_dissipation() {
 }
 
 /// Runs the account cannot cover yet are refused, naming the key and why:
-/// unilateral contact on the implicit scheme, and a bit lumped with the
-/// collar bottom that the explicit step sub-cycles with the string's end.
+/// the implicit scheme's unilateral bit below a shock sub that its step
+/// sub-cycles outside the system (seed Table 1 at 1 ms), and an autodriller.
 #[test]
 fn energy_outside_its_scope_exits_2() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run.h5");
     let cases: [(&str, &[&str], &str); 2] = [
-        ("seed-table1.toml", &["simulation.scheme=implicit", "simulation.time_step=0.1 ms"], "implicit"),
-        ("seed-table1-no-shock-sub.toml", &[], "sub-cycled"),
+        (
+            "seed-table1.toml",
+            &["bit.contact=unilateral", "simulation.scheme=implicit", "simulation.time_step=1 ms"],
+            "sub-cycled outside the system",
+        ),
+        ("autodriller.toml", &[], "autodriller"),
     ];
     for (file, extra, why) in cases {
-        let mut sets = vec!["--set=output.energy=true".to_string(), "--set=bit.contact=unilateral".into()];
+        let mut sets = vec!["--set=output.energy=true".to_string()];
         sets.extend(extra.iter().map(|s| format!("--set={s}")));
         let assert =
             bitbounce().args(["run", "--quiet", "-o"]).arg(&out).arg(config(file)).args(&sets).assert().code(2);
@@ -95,6 +99,103 @@ fn energy_outside_its_scope_exits_2() {
         assert!(stderr.contains("output.energy") && stderr.contains(why), "{file}: {stderr}");
         assert!(!out.exists());
     }
+}
+
+/// Runs `config` with `sets` and `output.energy = true` into `dir`/`name`.h5:
+/// the input work, the contact's loss and the worst |residual|, J.
+fn budget_of(dir: &std::path::Path, name: &str, config_path: &std::path::Path, sets: &[&str]) -> (f64, f64, f64) {
+    let out = dir.join(format!("{name}.h5"));
+    let sets: Vec<String> = sets.iter().chain(&["output.energy=true"]).map(|s| format!("--set={s}")).collect();
+    bitbounce().args(["run", "--quiet", "-o"]).arg(&out).arg(config_path).args(&sets).assert().success();
+    let file = RunReader::open(&out).unwrap();
+    let read = |name: &str| file.series_f64(&format!("/energy/{name}")).unwrap();
+    let work = *read("excitation_work").last().unwrap();
+    let loss = *read("dissipated_contact").last().unwrap();
+    let worst = read("residual").iter().fold(0.0f64, |m, r| m.max(r.abs()));
+    eprintln!("{name}: input work {work:.4e} J, contact loss {loss:.4e} J, worst residual {:.2e} of the work", worst / work);
+    (work, loss, worst)
+}
+
+/// The bit lumped with the collar bottom (no shock sub), bouncing on the
+/// seed's rock, sub-cycled with the string's end region at Courant 1 and
+/// 0.5: the region's nodes are accounted at their sub-steps, so what is
+/// left is the split's interface error and the sub-steps' midpoint errors
+/// (`bounce_energy.rs` shows the two exactly): below 1e-3 of the work, and
+/// falling with the step, ≥ 1.6× from Courant 1 to 0.5 (2 at first order;
+/// measured 5.2e-4 and 2.3e-4 of the work), which a missing term would
+/// not. The rock is undamped, so the contact's loss is rounding.
+#[test]
+fn subcycled_lumped_bit_energy_budget_closes_to_the_splits_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut relative = vec![];
+    for courant in ["1", "0.5"] {
+        let sets = [
+            "bit.contact=unilateral",
+            "simulation.duration=4 s",
+            &format!("simulation.courant={courant}"),
+        ];
+        let name = format!("lumped{courant}");
+        let (work, loss, worst) = budget_of(dir.path(), &name, &config("seed-table1-no-shock-sub.toml"), &sets);
+        assert!(work > 0.0 && worst <= 1e-3 * work, "Courant {courant}: residual {worst:e} J of {work:e} J");
+        assert!(loss.abs() <= 1e-9 * work, "no rock dashpot: {loss:e} J");
+        relative.push(worst / work);
+    }
+    assert!(relative[0] >= 1.6 * relative[1], "the residual at Courant 1 and 0.5: {relative:?}");
+}
+
+/// The implicit scheme's unilateral bit in its system (lumped with the
+/// collar bottom; 25 µs resolves its contact step), bouncing, at ρ∞ = 1:
+/// the contact's work at `n+1−αf` is the rock's, the potential's change
+/// and its loss but for the trapezoid's error across the lift-off kink,
+/// O(dt²) per landing or lift-off: the residual is small (≤ 2e-4 of the
+/// work; measured 9.9e-5 and 2.1e-5 at 50 and 25 µs; `bounce_energy.rs`
+/// bounds it exactly) and falls ≥ 2.5× at half the step (4 at second
+/// order; the bounces' timing moves a little with dt).
+#[test]
+fn implicit_unilateral_energy_budget_closes_to_the_contacts_known_loss() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut relative = vec![];
+    for step in ["0.05 ms", "0.025 ms"] {
+        let sets = [
+            "bit.contact=unilateral",
+            "simulation.scheme=implicit",
+            "simulation.rho_infinity=1",
+            &format!("simulation.time_step={step}"),
+            "simulation.output_interval=1 ms",
+            "simulation.duration=3 s",
+            "simulation.elements=300",
+        ];
+        let name = format!("implicit{}", step.replace(" ms", ""));
+        let (work, _, worst) = budget_of(dir.path(), &name, &config("seed-table1-no-shock-sub.toml"), &sets);
+        assert!(work > 0.0 && worst <= 2e-4 * work, "{step}: residual {worst:e} J of {work:e} J");
+        relative.push(worst / work);
+    }
+    assert!(relative[0] >= 2.5 * relative[1], "the residual at 50 and 25 µs: {relative:?}");
+}
+
+/// A scheduled pressure gradient (500 → 3000 Pa/m over 2 s) on the implicit
+/// scheme at ρ∞ = 1: its nodal load at `n+1−αf` works along each step, so
+/// the bonded account closes to ≤ 1e-9 of the work put in.
+#[test]
+fn implicit_pressure_gradient_energy_budget_closes() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("pressure.toml");
+    let text = std::fs::read_to_string(config("seed-table1.toml")).unwrap();
+    let schedule = "[schedule]\npoints = [{ time = \"0 s\", pressure_gradient = \"500 Pa/m\" }, \
+                    { time = \"2 s\", pressure_gradient = \"3000 Pa/m\" }]\n";
+    std::fs::write(&cfg, format!("{text}\n{schedule}")).unwrap();
+    let sets = [
+        "simulation.scheme=implicit",
+        "simulation.rho_infinity=1",
+        "simulation.time_step=1 ms",
+        "simulation.duration=3 s",
+        "bit.amplitude=0 in",
+        // Seed eq. 2's load needs the sections' outer diameters.
+        "string.sections.0.outer_diameter=5 in",
+        "string.sections.1.outer_diameter=6.5 in",
+    ];
+    let (work, _, worst) = budget_of(dir.path(), "pressure", &cfg, &sets);
+    assert!(work > 0.0 && worst <= 1e-9 * work, "residual {worst:e} J of {work:e} J");
 }
 
 /// A shipped bouncing run (`hoist-off-bottom.toml`: a shock sub, the bit
