@@ -288,10 +288,12 @@ fn energy_account(model: &Model, mesh: &Mesh) -> DiscreteEnergy {
         .with_fluid_flow(bitbounce_integrator::FluidFlowLoad::from_model(model, mesh));
     match model.simulation.scheme {
         // ρ∞ is checked at load; out of range the stepper is refused too.
-        bitbounce_model::Scheme::Implicit => match bitbounce_integrator::GeneralizedAlpha::new(model.simulation.rho_infinity) {
-            Ok(params) => account.implicit(params),
-            Err(_) => account,
-        },
+        bitbounce_model::Scheme::Implicit => {
+            match bitbounce_integrator::GeneralizedAlpha::new(model.simulation.rho_infinity) {
+                Ok(params) => account.implicit(params),
+                Err(_) => account,
+            }
+        }
         bitbounce_model::Scheme::Explicit => account,
     }
 }

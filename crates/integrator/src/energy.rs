@@ -30,9 +30,9 @@ use crate::state::{Rates, StateView};
 mod end_region;
 mod implicit;
 mod unilateral;
+use bitbounce_state::{Persist, StateError, StateVisitor, VisitorExt};
 pub(crate) use end_region::RegionEnergy;
 pub use implicit::Level;
-use bitbounce_state::{Persist, StateError, StateVisitor, VisitorExt};
 
 /// The scheme's discrete energy between two levels, J.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -76,8 +76,7 @@ fn parts_upto(
     let (dt, last) = (view.dt, view.collar_bottom());
     let v = |i: usize| (h[i] - l[i]) / dt;
     let kinetic_nodes: f64 = (0..nodes).map(|i| 0.5 * view.node_mass[i] * v(i).powi(2)).sum();
-    let kinetic =
-        kinetic_nodes + 0.5 * view.top.mass * v(0).powi(2) + 0.5 * bit_mass * ((end_h - end_l) / dt).powi(2);
+    let kinetic = kinetic_nodes + 0.5 * view.top.mass * v(0).powi(2) + 0.5 * bit_mass * ((end_h - end_l) / dt).powi(2);
     let strain = view.element_stiffness[..nodes - 1]
         .iter()
         .enumerate()

@@ -770,7 +770,8 @@ impl ExplicitStepper {
         let mut energy = SubstepEnergy { region: Some(first), ..SubstepEnergy::default() };
         let mut account_rock = bit.account_rock;
         let (masses, stiffness) = (&self.node_mass[first..], &self.element_stiffness[first..]);
-        let region_energy = RegionEnergy { masses, damping: &self.node_damping[first..], stiffness, bit: bit.contact, h };
+        let region_energy =
+            RegionEnergy { masses, damping: &self.node_damping[first..], stiffness, bit: bit.contact, h };
         if account {
             let x_minus = region.sub_prev[0];
             energy.before = region_energy.pair(&region.y_prev, &region.y, (x_minus, x0), account_rock);

@@ -126,7 +126,8 @@ fn the_implicit_account_closes_at_rho_1_and_shows_algorithmic_dissipation() {
         .unwrap()
         .with_operation(Operation::from_model(&model))
         .unwrap();
-        let account = DiscreteEnergy::new(rock).with_operation(Operation::from_model(&model)).implicit(stepper.parameters());
+        let account =
+            DiscreteEnergy::new(rock).with_operation(Operation::from_model(&model)).implicit(stepper.parameters());
         let mut feed = Feed { account, worst: 0.0, scale: 0.0, block_travel: 0.0 };
         let steps = (3.0 / dt).round() as u64;
         run(&mut stepper, steps, &mut [Scheduled { every: 1, observer: &mut feed }], None).expect("stable");

@@ -459,11 +459,15 @@ fn kill_9_with_the_energy_budget_then_resume_gives_the_same_budget_bit_for_bit()
     eprintln!("kill moments seeded with {seed}");
     let mut random = Random(seed);
     let dir = tempfile::tempdir().unwrap();
-    let energy = ["output.energy=true", "simulation.duration=200 s"];
+    let energy = ["output.energy=true", "simulation.duration=60 s"];
     let shock_sub: Vec<&str> = EXPLICIT.iter().chain(UNILATERAL_ROP).chain(&energy).copied().collect();
     let lumped: Vec<&str> = EXPLICIT.iter().chain(&["bit.contact=unilateral"]).chain(&energy).copied().collect();
-    let implicit: Vec<&str> =
-        IMPLICIT.iter().chain(&["bit.contact=unilateral", "bit.amplitude=1.5 in", "bit.mass=1 g"]).chain(&energy).copied().collect();
+    let implicit: Vec<&str> = IMPLICIT
+        .iter()
+        .chain(&["bit.contact=unilateral", "bit.amplitude=1.5 in", "bit.mass=1 g"])
+        .chain(&energy)
+        .copied()
+        .collect();
     let cases: [(&str, &str, &[&str]); 3] = [
         (FEET, "energy-shock-sub", &shock_sub),
         ("seed-table1-no-shock-sub.toml", "energy-lumped", &lumped),

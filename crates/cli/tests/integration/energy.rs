@@ -112,7 +112,10 @@ fn budget_of(dir: &std::path::Path, name: &str, config_path: &std::path::Path, s
     let work = *read("excitation_work").last().unwrap();
     let loss = *read("dissipated_contact").last().unwrap();
     let worst = read("residual").iter().fold(0.0f64, |m, r| m.max(r.abs()));
-    eprintln!("{name}: input work {work:.4e} J, contact loss {loss:.4e} J, worst residual {:.2e} of the work", worst / work);
+    eprintln!(
+        "{name}: input work {work:.4e} J, contact loss {loss:.4e} J, worst residual {:.2e} of the work",
+        worst / work
+    );
     (work, loss, worst)
 }
 
@@ -129,11 +132,7 @@ fn subcycled_lumped_bit_energy_budget_closes_to_the_splits_error() {
     let dir = tempfile::tempdir().unwrap();
     let mut relative = vec![];
     for courant in ["1", "0.5"] {
-        let sets = [
-            "bit.contact=unilateral",
-            "simulation.duration=4 s",
-            &format!("simulation.courant={courant}"),
-        ];
+        let sets = ["bit.contact=unilateral", "simulation.duration=4 s", &format!("simulation.courant={courant}")];
         let name = format!("lumped{courant}");
         let (work, loss, worst) = budget_of(dir.path(), &name, &config("seed-table1-no-shock-sub.toml"), &sets);
         assert!(work > 0.0 && worst <= 1e-3 * work, "Courant {courant}: residual {worst:e} J of {work:e} J");
