@@ -143,7 +143,9 @@ pub fn read_output(t: Option<TableReader>, sections: &[Section]) -> Result<Outpu
 /// pressure gradient are followed, on either scheme, bonded or unilateral).
 /// An implicit run's unilateral bit below a shock sub that the step
 /// sub-cycles outside the system is refused where the step is known (the
-/// CLI's prepare).
+/// CLI's prepare). Under `bit.model = "rgd"` the law couples the axial and
+/// torsional fields at the bit and its work is not in the account, so the
+/// budget would not close: refused rather than written wrong.
 pub fn check_energy(model: &crate::Model) -> Result<(), ConfigError> {
     if !model.output.energy {
         return Ok(());
@@ -152,6 +154,8 @@ pub fn check_energy(model: &crate::Model) -> Result<(), ConfigError> {
         Some("a prescribed top (rig.top)")
     } else if model.autodriller.is_some() {
         Some("an autodriller")
+    } else if matches!(model.bit.model, crate::BitModel::Rgd(_)) {
+        Some("bit.model = \"rgd\", whose bit–rock work on the axial and torsional fields the account does not yet carry")
     } else {
         None
     };

@@ -77,18 +77,20 @@ fn energy_budget_closes_and_matches_the_analytic_dissipation() {
 
 /// Runs the account cannot cover yet are refused, naming the key and why:
 /// the implicit scheme's unilateral bit below a shock sub that its step
-/// sub-cycles outside the system (seed Table 1 at 1 ms), and an autodriller.
+/// sub-cycles outside the system (seed Table 1 at 1 ms), an autodriller, and
+/// the RGD law (its work on both fields is not in the account).
 #[test]
 fn energy_outside_its_scope_exits_2() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run.h5");
-    let cases: [(&str, &[&str], &str); 2] = [
+    let cases: [(&str, &[&str], &str); 3] = [
         (
             "seed-table1.toml",
             &["bit.contact=unilateral", "simulation.scheme=implicit", "simulation.time_step=1 ms"],
             "sub-cycled outside the system",
         ),
         ("autodriller.toml", &[], "autodriller"),
+        ("rgd-vertical.toml", &[], "rgd"),
     ];
     for (file, extra, why) in cases {
         let mut sets = vec!["--set=output.energy=true".to_string()];
