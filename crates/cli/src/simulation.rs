@@ -123,6 +123,10 @@ pub fn implicit_stepper(prepared: &Prepared) -> Result<ImplicitStepper, Implicit
         Some((chain, setup)) => stepper.with_torsion(&chain, setup, model.bit.wob),
         None => Ok(stepper),
     })
+    .and_then(|stepper| match rgd_of(model) {
+        Some((law, steady)) => stepper.with_rgd(law, model.bit.wob, steady.rop),
+        None => Ok(stepper),
+    })
 }
 
 /// [`simulate`] with more observers beside the recorder and progress bar

@@ -50,6 +50,11 @@ pub enum HistoryError {
          the RGD delay φ_b(t) − φ_b(t − t_n) = 2π/n has no solution in the kept history"
     )]
     Exhausted { angle: f64, oldest: f64 },
+    #[error(
+        "the bit would turn more than a blade spacing 2π/n in one time step (φ_b = {angle} rad, history to \
+         {newest} rad): the RGD delay t_n is shorter than the step; use a smaller simulation.time_step"
+    )]
+    Ahead { angle: f64, newest: f64 },
 }
 
 /// The ring buffer of bit samples for blades spaced `spacing = 2π/n` rad.
@@ -192,6 +197,9 @@ impl BitHistory {
             let t = self.solve_interval(k, target);
             let (u, _, _) = self.at(k, t);
             return Ok(Some(Delayed { delay: time - t, displacement: u }));
+        }
+        if target > self.angle_max {
+            return Err(HistoryError::Ahead { angle, newest: self.angle_max });
         }
         Err(HistoryError::Exhausted { angle, oldest: self.samples[0].angle })
     }

@@ -145,16 +145,59 @@ impl RgdLaw {
         let friction = self.friction_torque(flat);
         let forward = self.cutting_torque(depth.max(0.0)) + friction;
         let hold = torsional.denominator * (torsional.free - angle_now);
-        let (tob, stick) = if hold > forward {
-            (forward, false)
-        } else if hold < -friction {
-            (-friction, false)
-        } else {
-            (hold, true)
-        };
+        let (tob, stick) = bit_torque(hold, forward, friction);
         let angle = if stick { angle_now } else { torsional.free - tob / torsional.denominator };
         RgdStep { displacement: u, angle, wob, tob, depth, delay: delayed.delay, contact, stick }
     }
+}
+
+/// The torque rule at the bit (module doc, the paper's rule that the
+/// cutters cut only forward), N·m: `hold` the torque that keeps the bit at
+/// rest over the step, `forward` the law's torque of forward rotation
+/// (cutting and friction), `friction` its friction torque T_f. Returns the
+/// TOB and whether the bit sticks: it slips forward with `forward` when the
+/// hold exceeds it, backward with `−friction` (no cutting) below
+/// `−friction`, and sticks with the hold in between (the set-valued torque).
+pub fn bit_torque(hold: f64, forward: f64, friction: f64) -> (f64, bool) {
+    if hold > forward {
+        (forward, false)
+    } else if hold < -friction {
+        (-friction, false)
+    } else {
+        (hold, true)
+    }
+}
+
+/// The bit's axial level n+1 on the generalized-α step
+/// ([`crate::implicit`]), m and N: the step gives the bit's displacement
+/// `u = U − c G` linear in the law's load G (U the displacement without it,
+/// `predicted`, m; c = βdt² z_b the bit's compliance over the step, m/N),
+/// and the load G is the law's cutting force `W_c = ζεa·n(u − u_d)` (u_d
+/// `delayed`, u_b at the delayed time) weighted by `weight` (1 − αf: the
+/// cutting force is split between levels like every smooth force) plus the
+/// flats' force W_f at n+1 (σal while cutting, a reaction in [0, σal] at
+/// d = 0, none at lift-off: the set-valued part is one unknown, not split).
+/// G(u) is maximal monotone, so the root is unique and each branch is
+/// closed form: cutting when `U − cσal > u_d`, lift-off when `U ≤ u_d`,
+/// else the flats hold the bit at d = 0 with `W_f = (U − u_d)/c`. Returns
+/// (u, W_c, W_f, d, contact).
+pub fn generalized_alpha_axial(
+    law: &RgdLaw,
+    predicted: f64,
+    compliance: f64,
+    weight: f64,
+    delayed: f64,
+) -> (f64, f64, f64, f64, Contact) {
+    let (k, flat) = (law.cutting_stiffness(), law.flat_force());
+    let n = f64::from(law.parameters.blades);
+    if predicted - compliance * flat > delayed {
+        let gap = (predicted - compliance * flat - delayed) / (1.0 + compliance * weight * k);
+        return (delayed + gap, k * gap, flat, n * gap, Contact::Cutting);
+    }
+    if predicted <= delayed {
+        return (predicted, 0.0, 0.0, n * (predicted - delayed), Contact::LiftOff);
+    }
+    (delayed, 0.0, (predicted - delayed) / compliance, 0.0, Contact::Flats)
 }
 
 /// The law in a run: the law, the bit's history, the frame's feed and the

@@ -325,3 +325,100 @@ fn explicit_rgd_continues_bit_for_bit_after_a_restore() {
     eprintln!("compared steps off the cutting branch: {off}, stuck: {stuck}");
     assert!(off > 0, "the bit left the cutting branch in the compared steps");
 }
+
+/// The implicit stepper under the RGD law, kicked as the explicit test's
+/// and with a torque limit reached in the compared steps: the restored
+/// stepper continues bit for bit — both fields, the law's WOB, TOB, depth
+/// of cut, delay, contact and stick (the history and the law's level n are
+/// state: the next step splits the cutting force with level n's).
+#[test]
+fn implicit_rgd_continues_bit_for_bit_after_a_restore() {
+    use bitbounce_integrator::rgd::Contact;
+    use bitbounce_integrator::{BitTorqueLaw, Operation, RgdLaw, TopDriveLaw, TorsionSetup};
+    use bitbounce_mesh::TorsionalMesh;
+    use bitbounce_model::{RgdParameters, SectionTorsion};
+    let mesh = mesh();
+    let sections = [
+        Section { outer_diameter: Some(0.127), ..Section::bar("pipe", 600.0, 3.8e-3, 2.07e11, 7850.0, 0.05) },
+        Section { outer_diameter: Some(0.2), ..Section::bar("collars", 150.0, 1.9e-2, 2.07e11, 7850.0, 0.05) },
+    ];
+    let torsion = [
+        SectionTorsion { shear_modulus: 7.96e10, polar_moment: 1.2e-5, damping: 0.05 },
+        SectionTorsion { shear_modulus: 7.96e10, polar_moment: 1.4e-4, damping: 0.05 },
+    ];
+    let chain = TorsionalMesh::new(&mesh, &sections, &torsion);
+    let law = RgdLaw {
+        parameters: RgdParameters {
+            blades: 4,
+            intrinsic_specific_energy: 6e7,
+            cutting_ratio: 0.6,
+            contact_strength: 6e7,
+            wear_flat_length: 1.2e-3,
+            friction: 0.6,
+            geometry: 1.0,
+        },
+        radius: 0.1,
+    };
+    let (wob, rpm) = (1.0e5, 60.0);
+    let omega = rpm * std::f64::consts::TAU / 60.0;
+    let feed = (wob - 6e7 * 0.1 * 1.2e-3) / (0.6 * 6e7 * 0.1) * omega / std::f64::consts::TAU;
+    let steady_tob = 0.5 * 6e7 * 0.01 * (feed * std::f64::consts::TAU / omega) + 0.5 * 0.6 * 0.1 * 7200.0;
+    const LIMIT: f64 = 9000.0;
+    let setup = TorsionSetup {
+        top_drive: TopDriveLaw::Pi { inertia: 500.0, gain_p: 800.0, gain_i: 1500.0, torque_limit: Some(LIMIT) },
+        bit_inertia: 30.0,
+        law: BitTorqueLaw::Constant { torque: steady_tob },
+        fluctuation: None,
+    };
+    let still = RockSurface { amplitude: 0.0, angular_frequency: 1.0, ramp: 0.0, offset: 0.0 };
+    let dt = 2e-3;
+    let build = || {
+        let mut stepper = ImplicitStepper::with_bit(&mesh, RIG, Bottom::Rigid, still, dt, 0.9, None)
+            .unwrap()
+            .with_operation(Operation::constant_rpm(rpm))
+            .unwrap()
+            .with_torsion(&chain, setup, wob)
+            .unwrap()
+            .with_rgd(law, wob, feed)
+            .unwrap();
+        // A 0.3 m/s kick down the whole string.
+        let displacement = stepper.displacement().to_vec();
+        stepper.set_initial_state(&displacement, &vec![0.3; displacement.len()]);
+        stepper
+    };
+    let (mut original, mut fresh) = (build(), build());
+    for _ in 0..1500 {
+        original.prepare();
+        original.complete();
+    }
+    let record = save(&mut original).unwrap();
+    restore(&mut fresh, &record).unwrap();
+    let (mut off, mut stuck, mut saturated) = (0, 0, 0);
+    for step in 0..1500 {
+        original.prepare();
+        fresh.prepare();
+        let bits = |s: &ImplicitStepper| {
+            let view = s.view();
+            let (t, r) = (view.torsion.unwrap(), view.rgd.unwrap());
+            let mut bits: Vec<u64> = view.u.iter().chain(t.phi).map(|v| v.to_bits()).collect();
+            bits.extend((0..view.u.len()).map(|i| view.velocity(i).to_bits()));
+            bits.extend(
+                [r.step.wob, r.step.tob, r.step.depth, r.step.delay, r.advance, t.motor_torque].map(f64::to_bits),
+            );
+            bits.push(u64::from(r.step.stick));
+            bits
+        };
+        assert_eq!(bits(&original), bits(&fresh), "level {} after the restore", 1500 + step);
+        let view = original.view();
+        let r = view.rgd.unwrap();
+        assert!(r.step.wob.is_finite(), "{:?} ({:?})", r.step, original.failure());
+        off += usize::from(r.step.contact != Contact::Cutting);
+        stuck += usize::from(r.step.stick);
+        saturated += usize::from(view.torsion.unwrap().motor_torque.abs() == LIMIT);
+        original.complete();
+        fresh.complete();
+    }
+    eprintln!("compared steps off the cutting branch: {off}, stuck: {stuck}, motor at its limit: {saturated}");
+    assert!(off > 0, "the bit left the cutting branch in the compared steps");
+    assert!(stuck > 0 && saturated > 0, "the stick and the clipped motor torque were exercised");
+}

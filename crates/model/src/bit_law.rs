@@ -275,11 +275,18 @@ pub(crate) fn check_needs_torsion(model: &crate::Model) -> Result<(), ConfigErro
     found.into_result()
 }
 
-/// What the RGD law's time domain needs (issue 19): the explicit scheme
-/// (the implicit stepper does not carry the law), the bit lumped with the
-/// collar bottom (no unilateral contact body, no shock sub: the law is the
-/// contact), and a turning bit (`bit.rpm` > 0: its steady state and delay).
-/// Every problem is reported.
+/// The largest implicit time step as a fraction of the RGD delay at the
+/// set speed, `t_n = 60/(n·rpm)`: the step reads the delayed terms from the
+/// bit's past, which needs t_n > dt at every step; a quarter leaves room
+/// for the bit to turn four times faster than set in a slip phase (beyond,
+/// the run stops naming the cause).
+pub const RGD_STEP_FRACTION: f64 = 0.25;
+
+/// What the RGD law's time domain needs (issue 19): on the implicit scheme
+/// a step below [`RGD_STEP_FRACTION`] of the delay, the bit lumped with
+/// the collar bottom (no unilateral contact body, no shock sub: the law is
+/// the contact), and a turning bit (`bit.rpm` > 0: its steady state and
+/// delay). Every problem is reported.
 pub(crate) fn check_rgd_run(model: &crate::Model) -> Result<(), ConfigError> {
     if !matches!(model.bit.model, BitModel::Rgd(_)) {
         return Ok(());
@@ -288,11 +295,19 @@ pub(crate) fn check_rgd_run(model: &crate::Model) -> Result<(), ConfigError> {
     let invalid = |key: &str, reason: &str| {
         found.keep(Err::<(), _>(ConfigError::Invalid { key: key.into(), reason: reason.into() }));
     };
-    if model.simulation.scheme != crate::Scheme::Explicit {
-        invalid(
-            "simulation.scheme",
-            "\"implicit\" does not carry bit.model = \"rgd\" (the RGD law runs on the explicit scheme); use simulation.scheme = \"explicit\"",
-        );
+    if let (crate::Scheme::Implicit, Some(dt), BitModel::Rgd(rgd)) =
+        (model.simulation.scheme, model.simulation.time_step, model.bit.model)
+    {
+        // The delayed time must lie in the known past: t_n > dt.
+        let delay = 60.0 / (f64::from(rgd.blades) * model.bit.rpm);
+        if model.bit.rpm > 0.0 && dt > RGD_STEP_FRACTION * delay {
+            invalid(
+                "simulation.time_step",
+                &format!(
+                    "{dt} s is above {RGD_STEP_FRACTION} of the RGD delay t_n = 60/(n·rpm) = {delay:.4} s: the implicit step takes the delayed terms from the bit's past, so it must be much shorter than the time to turn one blade spacing"
+                ),
+            );
+        }
     }
     if model.bit.contact != crate::Contact::Bonded {
         invalid(

@@ -434,3 +434,28 @@ fn an_interrupted_run_resumes_to_the_uninterrupted_file() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_same_files(&reference, &interrupted, "interrupted by SIGINT, resumed");
 }
+
+/// The RGD law on the implicit scheme (issue 19): a run of
+/// configs/rgd-vertical.toml at its unstable 120 rpm continued in place
+/// from 8 s to 20 s equals the 20 s run, dataset for dataset — the bit's
+/// history, the law's level n (the next step's split cutting force) and
+/// the fields are all in the end state.
+#[test]
+fn an_implicit_rgd_run_continues_to_a_longer_duration_in_place() {
+    if !have_h5py() {
+        eprintln!("h5py not available; skipping");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let base = ["simulation.scheme=implicit", "simulation.time_step=1 ms", "simulation.output_interval=5 ms"];
+    let with = |duration: &'static str| -> Vec<&str> { base.iter().copied().chain([duration]).collect() };
+    let long = dir.path().join("long.h5");
+    let out = finished(run_config("rgd-vertical.toml", &long, &with("simulation.duration=20 s"), &[]));
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let continued = dir.path().join("continued.h5");
+    let out = finished(run_config("rgd-vertical.toml", &continued, &with("simulation.duration=8 s"), &[]));
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = finished(run_config("rgd-vertical.toml", &continued, &with("simulation.duration=20 s"), &["--resume"]));
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_same_files(&long, &continued, "implicit RGD, 8 s continued to 20 s");
+}

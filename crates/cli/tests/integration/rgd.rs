@@ -3,7 +3,7 @@
 //! the law's closed-form steady drilling (`check`'s V₀, ω₀, W₀, T₀); the
 //! onset of self-excited oscillation agrees with `bitbounce stability`'s
 //! critical speeds (just inside: the perturbation decays; just outside: it
-//! grows); `run` drives it end to end and the implicit scheme is refused.
+//! grows); `run` drives it end to end.
 
 use super::{bitbounce, config};
 use bitbounce::prepare::prepare;
@@ -148,10 +148,10 @@ fn self_excited_onset_agrees_with_the_linear_critical_speeds() {
     }
 }
 
-/// `run` end to end writes the law's series; the implicit scheme is
-/// refused naming both keys, with exit code 2 and nothing written.
+/// `run` end to end writes the law's series (the implicit scheme's run is
+/// crates/cli/tests/integration/rgd_implicit.rs's).
 #[test]
-fn run_drives_the_law_and_the_implicit_scheme_is_refused() {
+fn run_drives_the_law() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("rgd.h5");
     bitbounce()
@@ -162,15 +162,4 @@ fn run_drives_the_law_and_the_implicit_scheme_is_refused() {
         .assert()
         .success();
     assert!(out.exists());
-    let refused = dir.path().join("implicit.h5");
-    let failed = bitbounce()
-        .args(["run", "--quiet", "-o"])
-        .arg(&refused)
-        .arg(config("rgd-vertical.toml"))
-        .args(["--set", "simulation.scheme=implicit", "--set", "simulation.time_step=1 ms"])
-        .assert()
-        .code(2);
-    let stderr = String::from_utf8_lossy(&failed.get_output().stderr).to_string();
-    assert!(stderr.contains("simulation.scheme") && stderr.contains("bit.model"), "{stderr}");
-    assert!(!refused.exists());
 }

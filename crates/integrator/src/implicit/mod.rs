@@ -40,6 +40,7 @@
 
 mod chain;
 mod linear;
+mod rgd;
 mod subcycled;
 mod torsion;
 
@@ -50,6 +51,7 @@ use crate::boundary::{
 use crate::cholesky::FactorizationError;
 use crate::explicit::RPM_TO_RAD_PER_S;
 use crate::operation::{BlockMotion, FluidFlowLoad, Operation};
+use crate::rgd::{RgdDrilling, RgdLaw};
 use crate::run::Stepper;
 use crate::state::{Rates, StateView};
 use crate::torsion::TorsionSetup;
@@ -58,6 +60,7 @@ use bitbounce_model::LinearSolver;
 use bitbounce_state::{Persist, StateError, StateVisitor, VisitorExt};
 use chain::Chain;
 use linear::Factorization;
+use rgd::{AxialResponse, ImplicitRgd};
 use subcycled::SubcycledBit;
 use torsion::{ImplicitTorsion, SetSpeeds};
 
@@ -131,6 +134,9 @@ pub struct ImplicitStepper {
     /// `[torsion]`: the torsional field and the static WOB0 (N) its bit
     /// law sees beside the dynamic axial force.
     torsion: Option<(ImplicitTorsion, f64)>,
+    /// `bit.model = "rgd"`: the bit–rock law on the free collar-bottom node
+    /// and the torsional bit ([`rgd`]).
+    rgd: Option<ImplicitRgd>,
 }
 
 /// Nodes updated at a time before their right-hand side rows are computed:
@@ -241,6 +247,7 @@ impl ImplicitStepper {
             fluid_flow: None,
             subcycled,
             torsion: None,
+            rgd: None,
         };
         stepper.set_influence();
         stepper.set_prescribed(stepper.rock_now);
@@ -323,6 +330,37 @@ impl ImplicitStepper {
         let field = ImplicitTorsion::new(mesh, setup, self.params, self.dt, speed, static_wob)?;
         self.torsion = Some((field, static_wob));
         Ok(self)
+    }
+
+    /// Puts the bit under the RGD law ([`rgd`], [`crate::rgd`]) in steady
+    /// drilling at the current level: WOB `static_wob` (N), the frame's
+    /// feed `feed_rate` V₀ (m/s, the law's steady rate of penetration at the
+    /// torsional field's speed), the bit's past the steady motion. The
+    /// collar-bottom node becomes free and carries the bit (a rigid bottom
+    /// without a unilateral bit is assumed: the law is the contact); one
+    /// factorisation. Call after [`Self::with_torsion`] (without it, no
+    /// effect).
+    pub fn with_rgd(mut self, law: RgdLaw, static_wob: f64, feed_rate: f64) -> Result<Self, ImplicitError> {
+        let Some((field, _)) = self.torsion.as_ref() else { return Ok(self) };
+        let (angle, omega) = field.bit_levels();
+        let last = self.nodes - 1;
+        self.free = self.chain.len();
+        let (diagonal, off_diagonal) = self.system_matrix(self.dt);
+        let dt = self.dt;
+        self.solver = Factorization::new(self.solver.kind(), &diagonal, &off_diagonal)
+            .map_err(|source| ImplicitError::Singular { dt, source })?;
+        // The node is no longer the rock's: it starts at its static place.
+        (self.d[last], self.v[last]) = (0.0, 0.0);
+        let drilling = RgdDrilling::steady(law, static_wob, feed_rate, self.time(), dt, angle, omega);
+        self.rgd = Some(ImplicitRgd { drilling, influence: vec![0.0; self.free] });
+        self.set_influence();
+        self.start_from_equilibrium();
+        Ok(self)
+    }
+
+    /// The RGD law's state at the current level, if any.
+    pub fn rgd(&self) -> Option<&RgdDrilling> {
+        self.rgd.as_ref().map(|r| &r.drilling)
     }
 
     /// The torsional field's angles φⁿ (rad), if any.
@@ -510,6 +548,11 @@ impl ImplicitStepper {
             contact.influence[contact.index] = 1.0;
             self.solver.solve_in_place(&mut contact.influence);
         }
+        if let Some(rgd) = self.rgd.as_mut() {
+            rgd.influence.iter_mut().for_each(|z| *z = 0.0);
+            rgd.influence[self.nodes - 1] = 1.0;
+            self.solver.solve_in_place(&mut rgd.influence);
+        }
     }
 
     /// The method's aⁿ from the equation of motion at the current level.
@@ -582,7 +625,12 @@ impl ImplicitStepper {
             Some(load) if i < self.nodes => load.force(i, load.gradient(self.time())),
             _ => 0.0,
         };
-        (self.external_force(i, self.rock_now, self.block_now, force, 0.0) + fluid_flow - restoring)
+        let law = match &self.rgd {
+            // The law's WOB at tⁿ about the static one.
+            Some(rgd) if i == self.nodes - 1 => rgd.drilling.static_wob - rgd.drilling.last.wob,
+            _ => 0.0,
+        };
+        (self.external_force(i, self.rock_now, self.block_now, force, 0.0) + fluid_flow + law - restoring)
             / self.chain.mass[i]
     }
 
@@ -631,6 +679,14 @@ impl ImplicitStepper {
             };
             let restoring = self.chain.restoring_force(|j| self.late[j], |j| self.v[j] + lead * self.a[j], i);
             self.rhs[i] = external_late - alpha_m * self.chain.mass[i] * self.a[i] - restoring;
+        }
+        if let Some(rgd) = &self.rgd {
+            // The law's known part on the bit (module doc of [`rgd`]): W₀
+            // less the old half of the split cutting force, αf W_cⁿ.
+            let drilling = &rgd.drilling;
+            let cutting_now = drilling.law.cutting_stiffness() / f64::from(drilling.law.parameters.blades)
+                * drilling.last.depth.max(0.0);
+            self.rhs[last] += drilling.static_wob - alpha_f * cutting_now;
         }
         // Seed eq. 2's load at n+1−αf on every free string node (the
         // schedule's gradient interpolated linearly across the step).
@@ -685,9 +741,14 @@ impl ImplicitStepper {
     /// `v = vⁿ + dt ((1−γ) aⁿ + γ aⁿ⁺¹)` and the next predictor: level n+1
     /// becomes current.
     fn complete_step(&mut self) {
-        self.advance_torsion();
-        self.solver.solve_in_place(&mut self.rhs[..self.free]);
-        self.solve_contact();
+        if self.rgd.is_some() {
+            self.solver.solve_in_place(&mut self.rhs[..self.free]);
+            self.solve_rgd();
+        } else {
+            self.advance_torsion();
+            self.solver.solve_in_place(&mut self.rhs[..self.free]);
+            self.solve_contact();
+        }
         let (collar_now, rocks, t) = (self.d[self.nodes - 1], (self.rock_now, self.rock_next), self.time());
         self.step += 1;
         self.rock_now = self.rock_next;
@@ -737,7 +798,59 @@ impl ImplicitStepper {
             let rpm = self.operation.scheduled_rpm(t);
             bit.advance((collar_now, self.d[self.nodes - 1]), rocks, self.dt, rpm);
         }
+        let time = self.time_of(self.step);
+        if let (Some(rgd), Some((field, _))) = (self.rgd.as_mut(), self.torsion.as_ref()) {
+            let last = self.nodes - 1;
+            rgd.record(time, (self.d[last], self.v[last]), field.bit_levels());
+        }
         self.drive_block();
+    }
+
+    /// The RGD law's step (module doc of [`rgd`]): with the axial solve
+    /// without the law's load in `rhs`, the torsional field's step with the
+    /// law solved inside its bit solve, then the axial load along the
+    /// influence column. A delay the history cannot give stops the run
+    /// ([`Stepper::failure`]) with the bit's level not finite.
+    fn solve_rgd(&mut self) {
+        let params = self.params;
+        let GeneralizedAlpha { beta, .. } = params;
+        let (t, dt, last) = (self.time(), self.dt, self.nodes - 1);
+        let time_next = self.time_of(self.step + 1);
+        let rpm = |time: f64| self.operation.rpm(time) * RPM_TO_RAD_PER_S;
+        let set = SetSpeeds { now: rpm(t), mid: rpm(t + 0.5 * dt), next: rpm(t + dt) };
+        let (Some(rgd), Some((field, _))) = (self.rgd.as_mut(), self.torsion.as_mut()) else { return };
+        let axial = AxialResponse {
+            predicted: rgd.drilling.feed_rate * time_next
+                + self.d[last]
+                + dt * self.v[last]
+                + dt * dt * (0.5 - beta) * self.a[last]
+                + beta * dt * dt * self.rhs[last],
+            compliance: beta * dt * dt * rgd.influence[last],
+        };
+        let mut outcome = None;
+        field.advance_with(params, set, |bit| match rgd.solve(params, time_next, axial, bit) {
+            Ok((step, load)) => {
+                outcome = Some(Ok((step, load)));
+                (step.tob, step.stick)
+            }
+            Err(error) => {
+                outcome = Some(Err(error));
+                (f64::NAN, false)
+            }
+        });
+        match outcome {
+            Some(Ok((step, load))) => {
+                for (a, z) in self.rhs[..self.free].iter_mut().zip(&rgd.influence) {
+                    *a -= load * z;
+                }
+                rgd.drilling.last = step;
+            }
+            Some(Err(error)) => {
+                rgd.drilling.failure = Some(error);
+                self.rhs[last] = f64::NAN;
+            }
+            None => {}
+        }
     }
 
     /// The bit's sub-steps per string step (1 when it is in the system).
@@ -818,6 +931,9 @@ impl Persist for ImplicitStepper {
         if let Some((field, _)) = self.torsion.as_mut() {
             field.persist(state)?;
         }
+        if let Some(rgd) = self.rgd.as_mut() {
+            rgd.persist(state)?;
+        }
         let mut unused = crate::operation::BlockMotion::default();
         crate::operation::persist_operation(
             state,
@@ -897,7 +1013,7 @@ impl Stepper for ImplicitStepper {
             bit: self.bit_view(),
             operation: self.operation.view(self.time(), self.block_now, self.rpm_now),
             torsion: self.torsion.as_ref().map(|(field, _)| field.view()),
-            rgd: None,
+            rgd: self.rgd.as_ref().map(|rgd| rgd.drilling.view(self.time(), self.d[self.nodes - 1])),
         }
     }
 
@@ -911,5 +1027,9 @@ impl Stepper for ImplicitStepper {
 
     fn contact_residual(&self) -> Option<f64> {
         ImplicitStepper::contact_residual(self)
+    }
+
+    fn failure(&self) -> Option<String> {
+        self.rgd.as_ref().and_then(|rgd| rgd.drilling.failure).map(|error| error.to_string())
     }
 }

@@ -69,6 +69,17 @@ pub(super) struct SetSpeeds {
     pub next: f64,
 }
 
+/// The bit's response over a step to its torque TOB (N·m, at n+1−αf):
+/// `ωⁿ⁺¹ = free_speed − TOB/scale` (rad/s; scale N·m·s/rad) and
+/// `φⁿ⁺¹ = free_angle − compliance·TOB` (rad; compliance rad/(N·m)).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct BitResponse {
+    pub free_speed: f64,
+    pub scale: f64,
+    pub free_angle: f64,
+    pub compliance: f64,
+}
+
 /// The torsional field's generalized-α state and operators.
 #[derive(Debug)]
 pub(super) struct ImplicitTorsion {
@@ -235,6 +246,26 @@ impl ImplicitTorsion {
     /// (N): the right-hand side, the solve, the bit's torque law at n+1
     /// (module doc), Newmark's update.
     pub fn advance(&mut self, params: GeneralizedAlpha, time: f64, set: SetSpeeds, wob: f64) {
+        let (law, late) = (self.setup.law, 1.0 - params.alpha_f);
+        let extra = self
+            .setup
+            .fluctuation
+            .map_or(0.0, |(amplitude, omega)| amplitude * (omega * (time + late * self.dt)).sin());
+        self.advance_with(params, set, |bit| bit_torque(&law, wob.max(0.0), bit.free_speed, bit.scale, extra));
+    }
+
+    /// The step of [`Self::advance`] with the bit's torque from `law`:
+    /// given the bit's response to its torque over the step (with or
+    /// without the torque limit's clip), the TOB at n+1−αf and whether the
+    /// bit sticks. `law` is called once, and once more when the motor
+    /// torque is clipped (the RGD coupling, [`super::rgd`], solves the
+    /// axial law inside it).
+    pub fn advance_with(
+        &mut self,
+        params: GeneralizedAlpha,
+        set: SetSpeeds,
+        mut law: impl FnMut(BitResponse) -> (f64, bool),
+    ) {
         let GeneralizedAlpha { alpha_m, alpha_f, gamma, beta, .. } = params;
         let (dt, n) = (self.dt, self.d.len());
         let last = n - 1;
@@ -263,12 +294,16 @@ impl ImplicitTorsion {
             };
         }
         self.solver.solve_in_place(&mut rhs);
-        // The bit: ωⁿ⁺¹ = ω₀ − TOB / scale.
-        let extra =
-            self.setup.fluctuation.map_or(0.0, |(amplitude, omega)| amplitude * (omega * (time + late * dt)).sin());
+        // The bit: ωⁿ⁺¹ = ω₀ − TOB / scale, φⁿ⁺¹ = φ₀ − c TOB.
         let free_speed = self.v[last] + dt * ((1.0 - gamma) * self.a[last] + gamma * rhs[last]);
         let scale = 1.0 / (gamma * dt * self.influence[last]);
-        let (mut tob, mut stick) = bit_torque(&self.setup.law, wob.max(0.0), free_speed, scale, extra);
+        let (beta_dt2, base_angle) = (beta * dt * dt, self.d[last] + dt * self.v[last] + half_dt2 * self.a[last]);
+        let (mut tob, mut stick) = law(BitResponse {
+            free_speed,
+            scale,
+            free_angle: base_angle + beta_dt2 * rhs[last],
+            compliance: beta_dt2 * self.influence[last],
+        });
         // The torque limit (module doc): the PI torque at n+1−αf of this
         // solution, and when beyond the limit the step with the limit.
         let mut clipped = None;
@@ -286,7 +321,12 @@ impl ImplicitTorsion {
                 let bit_shift = sigma * g[last] / denominator;
                 let clipped_free = free_speed + dt * gamma * shift * g[last];
                 let clipped_scale = 1.0 / (gamma * dt * (self.influence[last] + bit_shift * g[last]));
-                (tob, stick) = bit_torque(&self.setup.law, wob.max(0.0), clipped_free, clipped_scale, extra);
+                (tob, stick) = law(BitResponse {
+                    free_speed: clipped_free,
+                    scale: clipped_scale,
+                    free_angle: base_angle + beta_dt2 * (rhs[last] + shift * g[last]),
+                    compliance: beta_dt2 * (self.influence[last] + bit_shift * g[last]),
+                });
                 // a = x_c − TOB z_c = x − TOB z + (shift − TOB σ g_bit/(1 − σ g₀)) g.
                 let along = shift - tob * bit_shift;
                 for (a, g) in rhs.iter_mut().zip(g) {
@@ -354,6 +394,12 @@ impl ImplicitTorsion {
             equilibrium: Some((&self.v, [self.equilibrium_acceleration(0), self.equilibrium_acceleration(last)])),
         };
         TorsionView { motor_torque: self.motor_torque(&view), ..view }
+    }
+
+    /// The bit's angle φ_bⁿ (rad) and angular velocity φ̇_bⁿ (rad/s).
+    pub fn bit_levels(&self) -> (f64, f64) {
+        let last = self.d.len() - 1;
+        (self.d[last], self.v[last])
     }
 
     /// φⁿ, rad.
