@@ -177,12 +177,14 @@ fn convergence(rpm: f64, kick: f64) -> ([f64; 3], [f64; 2], Vec<Bit>) {
     (against, own, reference)
 }
 
-/// In the linear regime (a 1 mm/s kick against V₀ ≈ 0.07 m/s: always
+/// In the linear regime (a 1 mm/s kick against V₀ ≈ 0.05 m/s: always
 /// cutting, never stuck) the implicit run approaches the explicit one at
 /// second order: each halving of dt divides the difference by about 4
-/// (observed order in [1.8, 2.3]; the explicit reference at dt/16 of the
-/// coarsest carries 1/256 of the coarsest error, so it does not mask the
-/// order).
+/// (observed order in [1.8, 2.3]; measured 1.98 and 1.88, the implicit
+/// runs' own successive differences 1.97 — the explicit reference, at
+/// 1/32 of the coarsest step, keeps a rest of ~2e-4 of the swing from its
+/// own start and history, which the finest difference, 2.3e-3, begins to
+/// feel).
 #[test]
 fn the_implicit_run_converges_to_the_explicit_one_at_second_order() {
     let (against, own, reference) = convergence(120.0, 1e-3);
@@ -195,10 +197,11 @@ fn the_implicit_run_converges_to_the_explicit_one_at_second_order() {
     }
 }
 
-/// Through bit bounce and stick (a 0.3 m/s kick: the bit leaves the rock
-/// and sticks within the 3 s): the difference still falls with dt, at the
-/// first order the nonsmooth transitions allow in any scheme (observed
-/// order ≥ 0.8 over each halving).
+/// Through bit bounce and stick (a kick that makes the bit leave the rock
+/// and sticks within the 3 s, at 60 rpm and 1 m/s): the difference still
+/// falls with dt, at least at the first order the nonsmooth transitions
+/// allow in any scheme (observed order ≥ 0.8 over each halving; measured
+/// 1.95 and 2.16 against the explicit run, 1.54 between implicit runs).
 #[test]
 fn the_implicit_run_converges_through_bit_bounce_and_stick() {
     let (against, own, reference) = convergence(60.0, 1.0);
