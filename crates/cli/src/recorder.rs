@@ -113,63 +113,109 @@ pub fn stores_rgd(model: &Model) -> bool {
 pub const RGD_SERIES: [(&str, &str); 4] =
     [("/bit/depth_of_cut", "m"), ("/forces/rgd_wob", "N"), ("/bit/delay", "s"), ("/bit/advance", "m")];
 
-/// The RGD law over the steady part: the bit's advance at its start and
-/// end (the mean ROP), the mean WOB and TOB (for the mechanical specific
-/// energy) and the steps off the rock (bit bounce).
+/// The RGD law over the steady part: the bit's advance (fitted for the
+/// mean ROP), the mean WOB and TOB (for the mechanical specific energy) and
+/// the steps off the rock (bit bounce). The run summary and the sweep both
+/// take their figures from [`RgdStatistics::figures`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct RgdStatistics {
     /// A_bit = πa², m².
     pub area: f64,
-    /// (t, u_b) at the first and last steady step, s and m.
-    first: [f64; 2],
-    last: [f64; 2],
+    /// (t, u_b) of the first steady step, s and m: the origin of the fit.
+    origin: [f64; 2],
+    /// Σ τ, Σ v, Σ τ², Σ τv over the steady steps, τ = t − t₀, v = u_b − u₀.
+    sums: [f64; 4],
     wob_sum: f64,
     tob_sum: f64,
     pub lift_off_steps: u64,
+    /// Steps counted.
+    steps: u64,
+}
+
+/// Why a run's MSE is NaN: its mean ROP is not positive.
+pub const MSE_UNDEFINED: &str = "MSE undefined: the bit's mean rate of penetration over the steady part is not \
+     positive (no rock removed, so no energy per volume)";
+
+/// The RGD figures of a run's steady part: what `/summary` and a sweep's
+/// row carry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RgdFigures {
+    /// Mean ROP, m/s: the least-squares slope of the bit's advance u_b(t).
+    pub rop_mean: f64,
+    /// Teale's MSE from the means, Pa; NaN when `rop_mean ≤ 0` ([`MSE_UNDEFINED`]).
+    pub mse: f64,
+    /// Fraction of the steps the bit was off the rock (lift-off), 1.
+    pub bit_bounce_fraction: f64,
 }
 
 impl RgdStatistics {
     pub fn new(radius: f64) -> Self {
         RgdStatistics {
             area: std::f64::consts::PI * radius * radius,
-            first: [f64::NAN; 2],
-            last: [f64::NAN; 2],
+            origin: [f64::NAN; 2],
+            sums: [0.0; 4],
             wob_sum: 0.0,
             tob_sum: 0.0,
             lift_off_steps: 0,
+            steps: 0,
         }
     }
 
     fn push(&mut self, time: f64, view: &bitbounce_integrator::RgdView) {
-        if self.first[0].is_nan() {
-            self.first = [time, view.advance];
+        if self.origin[0].is_nan() {
+            self.origin = [time, view.advance];
         }
-        self.last = [time, view.advance];
+        let (tau, v) = (time - self.origin[0], view.advance - self.origin[1]);
+        for (sum, term) in self.sums.iter_mut().zip([tau, v, tau * tau, tau * v]) {
+            *sum += term;
+        }
+        self.steps += 1;
         self.wob_sum += view.step.wob;
         self.tob_sum += view.step.tob;
         self.lift_off_steps += u64::from(view.step.contact == bitbounce_integrator::rgd::Contact::LiftOff);
     }
 
-    /// Mean ROP from the bit's advance over the steady part, m/s.
+    /// Mean ROP over the steady part, m/s: the least-squares slope of the
+    /// bit's advance `u_b(t) ≈ u₀ + V t`,
+    /// `V = (N Στv − Στ Σv)/(N Στ² − (Στ)²)` (τ, v from the first steady
+    /// step). Not the end-to-end difference `Δu_b/Δt`: under bit bounce
+    /// and stick-slip u_b swings by far more than the window's advance
+    /// (on rgd-vertical.toml at 50 rpm some 0.3 m against V₀ ≈ 2 cm/s),
+    /// and the difference of two points of the swing, over a few
+    /// periods, came out negative; the slope's error from a bounded swing
+    /// falls as 1/T² instead of 1/T. NaN with fewer than two steps.
     pub fn rop_mean(&self) -> f64 {
-        (self.last[1] - self.first[1]) / (self.last[0] - self.first[0])
+        let n = self.steps as f64;
+        let [st, sv, stt, stv] = self.sums;
+        let spread = n * stt - st * st;
+        if self.steps < 2 || spread <= 0.0 {
+            return f64::NAN;
+        }
+        (n * stv - st * sv) / spread
     }
 
-    /// Mechanical specific energy `MSE = W/A + ω T/(A·ROP)` (Teale), Pa,
-    /// from the means over `steps` steady steps at mean bit speed `omega`
-    /// (rad/s; 2π·RPM in rev/s).
-    pub fn mse(&self, steps: u64, omega: f64) -> f64 {
-        let n = steps as f64;
+    /// The figures of the steady part with the bit's mean angular velocity
+    /// `omega` (rad/s) over the same steps.
+    pub fn figures(&self, omega: f64) -> RgdFigures {
+        let n = self.steps as f64;
+        let rop_mean = self.rop_mean();
         let (wob, tob) = (self.wob_sum / n, self.tob_sum / n);
-        wob / self.area + omega * tob / (self.area * self.rop_mean())
+        let mse = bitbounce_analytic::mechanical_specific_energy(wob, tob, omega, rop_mean, self.area);
+        RgdFigures {
+            rop_mean,
+            mse: mse.unwrap_or(f64::NAN),
+            bit_bounce_fraction: if self.steps == 0 { f64::NAN } else { self.lift_off_steps as f64 / n },
+        }
     }
 }
 
 impl Persist for RgdStatistics {
     fn persist(&mut self, state: &mut dyn StateVisitor) -> Result<(), StateError> {
-        let mut values = [self.first[0], self.first[1], self.last[0], self.last[1], self.wob_sum, self.tob_sum];
-        state.f64s("first_last_wob_tob", &mut values)?;
-        [self.first[0], self.first[1], self.last[0], self.last[1], self.wob_sum, self.tob_sum] = values;
+        let mut values = [self.origin[0], self.origin[1], self.wob_sum, self.tob_sum];
+        state.f64s("origin_wob_tob", &mut values)?;
+        [self.origin[0], self.origin[1], self.wob_sum, self.tob_sum] = values;
+        state.f64s("advance_fit_sums", &mut self.sums)?;
+        state.u64("steps", &mut self.steps)?;
         state.u64("lift_off_steps", &mut self.lift_off_steps)
     }
 }

@@ -192,6 +192,13 @@ pub fn explicit_stepper(prepared: &Prepared) -> ExplicitStepper {
         stepper = stepper.with_torsion(&chain, setup, model.bit.wob);
         if let Some((law, steady)) = rgd_of(model) {
             stepper = stepper.with_rgd(law, model.bit.wob, steady.rop);
+            // `bit.rgd.initial_kick`: the whole string moving down at the kick.
+            let kick = law.parameters.initial_kick;
+            if kick != 0.0 {
+                let current = stepper.displacement().to_vec();
+                let previous: Vec<f64> = current.iter().map(|u| u - kick * plan.dt).collect();
+                stepper.set_initial_levels(&previous, &current);
+            }
         }
     }
     if model.output.energy {

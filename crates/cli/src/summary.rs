@@ -447,10 +447,11 @@ pub fn torsion_attributes(torsion: &crate::recorder::TorsionStatistics) -> Vec<(
         ("bit_angular_velocity_mean".into(), AttrValue::F64(torsion.omega_mean())),
     ];
     if let Some(rgd) = &torsion.rgd {
+        let figures = rgd.figures(torsion.omega_mean());
         attributes.extend([
-            ("rgd_rop_mean".into(), AttrValue::F64(rgd.rop_mean())),
-            ("mse".into(), AttrValue::F64(rgd.mse(torsion.steps, torsion.omega_mean()))),
-            ("bit_bounce_fraction".into(), AttrValue::F64(rgd.lift_off_steps as f64 / torsion.steps as f64)),
+            ("rgd_rop_mean".into(), AttrValue::F64(figures.rop_mean)),
+            ("mse".into(), AttrValue::F64(figures.mse)),
+            ("bit_bounce_fraction".into(), AttrValue::F64(figures.bit_bounce_fraction)),
         ]);
     }
     attributes
@@ -468,12 +469,17 @@ pub fn print_torsion(torsion: &crate::recorder::TorsionStatistics, part: &str) {
         torsion.omega_mean() * rpm
     );
     if let Some(rgd) = &torsion.rgd {
+        let figures = rgd.figures(torsion.omega_mean());
+        let mse = if figures.mse.is_nan() {
+            crate::recorder::MSE_UNDEFINED.to_string()
+        } else {
+            format!("MSE {:.4e} Pa", figures.mse)
+        };
         outln!(
-            "RGD bit ({part}): mean ROP {:.4e} m/s ({:.1} m/h) from the bit's advance, MSE {:.4e} Pa, off the rock {:.2}% of the time",
-            rgd.rop_mean(),
-            rgd.rop_mean() * 3600.0,
-            rgd.mse(torsion.steps, torsion.omega_mean()),
-            100.0 * rgd.lift_off_steps as f64 / torsion.steps as f64
+            "RGD bit ({part}): mean ROP {:.4e} m/s ({:.1} m/h, the slope of the bit's advance), {mse}, off the rock {:.2}% of the time",
+            figures.rop_mean,
+            figures.rop_mean * 3600.0,
+            100.0 * figures.bit_bounce_fraction
         );
     }
 }

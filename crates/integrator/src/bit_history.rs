@@ -4,11 +4,15 @@
 //! fourth order in the step, above the explicit scheme's second), and the
 //! state-dependent delay `t_n` solving `φ_b(t) − φ_b(t − t_n) = 2π/n`.
 //!
-//! The delay search scans the samples from the newest back for the first
-//! interval whose angles bracket the target `φ_b(t) − 2π/n` (so with
-//! backward rotation it finds the most recent time the bit was there), then
-//! solves the interval's cubic for the time by safeguarded Newton
-//! (bisection whenever a Newton step leaves the bracket) to rounding.
+//! The delay search finds the newest interval whose angles bracket the
+//! target `φ_b(t) − 2π/n` (so with backward rotation it finds the most
+//! recent time the bit was there) — by bisection inside the history's
+//! monotone stretches of φ_b, newest stretch first ([`stretches`]), the
+//! interval a scan from the newest sample back would find (tested equal)
+//! in O(stretches + log samples) instead of O(samples): a stuck bit's
+//! delay grows with the time stuck, and the scan with it — then solves the
+//! interval's cubic for the time by safeguarded Newton (bisection whenever
+//! a Newton step leaves the bracket) to rounding.
 //!
 //! Memory: a sample is dropped once the one after it has turned more than
 //! two blade spacings, `2·2π/n`, behind the largest angle reached — the
@@ -17,8 +21,11 @@
 //! (the bit turned back by more than that) is an error naming the cause,
 //! never a silent extrapolation.
 
+mod stretches;
+
 use bitbounce_state::{StateError, StateVisitor, VisitorExt};
 use std::collections::VecDeque;
+use stretches::Stretches;
 
 /// One sample of the bit's motion.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -59,6 +66,10 @@ pub struct BitHistory {
     samples: VecDeque<BitSample>,
     /// The largest angle reached, rad.
     angle_max: f64,
+    /// Absolute index (from the first sample ever) of `samples[0]`.
+    first: u64,
+    /// The monotone stretches of the finished intervals.
+    stretches: Stretches,
 }
 
 /// Cubic Hermite on `[a, b]` of values `(ya, yb)` and slopes `(sa, sb)` at
@@ -82,6 +93,8 @@ impl BitHistory {
             spacing: std::f64::consts::TAU / f64::from(blades.max(1)),
             samples: VecDeque::new(),
             angle_max: f64::NEG_INFINITY,
+            first: 0,
+            stretches: Stretches::default(),
         }
     }
 
@@ -127,10 +140,26 @@ impl BitHistory {
     /// reach any more (see the module doc).
     pub fn push(&mut self, sample: BitSample) {
         self.angle_max = self.angle_max.max(sample.angle);
+        // The newest interval is final now (its end no longer corrected).
+        let n = self.samples.len();
+        if n >= 2 {
+            let index = self.first + (n - 2) as u64;
+            self.stretches.finish(index, self.samples[n - 2].angle, self.samples[n - 1].angle);
+        }
         self.samples.push_back(sample);
         let floor = self.angle_max - 2.0 * self.spacing;
         while self.samples.len() > 2 && self.samples[1].angle < floor {
             self.samples.pop_front();
+            self.first += 1;
+        }
+        self.stretches.drop_before(self.first);
+    }
+
+    /// The stretches rebuilt from the kept samples (after a restore).
+    fn rebuild_stretches(&mut self) {
+        self.stretches.clear();
+        for k in 0..self.samples.len().saturating_sub(2) {
+            self.stretches.finish(self.first + k as u64, self.samples[k].angle, self.samples[k + 1].angle);
         }
     }
 
@@ -141,6 +170,8 @@ impl BitHistory {
     /// the run stops with the cause).
     pub fn fill_steady(&mut self, t_end: f64, dt: f64, u_end: f64, v: f64, phi_end: f64, omega: f64) {
         self.samples.clear();
+        self.stretches.clear();
+        self.first = 0;
         self.angle_max = f64::NEG_INFINITY;
         if !(omega > 0.0 && dt > 0.0) {
             self.push(BitSample {
@@ -183,17 +214,41 @@ impl BitHistory {
             return Ok(None);
         }
         let target = angle - self.spacing;
-        for k in (0..n - 1).rev() {
-            let (a, b) = (self.samples[k], self.samples[k + 1]);
-            let (low, high) = (a.angle.min(b.angle), a.angle.max(b.angle));
-            if target < low || target > high || low == high {
-                continue;
+        match self.bracketing_interval(target) {
+            Some(k) => {
+                let t = self.solve_interval(k, target);
+                let (u, _, _) = self.at(k, t);
+                Ok(Some(Delayed { delay: time - t, displacement: u }))
             }
-            let t = self.solve_interval(k, target);
-            let (u, _, _) = self.at(k, t);
-            return Ok(Some(Delayed { delay: time - t, displacement: u }));
+            None => Err(HistoryError::Exhausted { angle, oldest: self.samples[0].angle }),
         }
-        Err(HistoryError::Exhausted { angle, oldest: self.samples[0].angle })
+    }
+
+    /// Whether interval k's ends bracket `target` with distinct angles.
+    fn brackets(&self, k: usize, target: f64) -> bool {
+        let (a, b) = (self.samples[k].angle, self.samples[k + 1].angle);
+        let (low, high) = (a.min(b), a.max(b));
+        low < high && (low..=high).contains(&target)
+    }
+
+    /// The newest interval bracketing `target`: the newest (still
+    /// corrected) one, then the finished ones by their stretches.
+    fn bracketing_interval(&self, target: f64) -> Option<usize> {
+        let n = self.samples.len();
+        if self.brackets(n - 2, target) {
+            return Some(n - 2);
+        }
+        if n < 3 {
+            return None;
+        }
+        self.stretches.find(target, self.first, n - 2, &|k| self.samples[k].angle)
+    }
+
+    /// The scan the stretches replace: newest interval first, the first
+    /// bracketing `target` (the tests hold the two equal).
+    #[cfg(test)]
+    fn scanned_interval(&self, target: f64) -> Option<usize> {
+        (0..self.samples.len() - 1).rev().find(|&k| self.brackets(k, target))
     }
 
     /// The time in interval k where the Hermite φ equals `target` (its ends
@@ -253,6 +308,8 @@ impl BitHistory {
                     angular_velocity: c[4],
                 })
                 .collect();
+            self.first = 0;
+            self.rebuild_stretches();
         }
         Ok(())
     }
@@ -381,5 +438,60 @@ mod tests {
         sampled(&mut history, 1e-2, 1000, |t| (5.0 * t, 5.0));
         let angle = 50.0 - 2.5 * history.spacing();
         assert!(matches!(history.delayed(10.0, angle), Err(HistoryError::Exhausted { .. })));
+    }
+
+    /// The stretch search finds the interval of the linear scan on
+    /// histories with forward and backward rotation, stick plateaus and
+    /// targets equal to stored angles (a small LCG: deterministic), every
+    /// query over the whole kept history, through pushes that drop old
+    /// samples and through a persist round trip.
+    #[test]
+    fn the_stretch_search_finds_the_interval_of_the_linear_scan() {
+        let mut seed = 12345u64;
+        let mut next = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut history = BitHistory::new(3);
+        let (mut angle, mut checked) = (0.0, 0u32);
+        for step in 0..6000 {
+            // Mostly forward, plateaus (stuck), some backward stretches; angles on a grid of
+            // 1/64 rad so equal values recur.
+            let r = next();
+            let change = if r < 0.2 {
+                0.0
+            } else if r < 0.3 {
+                -1.0 / 64.0
+            } else {
+                (1.0 + (4.0 * next()).floor()) / 64.0
+            };
+            angle += change;
+            history.push(BitSample {
+                time: step as f64,
+                displacement: 0.0,
+                velocity: 0.0,
+                angle,
+                angular_velocity: 0.0,
+            });
+            if history.len() < 2 {
+                continue;
+            }
+            for target in history.samples.iter().map(|s| s.angle).chain((0..5).map(|_| angle - 2.5 * next())) {
+                for t in [target, target + 1.0 / 128.0] {
+                    assert_eq!(history.bracketing_interval(t), history.scanned_interval(t), "step {step}, target {t}");
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 100_000, "{checked} queries");
+        // The stretches rebuilt on restore answer alike.
+        let mut save = bitbounce_state::Save::default();
+        history.clone().persist(&mut save, "h").unwrap();
+        let mut restored = BitHistory::new(3);
+        restored.persist(&mut bitbounce_state::Restore { record: &save.record }, "h").unwrap();
+        for k in 0..history.len() {
+            let target = history.samples[k].angle;
+            assert_eq!(restored.bracketing_interval(target), history.bracketing_interval(target));
+        }
     }
 }

@@ -74,6 +74,11 @@ pub struct RgdParameters {
     pub friction: f64,
     /// Bit geometry factor γ (`geometry`, default 1).
     pub geometry: f64,
+    /// Not the law's: a downward velocity given to the whole string at
+    /// t = 0, m/s (`initial_kick`, default 0: the run starts exactly in
+    /// steady drilling and a linearly unstable state grows only from
+    /// rounding). A sweep's regime map kicks every case alike.
+    pub initial_kick: f64,
 }
 
 /// What [`read_bit_laws`] reads from `[bit]`.
@@ -242,7 +247,12 @@ fn read_rgd(t: &mut TableReader, problems: &Problems) -> Option<RgdParameters> {
     if let Some(g) = geometry {
         problems.keep(t.require("geometry", g >= 0.0, "must not be negative"));
     }
+    let kick = problems.keep(t.optional_quantity("initial_kick", D::VELOCITY)).map(|k| k.unwrap_or(0.0));
+    if let Some(k) = kick {
+        problems.keep(t.require("initial_kick", k.is_finite(), "must be finite"));
+    }
     Some(RgdParameters {
+        initial_kick: kick?,
         blades: blades?,
         intrinsic_specific_energy: energy?,
         cutting_ratio: ratio?,
@@ -391,6 +401,7 @@ mod tests {
                 wear_flat_length: 1e-3,
                 friction: 0.6,
                 geometry: 1.0,
+                initial_kick: 0.0,
             })
         );
     }

@@ -18,7 +18,9 @@
 //! is a [`PlotError`] naming the file and, for a file that lacks what was asked,
 //! what it has.
 
+mod boundary;
 mod contour;
+mod dimensionless;
 mod energy;
 mod error;
 mod figure;
@@ -98,6 +100,14 @@ pub struct PlotOptions {
     pub labels: bool,
     /// `*_profile` figures of `/profiles`: the times drawn, s.
     pub at: Vec<f64>,
+    /// Sweep heat maps: a curve drawn over the cells from this CSV file
+    /// (header: the two varied keys; points in their stored units).
+    pub boundary: Option<PathBuf>,
+    /// The curve's legend entry (default "linear stability boundary").
+    pub boundary_label: Option<String>,
+    /// Sweep heat maps of an RGD sweep over `bit.rpm` and `bit.wob`: the
+    /// axes in the 2007 paper's groups ω₀t_* and δ₀ = d₀/L_*.
+    pub dimensionless: bool,
 }
 
 impl Default for PlotOptions {
@@ -114,6 +124,9 @@ impl Default for PlotOptions {
             title: None,
             labels: false,
             at: Vec::new(),
+            boundary: None,
+            boundary_label: None,
+            dimensionless: false,
         }
     }
 }
@@ -186,6 +199,15 @@ pub fn plot(inputs: &[PathBuf], output: &Path, options: &PlotOptions) -> Result<
         FileKind::Modes => modes::plan(&sources, options)?,
         FileKind::TorqueDrag => torque_drag::plan(&sources, options)?,
     };
+    let heat = matches!(plan.picture, Picture::Heat(_));
+    for (given, flag) in [(options.boundary.is_some(), "--boundary"), (options.dimensionless, "--dimensionless")] {
+        if given && !heat {
+            return Err(PlotError::Option(format!(
+                "{flag} draws on a sweep's heat map (two varied parameters); {} gives a line figure",
+                inputs[0].display()
+            )));
+        }
+    }
     if let Some(title) = &options.title {
         match &mut plan.picture {
             Picture::Lines(figure) => figure.caption = title.clone(),
@@ -231,6 +253,9 @@ fn check_options(inputs: &[PathBuf], options: &PlotOptions) -> Result<(), PlotEr
         if from >= to {
             return Err(PlotError::Option(format!("--from {from} s is not before --to {to} s")));
         }
+    }
+    if options.boundary_label.is_some() && options.boundary.is_none() {
+        return Err(PlotError::Option("--boundary-label labels a --boundary curve; give --boundary FILE.csv".into()));
     }
     if options.rpm_max.is_some_and(|r| r <= 0.0) {
         return Err(PlotError::Option("--rpm-max must be positive".into()));

@@ -38,6 +38,9 @@ pub(crate) fn quantity(name: &str) -> (String, LengthScale) {
         "stick_slip_severity" => plain("stick-slip severity (ω_max − ω_min)/2ω_mean"),
         "bit_rpm_min" => plain("least bit RPM"),
         "bit_rpm_max" => plain("largest bit RPM"),
+        "bit_bounce_fraction" => plain("fraction of time the bit is off the rock"),
+        "mse" => plain("mechanical specific energy"),
+        "rgd_rop_mean" => (String::from("mean ROP (bit's advance)"), LengthScale::Penetration),
         other => {
             let scale = if other.contains("amplitude") || other.contains("displacement") {
                 LengthScale::Vibration

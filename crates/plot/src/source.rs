@@ -268,10 +268,16 @@ pub(crate) fn describe_run(
     if free("bit.wob") {
         facts.push(format!("WOB0\u{a0}{}", shown(bit.wob, "N", LengthScale::Geometry)));
     }
-    if free("bit.amplitude") {
+    // The RGD law cuts the rock itself: no prescribed surface (a0) to name.
+    let rgd = matches!(bit.model, bitbounce_model::BitModel::Rgd(_));
+    if rgd {
+        facts.push("RGD bit–rock law".into());
+    } else if free("bit.amplitude") {
         facts.push(format!("a0\u{a0}{}", shown(bit.amplitude, "m", LengthScale::Vibration)));
     }
-    if free("shock_sub.stiffness") {
+    if rgd && model.shock_sub.is_none() {
+        // Nothing to say: the RGD string has no shock sub unless it names one.
+    } else if free("shock_sub.stiffness") {
         facts.push(match &model.shock_sub {
             Some(sub) => format!("shock sub K {}", shown(sub.stiffness, "N/m", LengthScale::Geometry)),
             None => "no shock sub".into(),

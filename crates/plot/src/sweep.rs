@@ -28,7 +28,7 @@ const PARAMETERS: &str = "/sweep/parameters/";
 const ANALYTIC: &str = "/sweep/analytic/";
 
 /// Quantities that are fractions (0 … 1): their heat maps' colour scale is the whole range.
-const FRACTIONS: [&str; 3] = ["lift_off_fraction", "settled", "stick_fraction"];
+const FRACTIONS: [&str; 4] = ["lift_off_fraction", "settled", "stick_fraction", "bit_bounce_fraction"];
 
 /// Most series a line figure takes before it asks for a heat map.
 const MAX_SERIES: usize = 12;
@@ -524,14 +524,26 @@ fn heat_map(source: &Source, table: &Table, x: usize, what: &str, options: &Plot
         (None, None) => return Err(missing_quantity(source, what)),
     };
     let config = source.config();
-    let axis = |i: usize| {
+    let axis = |i: usize| -> Result<(String, Axis), PlotError> {
+        if options.dimensionless {
+            let other = 1 - i;
+            let case = |j: usize, k: usize| {
+                let mut indices = vec![0; 2];
+                (indices[i], indices[other]) = (j, k);
+                table.case(&indices)
+            };
+            let key = &table.parameters[i].key;
+            let (label, values) = crate::dimensionless::axis(source, key, table.shape[i], table.shape[other], &case)?;
+            let texts = values.iter().map(|v| short_number(*v)).collect();
+            return Ok((label, Axis::of(&values, texts)));
+        }
         let (name, scale) = names::parameter(&table.parameters[i].key, config.as_ref());
         let unit = display_unit(&table.parameters[i].units, scale, options.units);
         let texts = (0..table.shape[i]).map(|j| table.value_text(i, j, &unit, false)).collect::<Vec<_>>();
         let shown: Vec<f64> = (0..table.shape[i]).map(|j| unit.show(table.axis_value(i, j))).collect();
-        (unit.axis_label(&name), Axis::of(&shown, texts))
+        Ok((unit.axis_label(&name), Axis::of(&shown, texts)))
     };
-    let ((x_label, x_axis), (y_label, y_axis)) = (axis(x), axis(y));
+    let ((x_label, x_axis), (y_label, y_axis)) = (axis(x)?, axis(y)?);
     let (name, scale) = names::quantity(what);
     let unit = display_unit(&units, scale, options.units);
     // Per-case values in the map's order: row (y) by row, columns along x.
@@ -549,7 +561,19 @@ fn heat_map(source: &Source, table: &Table, x: usize, what: &str, options: &Plot
     };
     let cells = in_rows(&values).into_iter().map(|v| unit.show(v)).collect();
     let keys = |i: usize| (table.parameters[i].key.as_str(), table.shape[i]);
-    let overlay = crate::onset::overlay(source, keys(x), keys(y), &in_rows)?;
+    let cells_of = |i: usize| (0..table.shape[i]).map(|j| table.axis_value(i, j)).collect::<Vec<f64>>();
+    let rgd = source.model().is_some_and(|m| matches!(m.bit.model, bitbounce_model::BitModel::Rgd(_)));
+    let overlay = match &options.boundary {
+        Some(path) => {
+            let label = options.boundary_label.as_deref().unwrap_or(crate::boundary::DEFAULT_LABEL);
+            let (xs, ys) = (cells_of(x), cells_of(y));
+            let (x_key, y_key) = (keys(x).0, keys(y).0);
+            Some(crate::boundary::overlay(path, label, (x_key, &xs), (y_key, &ys))?)
+        }
+        // The lift-off onset is the lobed bit's (|ΔWOB|·a0 = WOB0): not the RGD law's.
+        None if rgd => None,
+        None => crate::onset::overlay(source, keys(x), keys(y), &in_rows)?,
+    };
     let source_words = if analytic { " (analytic)" } else { "" };
     let title = crate::source::legend_labels(std::slice::from_ref(source), options.units).remove(0);
     Ok(HeatMap {

@@ -91,6 +91,18 @@ impl RgdBit {
     }
 }
 
+/// Mechanical specific energy (Teale 1965) `MSE = W/A + ω T/(A V)`, Pa:
+/// the work the bit does per unit volume of rock removed, from the weight
+/// on bit `wob` (N), the torque on bit `tob` (N·m), the bit's angular
+/// velocity `omega` (rad/s, = 2π·RPM with RPM in rev/s), its rate of
+/// penetration `rop` (m/s) and the bit's face area `area` (m², πa²).
+/// `None` when `rop ≤ 0` (or any input is not finite): no rock was removed,
+/// so there is no energy per volume — never a negative or infinite one.
+pub fn mechanical_specific_energy(wob: f64, tob: f64, omega: f64, rop: f64, area: f64) -> Option<f64> {
+    let finite = [wob, tob, omega, rop, area].iter().all(|v| v.is_finite());
+    (finite && rop > 0.0 && area > 0.0).then(|| wob / area + omega * tob / (area * rop))
+}
+
 /// Steady drilling at constant WOB and angular velocity.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SteadyDrilling {
@@ -108,6 +120,18 @@ pub struct SteadyDrilling {
     pub contact_force: f64,
     /// Delay t_n = 2π/(n ω₀), s.
     pub delay: f64,
+}
+
+impl SteadyDrilling {
+    /// Its mechanical specific energy ([`mechanical_specific_energy`]) on
+    /// the face of a bit of radius `radius` (m), Pa; `None` without
+    /// penetration (W₀ ≤ σal). In closed form
+    /// `W₀/(πa²) + ε + μγσl/d₀`: the cutting part of the torque costs ε per
+    /// volume, the flats' friction `μγσl/d₀`.
+    pub fn mechanical_specific_energy(&self, radius: f64) -> Option<f64> {
+        let area = std::f64::consts::PI * radius * radius;
+        mechanical_specific_energy(self.wob, self.tob, self.angular_velocity, self.rop, area)
+    }
 }
 
 /// The steady drilling state of `bit` under WOB `wob` (N) turning at

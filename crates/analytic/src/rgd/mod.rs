@@ -16,6 +16,6 @@ mod stability;
 #[cfg(test)]
 mod tests;
 
-pub use law::{steady_drilling, RgdBit, SteadyDrilling};
+pub use law::{mechanical_specific_energy, steady_drilling, RgdBit, SteadyDrilling};
 pub use roots::{laplace_roots, zeros_in_box, LaplaceRoot};
 pub use stability::{distributed_roots, Linearised, RigidString};

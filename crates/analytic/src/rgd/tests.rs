@@ -332,3 +332,25 @@ fn root_search_is_complete_in_a_box_by_the_argument_principle() {
         assert_eq!(single, Some(1), "ω₀ {omega0}: {r:?}");
     }
 }
+
+/// Teale's MSE of the steady state is the law's closed form
+/// `W₀/(πa²) + ε + μγσl/d₀` (the cutting torque costs ε per volume, the
+/// flats' friction μγσl/d₀); without penetration (W₀ ≤ σal) or with a
+/// negative ROP there is none. Rounding only (a few products: 1e-14).
+#[test]
+fn steady_mse_is_the_closed_form_and_undefined_without_penetration() {
+    let b = bit();
+    let (wob, omega) = (100e3, 12.0);
+    let steady = steady_drilling(&b, wob, omega).unwrap();
+    let d0 = (wob - b.contact_strength * b.radius * b.wear_flat_length)
+        / (b.cutting_ratio * b.intrinsic_specific_energy * b.radius);
+    let closed = wob / (PI * b.radius * b.radius)
+        + b.intrinsic_specific_energy
+        + b.friction * b.geometry * b.contact_strength * b.wear_flat_length / d0;
+    let mse = steady.mechanical_specific_energy(b.radius).unwrap();
+    assert!((mse - closed).abs() <= 1e-14 * closed, "{mse} vs {closed}");
+    // Below σal = 7.2 kN the flats carry the WOB: no rock is removed.
+    assert_eq!(steady_drilling(&b, 5e3, omega).unwrap().mechanical_specific_energy(b.radius), None);
+    assert_eq!(mechanical_specific_energy(wob, 1e3, omega, -1e-3, 0.03), None);
+    assert_eq!(mechanical_specific_energy(wob, 1e3, omega, f64::NAN, 0.03), None);
+}

@@ -78,7 +78,7 @@ pub fn shown_column(quantity: &str, units: &str, values: Vec<f64>) -> (String, V
     }
     let scale = if quantity.contains("displacement") || quantity.contains("amplitude") {
         LengthScale::Vibration
-    } else if quantity.starts_with("rop") {
+    } else if quantity.starts_with("rop") || quantity.starts_with("rgd_rop") {
         LengthScale::Penetration
     } else {
         LengthScale::Geometry

@@ -54,6 +54,19 @@ pub struct PlotArgs {
     /// `*_profile` figures: the times to draw, s, comma-separated (e.g. --at 1.5,3).
     #[arg(long, value_name = "T,…", value_delimiter = ',', allow_negative_numbers = true)]
     pub at: Vec<f64>,
+    /// Sweep heat map: draw the curve of this CSV file over the cells (a
+    /// header naming the two varied keys, then one point a line in their
+    /// stored units; a blank line starts a new piece) — e.g. the linear
+    /// stability boundary from `bitbounce stability`.
+    #[arg(long, value_name = "FILE.csv")]
+    pub boundary: Option<PathBuf>,
+    /// The --boundary curve's legend entry.
+    #[arg(long, value_name = "TEXT")]
+    pub boundary_label: Option<String>,
+    /// Sweep heat map of an RGD sweep over bit.rpm and bit.wob: the axes in
+    /// the 2007 paper's groups ω₀t_* and δ₀ = d₀/L_* (as `check` prints them).
+    #[arg(long)]
+    pub dimensionless: bool,
     /// Print each file's kind and what it can plot; draw nothing.
     #[arg(long)]
     pub list: bool,
@@ -98,6 +111,9 @@ pub fn plot(args: PlotArgs) -> Result<(), Failure> {
         title: args.title,
         labels: args.labels,
         at: args.at,
+        boundary: args.boundary,
+        boundary_label: args.boundary_label,
+        dimensionless: args.dimensionless,
     };
     // The figure is drawn into its file: a signal removes it.
     let drawing = crate::interrupt::remove_on_signal(&output);

@@ -82,6 +82,11 @@ impl RgdReport {
         }))
     }
 
+    /// The group named `name` (as listed in `groups`), NaN for a name not there.
+    pub fn group(&self, name: &str) -> f64 {
+        self.groups.iter().find(|(n, _, _)| *n == name).map_or(f64::NAN, |(_, _, v)| *v)
+    }
+
     pub fn print(&self) {
         let s = &self.steady;
         let force = |v: f64| units::text(v, "N", LengthScale::Geometry, 4);

@@ -24,7 +24,7 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The time-domain figures of a case, with their units, in column order.
-pub const QUANTITIES: [(&str, &str); 29] = [
+pub const QUANTITIES: [(&str, &str); 34] = [
     ("amplitude_top", "m"),
     ("amplitude_collar_bottom", "m"),
     ("amplitude_bit", "m"),
@@ -58,6 +58,19 @@ pub const QUANTITIES: [(&str, &str); 29] = [
     ("stick_slip_severity", "1"),
     ("bit_rpm_min", "rpm"),
     ("bit_rpm_max", "rpm"),
+    // `bit.model = "rgd"`: the law over the same steps, as the run summary
+    // has them (`RgdStatistics::figures`; NaN for another bit): the
+    // fraction of steps off the rock, Teale's MSE (NaN when the mean ROP
+    // is not positive) and the mean ROP (slope of the bit's advance).
+    ("bit_bounce_fraction", "1"),
+    ("mse", "Pa"),
+    ("rgd_rop_mean", "m/s"),
+    // The case's dimensionless groups of the 2007 paper, as `check` prints
+    // them (`RgdReport`, NaN for another bit): the scaled speed ω₀t_* and
+    // the scaled depth of cut δ₀ = d₀/L_* of its steady drilling — the
+    // axes of the dimensionless regime map (`plot --dimensionless`).
+    ("scaled_speed", "1"),
+    ("scaled_depth_of_cut", "1"),
 ];
 
 /// The analytic figures, with their units, in column order.
@@ -303,6 +316,11 @@ pub fn run_case(prepared: &Prepared, settings: &SweepSettings, interrupt: &Atomi
         torsion(|t| t.severity()),
         torsion(|t| t.omega_min * RAD_PER_S_TO_RPM),
         torsion(|t| t.omega_max * RAD_PER_S_TO_RPM),
+        torsion(|t| t.rgd.as_ref().map_or(f64::NAN, |rgd| rgd.figures(t.omega_mean()).bit_bounce_fraction)),
+        torsion(|t| t.rgd.as_ref().map_or(f64::NAN, |rgd| rgd.figures(t.omega_mean()).mse)),
+        torsion(|t| t.rgd.as_ref().map_or(f64::NAN, |rgd| rgd.figures(t.omega_mean()).rop_mean)),
+        rgd_group(model, "scaled speed"),
+        rgd_group(model, "scaled depth of cut"),
     ];
     let analytic = settings.analytic.then(|| {
         let omega = model.bit.excitation_angular_frequency();
@@ -320,6 +338,14 @@ pub fn run_case(prepared: &Prepared, settings: &SweepSettings, interrupt: &Atomi
         }
     });
     Some(CaseResult { time_domain, analytic, failure })
+}
+
+/// The dimensionless group `name` of an RGD case's steady drilling, as
+/// `check` prints it; NaN for another bit or one with no steady state.
+fn rgd_group(model: &bitbounce_model::Model, name: &str) -> f64 {
+    let torsion = crate::commands::torsion_report::torsion_of(model).ok().flatten();
+    let report = torsion.and_then(|t| crate::commands::rgd_report::RgdReport::of(model, &t)).and_then(Result::ok);
+    report.map_or(f64::NAN, |r| r.group(name))
 }
 
 /// rad/s to rpm.

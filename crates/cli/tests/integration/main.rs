@@ -20,6 +20,7 @@ mod probes;
 mod profiles;
 mod rgd;
 mod rgd_energy;
+mod rgd_map;
 mod rgd_rigid;
 mod rgd_torsional;
 mod robustness;

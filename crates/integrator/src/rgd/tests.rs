@@ -17,6 +17,7 @@ fn law() -> RgdLaw {
             wear_flat_length: 1.2e-3,
             friction: 0.6,
             geometry: 1.0,
+            initial_kick: 0.0,
         },
         radius: 0.1,
     }
