@@ -78,10 +78,12 @@ validate: deps
 	$(CARGO) run --release -q -p bitbounce -- validate --report validation/REPORT.md --overwrite
 
 ## make figures: the seed paper's figures 3a-5b for both readings of Table 1,
-## and validation/paper/README.md with its claims beside ours.
+## and validation/paper/README.md with its claims beside ours; the RGD regime
+## maps (WOB x RPM and dimensionless, stability boundary over them) in validation/rgd/.
 figures: deps
 	$(CARGO) build --release -p bitbounce
 	BIN=$(BIN) bash validation/paper/make_figures.sh
+	BIN=$(BIN) bash validation/rgd/make_maps.sh
 
 ## make install PREFIX=… (default /usr/local; DESTDIR honoured): the binary in
 ## bin/, its manual pages in share/man/man1, and bash, zsh and fish completions.

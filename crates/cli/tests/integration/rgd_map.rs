@@ -41,7 +41,7 @@ fn lower_critical_rpm() -> f64 {
 
 /// The map puts one speed 10 % above the lower critical speed Ω_c ≈ 137.4
 /// rpm (stable: the run, started in steady drilling, stays there) and one
-/// at 60 rpm, far below it (`stability` says unstable, growth fast enough
+/// at 40 rpm, far below it (`stability`: unstable, growth +1.3/s, fast enough
 /// to reach lift-off and stick within the first 20 s), at 100 and 120 kN.
 /// Stable cases: bounce and stick fractions exactly 0, the mean ROP the
 /// closed form V₀ = d₀Ω/2π and MSE the closed form
@@ -53,12 +53,12 @@ fn lower_critical_rpm() -> f64 {
 fn a_map_across_the_linear_boundary_bounces_only_on_the_unstable_side() {
     let rpm_c = lower_critical_rpm();
     let stable_rpm = 1.1 * rpm_c;
-    for (rpm, wob, stable) in [(stable_rpm, 100.0, true), (stable_rpm, 120.0, true), (60.0, 100.0, false)] {
+    for (rpm, wob, stable) in [(stable_rpm, 100.0, true), (stable_rpm, 120.0, true), (40.0, 100.0, false)] {
         let doc = stability(&["--set", &format!("bit.rpm={rpm}"), "--set", &format!("bit.wob={wob} kN")]);
         assert_eq!(doc["stable"], stable, "{rpm} rpm, {wob} kN: {doc}");
     }
     let dir = tempfile::tempdir().unwrap();
-    let file = sweep(dir.path(), &format!("60,{stable_rpm}"), "100 kN,120 kN");
+    let file = sweep(dir.path(), &format!("40,{stable_rpm}"), "100 kN,120 kN");
     let reader = RunReader::open(&file).unwrap();
     for (name, units) in [
         ("bit_bounce_fraction", "1"),
