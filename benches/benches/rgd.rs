@@ -20,27 +20,43 @@ fn config() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../configs/rgd-vertical.toml")
 }
 
-/// The bench's two runs: (name, prepared).
-fn cases() -> [(&'static str, Prepared); 2] {
-    let common = ["bit.rpm=60", "simulation.duration=10 s"];
-    let rgd: Vec<String> = common.iter().map(|s| s.to_string()).collect();
-    let mut stribeck = rgd.clone();
-    stribeck.extend(
-        [
-            "bit.model=\"lobes\"",
-            "bit.torque_law=\"coulomb_stribeck\"",
-            "bit.static_friction=0.8",
-            "bit.dynamic_friction=0.5",
-            "bit.stribeck_velocity=40",
-        ]
-        .map(String::from),
-    );
-    let load = |sets: &[String]| prepare(&config(), sets).unwrap_or_else(|e| panic!("{}", e.message()));
-    [("axial+torsional (Stribeck)", load(&stribeck)), ("rgd", load(&rgd))]
+/// rgd-vertical.toml with the lobed bit and a Coulomb–Stribeck torque law
+/// in place of the RGD law (its `[bit.rgd]` table and `model` key dropped).
+fn stribeck_config(dir: &std::path::Path) -> PathBuf {
+    let text = std::fs::read_to_string(config()).expect("shipped config");
+    let mut out = String::new();
+    let mut in_rgd = false;
+    for line in text.lines() {
+        let header = line.trim_start().starts_with('[');
+        if header {
+            in_rgd = line.trim() == "[bit.rgd]";
+        }
+        if in_rgd || line.trim_start().starts_with("model =") {
+            continue;
+        }
+        out.push_str(line);
+        out.push('\n');
+        if line.trim() == "[bit]" {
+            out.push_str(
+                "torque_law = \"coulomb_stribeck\"\nstatic_friction = 0.8\ndynamic_friction = 0.5\nstribeck_velocity = 40\n",
+            );
+        }
+    }
+    let path = dir.join("stribeck.toml");
+    std::fs::write(&path, out).expect("temp config");
+    path
+}
+
+/// The bench's two runs: (name, prepared), at 60 rpm for 10 s.
+fn cases(dir: &std::path::Path) -> [(&'static str, Prepared); 2] {
+    let sets: Vec<String> = ["bit.rpm=60", "simulation.duration=10 s"].map(String::from).to_vec();
+    let load = |path: &std::path::Path| prepare(path, &sets).unwrap_or_else(|e| panic!("{}", e.message()));
+    [("axial+torsional (Stribeck)", load(&stribeck_config(dir))), ("rgd", load(&config()))]
 }
 
 fn rgd_against_stribeck(c: &mut Criterion) {
-    let cases = cases();
+    let dir = tempfile::tempdir().expect("temp dir");
+    let cases = cases(dir.path());
     let mut group = c.benchmark_group("rgd_step");
     group.sample_size(20);
     for (name, prepared) in &cases {
