@@ -97,9 +97,9 @@ fn a_map_across_the_linear_boundary_bounces_only_on_the_unstable_side() {
         }
     }
     // Export: the MSE in Pa (SI) or psi (field), the ROP in m/s or ft/h.
-    let csv = dir.path().join("map.csv");
     for (units, names) in [("si", ["mse_Pa", "rgd_rop_mean_m_per_s"]), ("field", ["mse_psi", "rgd_rop_mean_ft_per_h"])]
     {
+        let csv = dir.path().join(format!("map-{units}.csv"));
         bitbounce().args(["export", "--units", units]).arg(&file).arg("-o").arg(&csv).assert().success();
         let header = std::fs::read_to_string(&csv).unwrap().lines().next().unwrap().to_owned();
         for name in names.iter().chain(&["bit_bounce_fraction"]) {
