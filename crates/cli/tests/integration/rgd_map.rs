@@ -115,7 +115,8 @@ fn a_map_across_the_linear_boundary_bounces_only_on_the_unstable_side() {
         bitbounce()
             .arg("plot")
             .arg(&file)
-            .args(["--what", "bit_bounce_fraction", "--boundary"])
+            // A 2 × 2 map draws lines by default.
+            .args(["--what", "bit_bounce_fraction", "--style", "heatmap", "--boundary"])
             .arg(&boundary)
             .args(["--boundary-label", "critical speed"])
             .args(extra)
@@ -148,10 +149,10 @@ fn a_map_across_the_linear_boundary_bounces_only_on_the_unstable_side() {
         ("bit.rpm,bit.wob\n140,1e5\n", "nothing to draw"),
     ] {
         std::fs::write(&bad, text).unwrap();
-        refused(&["--boundary", bad_text], "bad.csv");
-        refused(&["--boundary", bad_text], says);
+        refused(&["--style", "heatmap", "--boundary", bad_text], "bad.csv");
+        refused(&["--style", "heatmap", "--boundary", bad_text], says);
     }
-    refused(&["--boundary", "/nonexistent/b.csv"], "cannot read it");
+    refused(&["--style", "heatmap", "--boundary", "/nonexistent/b.csv"], "cannot read it");
     refused(&["--boundary-label", "x"], "--boundary-label");
     let line = ["--boundary", boundary.to_str().unwrap(), "--style", "lines"];
     refused(&line, "heat map");
