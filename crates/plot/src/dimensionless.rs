@@ -47,11 +47,17 @@ pub(crate) fn axis(
     let cell = |j: usize, k: usize| values.get(case(j, k)).copied().unwrap_or(f64::NAN);
     let axis: Vec<f64> = (0..count).map(|j| cell(j, 0)).collect();
     for (j, &v) in axis.iter().enumerate() {
+        if !v.is_finite() {
+            return Err(option(format!(
+                "{dataset} in {} is not a number: not a sweep of bit.model = \"rgd\" (no dimensionless groups)",
+                source.path().display()
+            )));
+        }
         // Rounding only: the same products of the same inputs (1e-12).
         let same = (0..others).all(|k| (cell(j, k) - v).abs() <= 1e-12 * v.abs());
-        if !v.is_finite() || !same {
+        if !same {
             return Err(option(format!(
-                "{dataset} in {} is not a function of {key} alone (or not finite): no dimensionless axis",
+                "{dataset} in {} is not a function of {key} alone: no dimensionless axis",
                 source.path().display()
             )));
         }
