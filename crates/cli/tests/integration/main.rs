@@ -22,6 +22,7 @@ mod profiles;
 mod rgd;
 mod rgd_energy;
 mod rgd_implicit;
+mod rgd_map;
 mod rgd_rigid;
 mod rgd_torsional;
 mod robustness;
