@@ -124,7 +124,16 @@ pub fn implicit_stepper(prepared: &Prepared) -> Result<ImplicitStepper, Implicit
         None => Ok(stepper),
     })
     .and_then(|stepper| match rgd_of(model) {
-        Some((law, steady)) => stepper.with_rgd(law, model.bit.wob, steady.rop),
+        Some((law, steady)) => {
+            let kick = law.parameters.initial_kick;
+            let mut stepper = stepper.with_rgd(law, model.bit.wob, steady.rop)?;
+            // `bit.rgd.initial_kick`: the whole string moving down at the kick.
+            if kick != 0.0 {
+                let displacement = stepper.displacement().to_vec();
+                stepper.set_initial_state(&displacement, &vec![kick; displacement.len()]);
+            }
+            Ok(stepper)
+        }
         None => Ok(stepper),
     })
 }

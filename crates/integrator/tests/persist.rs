@@ -357,6 +357,7 @@ fn implicit_rgd_continues_bit_for_bit_after_a_restore() {
             wear_flat_length: 1.2e-3,
             friction: 0.6,
             geometry: 1.0,
+            initial_kick: 0.0,
         },
         radius: 0.1,
     };

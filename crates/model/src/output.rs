@@ -155,7 +155,9 @@ pub fn check_energy(model: &crate::Model) -> Result<(), ConfigError> {
     } else if model.autodriller.is_some() {
         Some("an autodriller")
     } else if matches!(model.bit.model, crate::BitModel::Rgd(_)) {
-        Some("bit.model = \"rgd\", whose bit–rock work on the axial and torsional fields the account does not yet carry")
+        Some(
+            "bit.model = \"rgd\", whose bit–rock work on the axial and torsional fields the account does not yet carry",
+        )
     } else {
         None
     };

@@ -363,3 +363,49 @@ fn run_drives_the_law_on_the_implicit_scheme_and_refuses_a_step_beyond_the_delay
     assert!(stderr.contains("simulation.time_step") && stderr.contains("delay"), "{stderr}");
     assert!(!refused.exists());
 }
+
+/// `bit.rgd.initial_kick` starts the whole string moving on either scheme:
+/// through `run`, a 1 cm/s kick at 170 rpm (a stable speed) moves the law's
+/// WOB by ~8 kN on both (W₀ 100 kN), and the implicit run at 0.5 ms follows the
+/// explicit one to 2 % of that swing (the convergence test above measures
+/// ~1e-3 relative in u_L and φ_b at 0.5 ms; 2 % leaves room for the WOB
+/// being the stiffest reading of the state). A kick the implicit stepper
+/// dropped would leave its WOB at W₀ and fail the swing check.
+#[test]
+fn the_initial_kick_acts_alike_on_both_schemes() {
+    let dir = tempfile::tempdir().unwrap();
+    // (time, WOB) of a kicked run; the schemes sample at their own steps.
+    let run = |name: &str, sets: &[&str]| -> (Vec<f64>, Vec<f64>) {
+        let out = dir.path().join(format!("{name}.h5"));
+        bitbounce()
+            .args(["run", "--quiet", "-o"])
+            .arg(&out)
+            .arg(config("rgd-vertical.toml"))
+            .args(["--set", "simulation.duration=2 s", "--set", "bit.rpm=170", "--set", "bit.rgd.initial_kick=1 cm/s"])
+            .args(["--set", "simulation.output_interval=5 ms"])
+            .args(sets.iter().flat_map(|s| ["--set", s]))
+            .assert()
+            .success();
+        let reader = bitbounce_store::RunReader::open(&out).unwrap();
+        (reader.series_f64("/time").unwrap(), reader.series_f64("/forces/rgd_wob").unwrap())
+    };
+    let (time_explicit, explicit) = run("explicit", &[]);
+    let (time_implicit, implicit) = run("implicit", &["simulation.scheme=implicit", "simulation.time_step=0.5 ms"]);
+    let swing =
+        |w: &[f64]| w.iter().fold(f64::NEG_INFINITY, |m, x| m.max(*x)) - w.iter().fold(f64::INFINITY, |m, x| m.min(*x));
+    let (swing_explicit, swing_implicit) = (swing(&explicit), swing(&implicit));
+    assert!(swing_explicit > 5e3 && swing_implicit > 5e3, "swings {swing_explicit:.3e} / {swing_implicit:.3e} N");
+    // The explicit WOB linearly interpolated at the implicit samples' times
+    // (5 ms apart against a few-Hz response: ~1e-3 of the swing).
+    let mut worst = 0.0f64;
+    for (t, w) in time_implicit.iter().zip(&implicit) {
+        let k = time_explicit.partition_point(|x| x <= t);
+        if k == 0 || k == time_explicit.len() {
+            continue;
+        }
+        let (t0, t1) = (time_explicit[k - 1], time_explicit[k]);
+        let at = explicit[k - 1] + (explicit[k] - explicit[k - 1]) * (t - t0) / (t1 - t0);
+        worst = worst.max((at - w).abs());
+    }
+    assert!(worst < 0.02 * swing_explicit, "worst difference {worst:.3e} N of a {swing_explicit:.3e} N swing");
+}
