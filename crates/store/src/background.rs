@@ -11,11 +11,22 @@ use std::path::PathBuf;
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
 use std::thread::JoinHandle;
 
-/// Blocks in flight between the simulation and the writer thread (the
-/// simulation waits when the writer falls this far behind). Keep blocks
-/// small against the file's chunk: what is queued when the run stops is
-/// deflated before the file closes.
-const BLOCKS_IN_FLIGHT: usize = 2;
+/// Values (f64) in flight between the simulation and the writer thread,
+/// at most: the simulation waits only when the writer falls this far
+/// behind. 8 MiB: 55 000 samples of the feet string's 19 series, some
+/// 80 ms of its stepping at 1 ms samples, against the writer's longest
+/// stalls seen, a `pwrite` into the page cache of tens of ms on a loaded
+/// machine; with two blocks of 512 rows in flight (before) the stepper
+/// waited on them.
+/// What is queued when a run stops is written (unfiltered: at memory
+/// speed) before the file closes.
+const VALUES_IN_FLIGHT: usize = 1 << 20;
+
+/// Blocks in flight for blocks of `block_len` values: [`VALUES_IN_FLIGHT`]
+/// worth, and 2 to 256.
+fn blocks_in_flight(block_len: usize) -> usize {
+    (VALUES_IN_FLIGHT / block_len.max(1)).clamp(2, 256)
+}
 
 /// What the writer thread returns: the writer, and the first error it met
 /// (`None`: it never received the writer).
@@ -61,8 +72,9 @@ impl BackgroundWriter {
     pub fn spawn(writer: RunWriter, rows_per_block: usize) -> Self {
         let (path, width, rows_per_block) =
             (writer.partial_path().to_path_buf(), writer.width(), rows_per_block.max(1));
-        let (sender, blocks) = sync_channel::<Message>(BLOCKS_IN_FLIGHT);
-        let (spare_sender, spares) = sync_channel::<Vec<f64>>(BLOCKS_IN_FLIGHT + 1);
+        let in_flight = blocks_in_flight(rows_per_block * width);
+        let (sender, blocks) = sync_channel::<Message>(in_flight);
+        let (spare_sender, spares) = sync_channel::<Vec<f64>>(in_flight + 1);
         // The writer goes over once the thread exists, so a failed spawn keeps it here.
         let (handoff, arrival) = sync_channel::<RunWriter>(1);
         let spawned = std::thread::Builder::new().name("bitbounce-writer".into()).spawn(move || {
@@ -94,10 +106,8 @@ impl BackgroundWriter {
                         continue;
                     }
                 };
-                for row in block.chunks_exact(writer.width()) {
-                    if let Err(error) = writer.push(row) {
-                        return Some((writer, Err(error)));
-                    }
+                if let Err(error) = writer.push_rows(&block) {
+                    return Some((writer, Err(error)));
                 }
                 block.clear();
                 // Spares are an optimisation: a full return queue just drops the block.

@@ -92,10 +92,15 @@ impl EventTable {
         for (index, (object, dataset)) in self.columns.iter().enumerate() {
             column_values.clear();
             column_values.extend(rows.iter().skip(index).step_by(width));
-            dataset
-                .resize((end,))
-                .and_then(|()| dataset.write_slice(column_values.as_slice(), start..end))
-                .map_err(|e| h5err(path, format!("appending events {start}..{end} to {object}"), e))?;
+            let written =
+                dataset.resize((end,)).and_then(|()| dataset.write_slice(column_values.as_slice(), start..end));
+            if let Err(e) = written {
+                // No fill values (the writer's `extendable`): no column keeps rows it was not given.
+                for (_, dataset) in &self.columns[..=index] {
+                    let _ = dataset.resize((start,));
+                }
+                return Err(h5err(path, format!("appending events {start}..{end} to {object}"), e));
+            }
         }
         self.written = end;
         Ok(())

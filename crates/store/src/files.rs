@@ -81,6 +81,23 @@ impl LockedFile {
         self.file.sync_all().map_err(|source| StoreError::Io { path: self.path.clone(), action: "sync", source })
     }
 
+    /// Waits for the writes this started last time to reach the disk, then
+    /// starts writing the pages dirtied since, without waiting for them
+    /// (Linux `sync_file_range(SYNC_FILE_RANGE_WAIT_BEFORE |
+    /// SYNC_FILE_RANGE_WRITE)`; nothing elsewhere). Called after each whole
+    /// chunk (on the writer thread), it leaves the [`Self::sync`] that
+    /// closes the file about one chunk to write instead of the whole run
+    /// (an `fsync` of a 15 MB file took 10–15 ms here). Advisory: an error
+    /// here is the `fsync`'s to report, so it is ignored.
+    pub fn start_writeback(&self) {
+        #[cfg(target_os = "linux")]
+        // SAFETY: sync_file_range on a descriptor we own; offset 0, length 0: the whole file.
+        unsafe {
+            let flags = libc::SYNC_FILE_RANGE_WAIT_BEFORE | libc::SYNC_FILE_RANGE_WRITE;
+            libc::sync_file_range(self.file.as_raw_fd(), 0, 0, flags);
+        }
+    }
+
     pub fn path(&self) -> &Path {
         &self.path
     }

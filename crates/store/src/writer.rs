@@ -414,6 +414,47 @@ impl RunWriter {
         Ok(())
     }
 
+    /// Appends whole samples at once, row-major (`rows.len()` a multiple of
+    /// the row length): the same file as [`Self::push`] of each row, filled
+    /// series by series (what the writer thread does with a block).
+    pub fn push_rows(&mut self, rows: &[f64]) -> Result<(), StoreError> {
+        let width = self.series.len();
+        if rows.is_empty() {
+            return Ok(());
+        }
+        if width == 0 || rows.len() % width != 0 {
+            return Err(StoreError::RowLength {
+                path: self.partial_path.clone(),
+                expected: width,
+                got: rows.len() % width.max(1),
+            });
+        }
+        let mut rows = rows;
+        while !rows.is_empty() {
+            if self.buffered == self.chunk_len {
+                // A previous flush failed; retry it before buffering more.
+                self.write_buffers()?;
+            }
+            let take = (rows.len() / width).min(self.chunk_len - self.buffered);
+            let (now, later) = rows.split_at(take * width);
+            for (column, series) in self.series.iter_mut().enumerate() {
+                let values = now.iter().skip(column).step_by(width);
+                match &mut series.buffer {
+                    Buffer::F64(buf) => buf.extend(values),
+                    Buffer::F32(buf) => buf.extend(values.map(|&v| v as f32)),
+                    // `as` saturates and maps NaN to 0.
+                    Buffer::U8(buf) => buf.extend(values.map(|v| v.round() as u8)),
+                }
+            }
+            self.buffered += take;
+            if self.buffered == self.chunk_len {
+                self.write_buffers()?;
+            }
+            rows = later;
+        }
+        Ok(())
+    }
+
     /// Appends the buffered samples to the datasets and flushes the file to disk.
     ///
     /// Not needed for correctness ([`finish`](Self::finish) does it); useful to make the
@@ -530,19 +571,28 @@ impl RunWriter {
         }
         let start = self.flushed;
         let end = start + self.buffered;
-        for series in &self.series {
+        for (done, series) in self.series.iter().enumerate() {
             let ds = &series.dataset;
             let written = ds.resize((end,)).and_then(|()| match &series.buffer {
                 Buffer::F64(buf) => ds.write_slice(buf.as_slice(), start..end),
                 Buffer::F32(buf) => ds.write_slice(buf.as_slice(), start..end),
                 Buffer::U8(buf) => ds.write_slice(buf.as_slice(), start..end),
             });
-            written.map_err(|e| {
-                h5err(&self.partial_path, format!("appending samples {start}..{end} to dataset {}", series.path), e)
-            })?;
+            if let Err(e) = written {
+                // The datasets have no fill value (see `extendable`): none
+                // keeps samples it was not given.
+                for series in &self.series[..=done] {
+                    let _ = series.dataset.resize((start,));
+                }
+                let action = format!("appending samples {start}..{end} to dataset {}", series.path);
+                return Err(h5err(&self.partial_path, action, e));
+            }
         }
         for series in &mut self.series {
             series.buffer.clear();
+        }
+        if self.buffered == self.chunk_len {
+            self.lock.start_writeback();
         }
         self.flushed = end;
         self.buffered = 0;
@@ -652,12 +702,24 @@ fn init_file(
 }
 
 /// Creates an empty, unlimited, chunked 1-D dataset filtered by `compression`.
+///
+/// Without fill values (`H5D_FILL_TIME_NEVER`; hdf5-rs, like h5py, asks
+/// for them at allocation): every sample inside the extent is written
+/// right after the extent grows to it (a failed append shrinks it back),
+/// so no reader ever sees a fill value, and with one HDF5 1.10 passes each
+/// unfiltered chunk through a buffer of its own (allocated, filled, copied
+/// into) instead of writing it straight from ours — a third of the writer
+/// thread's work at 1 ms samples. The values in the file are the same.
 pub(crate) fn extendable<T: H5Type>(
     group: &Group,
     name: &str,
     chunk_len: usize,
     compression: Compression,
 ) -> hdf5::Result<Dataset> {
-    let builder = group.new_dataset::<T>().chunk((chunk_len,)).shape(Extent::resizable(0));
+    let builder = group
+        .new_dataset::<T>()
+        .chunk((chunk_len,))
+        .shape(Extent::resizable(0))
+        .fill_time(hdf5::plist::dataset_create::FillTime::Never);
     builder.set_filters(&compression.filters()).create(name)
 }

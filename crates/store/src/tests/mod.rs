@@ -325,6 +325,51 @@ fn background_writer_writes_the_same_file() {
     }
 }
 
+/// [`RunWriter::push_rows`] (what the writer thread does with a block)
+/// stores what [`RunWriter::push`] of each row stores, bit for bit, for
+/// every series type (an `F32` series rounded, a `U8` one rounded and
+/// saturated, NaN 0, half away from zero), with blocks that straddle the chunks (7 and 1500
+/// rows against chunks of 1000); a block that is not whole rows is refused.
+#[test]
+fn push_rows_stores_what_push_stores() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut specs = specs();
+    specs[1].dtype = SeriesType::F32;
+    let odd = |i: usize| {
+        let mut r = row(i);
+        // Beyond a byte, negative, NaN and a half: the U8 column's rounding and saturation.
+        r[2] = [r[2], 300.0, -2.0, f64::NAN, 2.5][i % 5];
+        r
+    };
+    let by_row = dir.path().join("rows.h5");
+    let mut w = RunWriter::create(&by_row, &root(), &specs, CHUNK).unwrap();
+    for i in 0..SAMPLES {
+        w.push(&odd(i)).unwrap();
+    }
+    w.finish(RunStatus::Complete).unwrap();
+    let by_block = dir.path().join("blocks.h5");
+    let mut w = RunWriter::create(&by_block, &root(), &specs, CHUNK).unwrap();
+    let all: Vec<f64> = (0..SAMPLES).flat_map(odd).collect();
+    assert!(matches!(w.push_rows(&all[..4]), Err(StoreError::RowLength { expected: 3, got: 1, .. })));
+    let (mut start, mut sizes) = (0, [7, 1500].iter().cycle());
+    while start < SAMPLES {
+        let end = (start + sizes.next().unwrap()).min(SAMPLES);
+        w.push_rows(&all[3 * start..3 * end]).unwrap();
+        start = end;
+    }
+    w.push_rows(&[]).unwrap();
+    assert_eq!(w.len(), SAMPLES);
+    w.finish(RunStatus::Complete).unwrap();
+    let (a, b) = (RunReader::open(&by_row).unwrap(), RunReader::open(&by_block).unwrap());
+    for spec in &specs {
+        let (x, y) = (a.series_f64(&spec.path).unwrap(), b.series_f64(&spec.path).unwrap());
+        assert_eq!(x.len(), SAMPLES, "{}", spec.path);
+        assert!(x.iter().zip(&y).all(|(x, y)| x.to_bits() == y.to_bits()), "{} differs", spec.path);
+    }
+    let bit = b.series_f64("/contact/bit").unwrap();
+    assert_eq!(&bit[..5], &[1.0, 255.0, 0.0, 0.0, 3.0]);
+}
+
 /// `create_with` applies the filter asked (shuffle then deflate, in that
 /// order in the pipeline) to the series, and an `F32` series stores the
 /// nearest f32 to each f64 pushed, read back exactly.
