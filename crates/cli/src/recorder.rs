@@ -26,8 +26,9 @@ pub fn tracks_bounces(model: &Model) -> bool {
 }
 
 /// Samples handed to the writer thread at a time: a sixteenth of an HDF5
-/// chunk, so the rows queued for the writer stay well below a chunk and a
-/// Ctrl-C does not wait for whole queued chunks to be written. (The
+/// chunk. Up to 8 MiB of blocks may wait for the writer (the store's
+/// `VALUES_IN_FLIGHT`, so the stepper does not wait on a slow `pwrite`);
+/// unfiltered, a Ctrl-C writes what is queued at memory speed. (The
 /// larger wait was HDF5's chunk cache, see the store's `series_access`.)
 /// The file is the same.
 const HANDOVER_ROWS: usize = 512;
