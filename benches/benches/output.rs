@@ -11,21 +11,32 @@
 //! so the writer thread's deflate counts) as ratios to the run with no
 //! output, and the file size per simulated hour. Target (issue 14): ≤ 1.05×
 //! wall and ≤ 1.3× CPU at 1 ms samples. `Storage::RUN` is what `run` writes.
+//!
+//! `BITBOUNCE_BENCH_DURATION=1200` (seconds) runs the issue's own 20 min case
+//! instead, where the per-file costs (creating the file, `/summary`,
+//! `/restart`, the closing fsync) weigh a tenth as much. Deleting each file
+//! happens outside the measured time.
 
 use bitbounce::commands::run::execute;
 use bitbounce::prepare::{prepare, Prepared};
 use bitbounce::recorder::run_series;
 use bitbounce::simulation::{simulate, Until};
 use bitbounce_store::{Compression, RunStatus, RunWriter, Storage};
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, Criterion, SamplingMode};
 use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
-/// Simulated time of every run, s.
-const DURATION: f64 = 120.0;
+/// Simulated time of every run, s: `BITBOUNCE_BENCH_DURATION`, else 120.
+fn duration() -> f64 {
+    std::env::var("BITBOUNCE_BENCH_DURATION")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .filter(|d: &f64| *d > 0.0)
+        .unwrap_or(120.0)
+}
 
 /// One measured run: wall and process CPU time, s, and the file's size, bytes.
 #[derive(Clone, Copy)]
@@ -45,7 +56,8 @@ fn config() -> PathBuf {
 }
 
 fn prepared(interval: &str) -> Prepared {
-    let overrides = vec![format!("simulation.duration={DURATION} s"), format!("simulation.output_interval={interval}")];
+    let overrides =
+        vec![format!("simulation.duration={} s", duration()), format!("simulation.output_interval={interval}")];
     prepare(&config(), &overrides).unwrap_or_else(|e| panic!("{}", e.message()))
 }
 
@@ -80,9 +92,7 @@ fn run_with_storage(prepared: &Prepared, path: &Path, storage: Storage) -> u64 {
     let simulated = simulate(prepared, Some(writer), true, Until { stop: None, settled: false });
     simulated.outcome.expect("stable run");
     let path = simulated.writer.expect("writer").finish(RunStatus::Complete).expect("finish");
-    let bytes = std::fs::metadata(&path).map_or(0, |m| m.len());
-    std::fs::remove_file(&path).ok();
-    bytes
+    std::fs::metadata(&path).map_or(0, |m| m.len())
 }
 
 /// The candidates: no filter, deflate 1/4/6 with and without shuffle at
@@ -109,8 +119,13 @@ fn storage_id(storage: Storage) -> String {
 fn output(c: &mut Criterion) {
     let (fine, coarse) = (prepared("1 ms"), prepared("1 s"));
     let dir = tempfile::tempdir().expect("temp dir");
-    let mut group = c.benchmark_group("output_feet_120s");
-    group.sample_size(10).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(3));
+    let mut group = c.benchmark_group(format!("output_feet_{}s", duration()));
+    // Flat sampling: runs of seconds each need no growing iteration counts.
+    group
+        .sample_size(10)
+        .sampling_mode(SamplingMode::Flat)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3));
     let stop = AtomicBool::new(false);
     group.bench_function("1ms_no_output", |b| {
         b.iter_custom(|iters| {
@@ -136,12 +151,12 @@ fn output(c: &mut Criterion) {
                 (0..iters)
                     .map(|_| {
                         let path = file();
-                        measure(id, || {
+                        let wall = measure(id, || {
                             execute(prepared, &path, true, &stop).unwrap_or_else(|e| panic!("{}", e.message()));
-                            let bytes = std::fs::metadata(&path).map_or(0, |m| m.len());
-                            std::fs::remove_file(&path).ok();
-                            bytes
-                        })
+                            std::fs::metadata(&path).map_or(0, |m| m.len())
+                        });
+                        std::fs::remove_file(&path).ok();
+                        wall
                     })
                     .sum()
             })
@@ -154,7 +169,9 @@ fn output(c: &mut Criterion) {
                 (0..iters)
                     .map(|_| {
                         let path = file();
-                        measure(&id, || run_with_storage(&fine, &path, storage))
+                        let wall = measure(&id, || run_with_storage(&fine, &path, storage));
+                        std::fs::remove_file(&path).ok();
+                        wall
                     })
                     .sum()
             })
@@ -184,13 +201,14 @@ fn print_table() {
         };
         let (wall0, cpu0, _) = medians("1ms_no_output");
         println!(
-            "\noutput cost, feet string, 1000 elements, {DURATION} s simulated (medians; ratios to 1ms_no_output)"
+            "\noutput cost, feet string, 1000 elements, {} s simulated (medians; ratios to 1ms_no_output)",
+            duration()
         );
         println!("| setting | runs | wall s | CPU s | wall ratio | CPU ratio | MB per simulated hour |");
         println!("|---|---|---|---|---|---|---|");
         for id in samples.keys() {
             let (wall, cpu, runs) = medians(id);
-            let mb_per_hour = runs.last().map_or(0.0, |s| s.bytes as f64 / 1e6 * 3600.0 / DURATION);
+            let mb_per_hour = runs.last().map_or(0.0, |s| s.bytes as f64 / 1e6 * 3600.0 / duration());
             println!(
                 "| {id} | {} | {wall:.3} | {cpu:.3} | {:.3} | {:.3} | {mb_per_hour:.1} |",
                 runs.len(),
