@@ -41,7 +41,7 @@ pub use num_complex::Complex64;
 pub use response::{frequency_response, resonance_peak, response_at_rpm, ResponsePoint};
 pub use rgd::{
     distributed_roots, laplace_roots, mechanical_specific_energy, steady_drilling, zeros_in_box, LaplaceRoot,
-    Linearised, RgdBit, RigidString, SteadyDrilling,
+    Linearised, RgdBit, RightHalfPlane, RigidString, SteadyDrilling,
 };
 pub use steady::{steady_state, Phasor, SteadyState};
 pub use torsion::{

@@ -17,5 +17,5 @@ mod stability;
 mod tests;
 
 pub use law::{mechanical_specific_energy, steady_drilling, RgdBit, SteadyDrilling};
-pub use roots::{laplace_roots, zeros_in_box, LaplaceRoot};
+pub use roots::{laplace_roots, zeros_in_box, LaplaceRoot, RightHalfPlane};
 pub use stability::{distributed_roots, Linearised, RigidString};

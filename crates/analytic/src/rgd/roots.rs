@@ -70,6 +70,70 @@ pub fn laplace_roots(f: impl Fn(Complex64) -> Complex64, scale: f64, max_frequen
     roots.into_iter().map(|s| LaplaceRoot { growth_rate: s.re, angular_frequency: s.im }).collect()
 }
 
+/// [`laplace_roots`] checked by the argument principle in the right
+/// half-plane: the zeros of `f` in `re_floor < Re s < re_max`,
+/// `|Im s| < max_frequency` are counted ([`zeros_in_box`]); where the
+/// search found fewer there (a root with Im s > 0 stands for its conjugate
+/// too), Newton is restarted from a grid over that box (Im spaced `scale/4`,
+/// Re in 32 levels) and the new roots merged. A growing root far from the
+/// imaginary axis (a long delay's, Re s ~ 1/τ) is what the line starts
+/// miss. The count, when the boundary could be resolved, comes back beside
+/// the roots so a caller can tell a checked verdict from an unchecked one.
+pub fn checked_laplace_roots(
+    f: impl Fn(Complex64) -> Complex64,
+    scale: f64,
+    max_frequency: f64,
+    re_max: f64,
+) -> (Vec<LaplaceRoot>, Option<RightHalfPlane>) {
+    let mut roots = laplace_roots(&f, scale, max_frequency);
+    // Just right of the axis: a root on it is marginal, not growing.
+    let re_floor = 1e-6 * scale;
+    let Some(counted) = zeros_in_box(&f, re_floor, re_max, max_frequency) else { return (roots, None) };
+    let found = |roots: &[LaplaceRoot]| {
+        roots
+            .iter()
+            .filter(|r| r.growth_rate > re_floor && r.growth_rate < re_max && r.angular_frequency < max_frequency)
+            .map(|r| if r.angular_frequency > 0.0 { 2 } else { 1 })
+            .sum::<usize>()
+    };
+    if found(&roots) < counted {
+        let step = 0.25 * scale;
+        let rows = (max_frequency / step).ceil() as usize;
+        let mut more: Vec<Complex64> =
+            roots.iter().map(|r| Complex64::new(r.growth_rate, r.angular_frequency)).collect();
+        for j in 0..=rows {
+            for level in 1..=32 {
+                let start = Complex64::new(re_max * level as f64 / 32.0, j as f64 * step);
+                let Some(root) = newton(&f, start, scale.max(max_frequency).max(re_max)) else { continue };
+                let root = if root.im < 0.0 { root.conj() } else { root };
+                let root = if root.im.abs() < 1e-9 * scale { Complex64::new(root.re, 0.0) } else { root };
+                if root.norm() < 1e-6 * scale || root.im > 1.5 * max_frequency {
+                    continue;
+                }
+                if more.iter().all(|r| (r - root).norm() > 1e-7 * (root.norm() + scale)) {
+                    more.push(root);
+                }
+            }
+        }
+        more.sort_by(|a, b| b.re.total_cmp(&a.re).then(a.im.total_cmp(&b.im)));
+        roots = more.into_iter().map(|s| LaplaceRoot { growth_rate: s.re, angular_frequency: s.im }).collect();
+    }
+    let found = found(&roots);
+    (roots, Some(RightHalfPlane { counted, found, re_max }))
+}
+
+/// The argument principle's count of growing roots against the search's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RightHalfPlane {
+    /// Zeros with 0 < Re s < `re_max`, |Im s| below the search's limit
+    /// (conjugates counted), by the argument principle.
+    pub counted: usize,
+    /// Of those, the ones the search found.
+    pub found: usize,
+    /// The box's right edge, 1/s.
+    pub re_max: f64,
+}
+
 /// The number of zeros of `f` (analytic) inside the rectangle
 /// `re_lo < Re s < re_hi`, `|Im s| < im_hi`, by the argument principle: the
 /// change of `arg f` around the boundary over 2π. Each boundary piece is

@@ -26,7 +26,7 @@
 //! `R_a = M s²`, `R_t = I s² + C`.
 
 use super::law::{RgdBit, SteadyDrilling};
-use super::roots::{laplace_roots, LaplaceRoot};
+use super::roots::{checked_laplace_roots, laplace_roots, LaplaceRoot, RightHalfPlane};
 use crate::field::{End, Field, Lumped, WaveSegment};
 use crate::torsion::TorsionalModel;
 use crate::AnalyticError;
@@ -178,11 +178,15 @@ pub fn distributed_roots(
     torsion: &TorsionalModel,
     law: &Linearised,
     max_frequency: f64,
-) -> Result<Vec<LaplaceRoot>, AnalyticError> {
+) -> Result<(Vec<LaplaceRoot>, Option<RightHalfPlane>), AnalyticError> {
     let axial = axial_field_on_the_rock(model)?;
     torsion.check()?;
     let torsional = torsion.field(0.0);
     let lowest = crate::modes::field_natural_frequencies(&torsional, 1)?[0];
     let scale = lowest.min(1.0 / law.delay);
-    Ok(laplace_roots(|s| distributed_characteristic(&axial, &torsional, law, s), scale, max_frequency))
+    let characteristic = |s| distributed_characteristic(&axial, &torsional, law, s);
+    // Growing roots of a long delay sit near Re s ~ 1/τ; ten times that
+    // bounds the box the argument principle checks.
+    let re_max = 10.0 * scale.max(1.0 / law.delay);
+    Ok(checked_laplace_roots(characteristic, scale, max_frequency, re_max))
 }

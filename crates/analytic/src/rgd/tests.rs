@@ -283,7 +283,7 @@ fn distributed_roots_contain_the_torsional_modes_when_decoupled() {
     law.advance_per_radian = 0.0;
     let modes = torsion.damped_modes(3).unwrap();
     let w_max = 1.2 * modes.last().unwrap().undamped;
-    let roots = distributed_roots(&axial, &torsion, &law, w_max).unwrap();
+    let (roots, _) = distributed_roots(&axial, &torsion, &law, w_max).unwrap();
     for mode in &modes {
         let s = Complex64::new(-mode.decay_rate, mode.angular_frequency);
         let near = roots

@@ -84,7 +84,22 @@ pub fn verdict(mut loaded: LoadedConfig) -> Result<Verdict, Failure> {
         // what destabilise; two delay harmonics and ten torsional modes cover them.
         let lowest = torsion.natural_frequencies(1).bad_input()?[0].angular_frequency;
         let max_frequency = (2.0 * TAU / law.delay).max(10.0 * lowest);
-        let roots = distributed_roots(model, &torsion, &law, max_frequency).bad_input()?;
+        let (roots, check) = distributed_roots(model, &torsion, &law, max_frequency).bad_input()?;
+        match check {
+            Some(check) if check.found < check.counted => {
+                return Err(anyhow!(
+                    "the argument principle counts {} growing roots (0 < Re s < {:.4} 1/s, |Im s| < {max_frequency:.4} rad/s) but the search found {}: the verdict is unresolved",
+                    check.counted,
+                    check.re_max,
+                    check.found
+                ))
+                .runtime();
+            }
+            Some(_) => {}
+            None => eprintln!(
+                "warning: the argument-principle check of the roots could not resolve its box boundary; the verdict rests on the root search alone"
+            ),
+        }
         if roots.is_empty() {
             return Err(anyhow!("no root of the characteristic function found below {max_frequency:.4} rad/s"))
                 .runtime();

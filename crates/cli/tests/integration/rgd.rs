@@ -148,6 +148,33 @@ fn self_excited_onset_agrees_with_the_linear_critical_speeds() {
     }
 }
 
+/// At 50 rpm the delay is long (t_n = 0.3 s) and the growing root sits far
+/// right of the imaginary axis (σ ≈ 1.66 1/s at 2.84 Hz): a search started
+/// only on and near the axis missed it and called the state stable while
+/// the time domain bounced; the argument principle's count of growing
+/// roots now sends the search after it. The verdict must be unstable, and a
+/// 1 nm/s kick's WOB fluctuation must grow between 4–5 s and 8–9 s at the
+/// root's rate to 2 % (the other roots decay at ≥ 0.07 1/s from a kick
+/// ~10³ below the growing trace by 4 s; measured 1.1 % off on the explicit
+/// step, its discretisation).
+#[test]
+fn the_long_delay_root_far_from_the_axis_is_found_and_the_time_domain_grows_at_its_rate() {
+    let single = stability(&["--set", "bit.rpm=50"]);
+    assert_eq!(single["stable"], false, "{single}");
+    let growth = single["roots"][0]["growth_rate_1_s"].as_f64().unwrap();
+    let frequency = single["roots"][0]["frequency_hz"].as_f64().unwrap();
+    assert!(growth > 1.0 && (2.0..4.0).contains(&frequency), "{single}");
+    let mut stepper = kicked(50.0, 1e-9);
+    let t = track(&mut stepper, 9.0);
+    let (early, late) = (fluctuation(&t, &t.wob, 4.0, 5.0), fluctuation(&t, &t.wob, 8.0, 9.0));
+    let measured = (late / early).ln() / 4.0;
+    eprintln!(
+        "50 rpm: root σ = {growth:.4} 1/s at {frequency:.3} Hz; WOB rms {early:.3e} → {late:.3e} N: σ = {measured:.4}"
+    );
+    assert!(late < 0.05 * 1e5, "left the linear range: {late} N");
+    assert!((measured / growth - 1.0).abs() < 0.02, "time domain σ {measured} vs root {growth}");
+}
+
 /// `run` end to end writes the law's series (the implicit scheme's run is
 /// crates/cli/tests/integration/rgd_implicit.rs's).
 #[test]
