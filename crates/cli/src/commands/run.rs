@@ -291,6 +291,9 @@ fn open_writer(
                 .map_err(|e| resume_failure(e, output))?;
             reopen_profiles(&mut writer, prepared, &saved.record).map_err(|e| resume_failure(e, output))?;
             reopen_events(&mut writer, prepared, &saved.record).map_err(|e| resume_failure(e, output))?;
+            // A kill while the run was closing leaves what the close writes
+            // in the partial file; the resumed run writes it again.
+            remove_closing_objects(&mut writer, prepared).runtime()?;
             Ok(writer.replacing(true))
         }
         StartFrom::Resume(Resumed { saved, from_checkpoint: false }) => {
@@ -302,21 +305,26 @@ fn open_writer(
             // The flights streamed before the end state stay; those it still
             // held (the rest of /events) are written again.
             reopen_events(&mut writer, prepared, &saved.record).map_err(|e| resume_failure(e, output))?;
-            // Only when there are events: removing a member creates its group.
-            let bottom_events: &[&str] = if tracks_bounces(prepared.model()) {
-                &["/events/off_bottom_time", "/events/on_bottom_time"]
-            } else {
-                &[]
-            };
-            for object in ["/summary", "/restart"].iter().chain(bottom_events) {
-                writer.remove_object(object).runtime()?;
-            }
+            remove_closing_objects(&mut writer, prepared).runtime()?;
             // The resumed run's config (its new duration) is the file's.
             let root = crate::root_attributes(&prepared.config.resolved);
             writer.write_group_attributes("/", &[("config".into(), AttrValue::Str(root.config))]).runtime()?;
             Ok(writer.replacing(true))
         }
     }
+}
+
+/// Removes what closing a run writes (`/summary`, `/restart`, the
+/// off-/on-bottom event lists) from a file being resumed, so the resumed
+/// run's close writes them afresh.
+fn remove_closing_objects(writer: &mut RunWriter, prepared: &Prepared) -> Result<(), bitbounce_store::StoreError> {
+    // Only when there are events: removing a member creates its group.
+    let bottom_events: &[&str] =
+        if tracks_bounces(prepared.model()) { &["/events/off_bottom_time", "/events/on_bottom_time"] } else { &[] };
+    for object in ["/summary", "/restart"].iter().chain(bottom_events) {
+        writer.remove_object(object)?;
+    }
+    Ok(())
 }
 
 /// A resumed run's `/profiles`, cut to the snapshots its saved state had taken.
